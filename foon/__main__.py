@@ -1,0 +1,5 @@
+import sys
+
+from foon.cli import main
+
+sys.exit(main())

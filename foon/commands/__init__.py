@@ -1,0 +1,1 @@
+"""One module per ``foon`` subcommand (see ``foon.cli``)."""

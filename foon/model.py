@@ -1,0 +1,277 @@
+"""Graph data of a FOON: states, objects, motions and functional units.
+
+Every class here is a frozen, hashable dataclass. Equality and hashing follow the identity
+rules of ``shared/docs/retrieval.md``:
+
+* an **object** is ``(label, sorted states, sorted ingredients, container)``, each string
+  trimmed and lower-cased; ingredients are a multiset (a repeat counts); a state with an
+  argument other than ``contains {…}`` / ``in […]`` counts with its argument. Node IDs, the
+  motion flag, the category marker and the goal mark are attributes, not identity.
+* a **functional unit** is ``(motion, multiset of inputs, multiset of outputs)``.
+* a **motion** compares on its name without the lab's trailing ``*`` (the ``*`` marks the step
+  where ingredients are combined; it is kept for writing but is not a different motion).
+
+Objects keep their states in the order they were written, including the ``contains`` and ``in``
+states (with their lab IDs), so that a writer can reproduce a file line for line; the
+identity key is computed once, in ``__post_init__``, which makes hashing O(1) after creation.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+CONTAINS = "contains"
+IN = "in"
+
+
+def norm(text: str) -> str:
+    """Identity form of a label, state or motion name: trimmed, inner spaces folded, lower-cased."""
+    return " ".join(text.split()).lower()
+
+
+def motion_base(name: str) -> str:
+    """The name a motion table is matched on: normalised, trailing ``*`` dropped."""
+    n = norm(name)
+    while n.endswith("*"):
+        n = n[:-1].rstrip()
+    return n
+
+
+@dataclass(frozen=True, slots=True)
+class State:
+    """One ``S`` line: a state name, optionally with an argument.
+
+    ``bracket`` is ``"{"`` for a list argument (``contains {a,b}``), ``"["`` for a single related
+    object (``in [bowl]``, ``on [plate]``) and ``None`` for a plain state.
+    """
+
+    name: str
+    bracket: str | None = None
+    args: tuple[str, ...] = ()
+    id: int | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "name", norm(self.name))
+        object.__setattr__(self, "args", tuple(norm(a) for a in self.args))
+
+    @property
+    def key(self) -> tuple[str, str | None, tuple[str, ...]]:
+        if self.bracket == "{":
+            return (self.name, "{", tuple(sorted(self.args)))
+        return (self.name, self.bracket, self.args)
+
+    def text(self) -> str:
+        """Human form, e.g. ``contains {a,b}`` or ``in [bowl]``."""
+        if self.bracket == "{":
+            return f"{self.name} {{{','.join(self.args)}}}"
+        if self.bracket == "[":
+            return f"{self.name} [{self.args[0] if self.args else ''}]"
+        return self.name
+
+
+ObjectKey = tuple[str, tuple[Any, ...], tuple[str, ...], str | None]
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class FoonObject:
+    """An object node.
+
+    ``states`` is every ``S`` line of the node in written order. ``ingredients`` (a sorted
+    multiset, from ``contains {…}``) and ``container`` (from ``in […]``) are derived.
+    """
+
+    label: str
+    states: tuple[State, ...] = ()
+    moving: bool = False
+    id: int | None = None
+    marker: int | None = None
+    goal_mark: bool = False
+    _key: ObjectKey = field(init=False, repr=False)
+    _hash: int = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        label = norm(self.label)
+        object.__setattr__(self, "label", label)
+        ingredients: list[str] = []
+        container: str | None = None
+        others = []
+        for s in self.states:
+            if s.name == CONTAINS and s.bracket == "{":
+                ingredients.extend(s.args)
+            elif s.name == IN and s.bracket == "[" and container is None and s.args:
+                container = s.args[0]
+            else:
+                others.append(s.key)
+        key: ObjectKey = (label, tuple(sorted(others, key=repr)), tuple(sorted(ingredients)), container)
+        object.__setattr__(self, "_key", key)
+        object.__setattr__(self, "_hash", hash(key))
+
+    # -- identity -------------------------------------------------------------------------
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, FoonObject):
+            return NotImplemented
+        return self._hash == other._hash and self._key == other._key
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    @property
+    def key(self) -> ObjectKey:
+        return self._key
+
+    # -- derived views --------------------------------------------------------------------
+    @property
+    def ingredients(self) -> tuple[str, ...]:
+        return self._key[2]
+
+    @property
+    def container(self) -> str | None:
+        return self._key[3]
+
+    @property
+    def plain_states(self) -> tuple[str, ...]:
+        """States other than ``contains``/``in`` as text (``on [plate]`` keeps its argument)."""
+        return tuple(
+            s.text() for s in self.states if not (s.name in (CONTAINS, IN) and s.bracket in ("{", "["))
+        )
+
+    @property
+    def is_bare(self) -> bool:
+        """No states, ingredients or container: a bare tool such as ``knife`` (produces nothing)."""
+        return not self.states
+
+    # -- construction and conversion ------------------------------------------------------
+    @classmethod
+    def make(
+        cls,
+        label: str,
+        states: Iterable[str] = (),
+        ingredients: Sequence[str] = (),
+        container: str | None = None,
+        **attrs: Any,
+    ) -> FoonObject:
+        """Build an object from the kitchen/goal JSON shape.
+
+        A state given as text may carry an argument: ``"on [plate]"`` or ``"seasoned {salt,pepper}"``.
+        """
+        st = [parse_state_text(s) for s in states]
+        if ingredients:
+            st.append(State(CONTAINS, "{", tuple(ingredients)))
+        if container:
+            st.append(State(IN, "[", (container,)))
+        return cls(label, tuple(st), **attrs)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The kitchen/goal JSON shape (identity only)."""
+        return {
+            "label": self.label,
+            "states": list(self.plain_states),
+            "ingredients": list(self.ingredients),
+            "container": self.container,
+        }
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> FoonObject:
+        return cls.make(
+            d["label"], d.get("states") or (), d.get("ingredients") or (), d.get("container") or None
+        )
+
+    def describe(self) -> str:
+        """One-line human form: ``bowl (contains {a,b}; in [table])``."""
+        if not self.states:
+            return self.label
+        return f"{self.label} ({'; '.join(s.text() for s in self.states)})"
+
+    def __repr__(self) -> str:
+        return f"FoonObject({self.describe()!r})"
+
+
+def parse_state_text(text: str) -> State:
+    """``"on [plate]"`` → State("on", "[", ("plate",)); ``"whole"`` → State("whole")."""
+    t = text.strip()
+    if t.endswith("}") and "{" in t:
+        name, _, rest = t.partition("{")
+        return State(name, "{", tuple(a for a in rest[:-1].split(",") if a.strip()))
+    if t.endswith("]") and "[" in t:
+        name, _, rest = t.partition("[")
+        return State(name, "[", (rest[:-1],))
+    return State(t)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Motion:
+    """The ``M`` line of a unit. Identity is :func:`motion_base` of the name."""
+
+    name: str
+    id: int | None = None
+    start: str | None = None
+    end: str | None = None
+    agent: str | None = None
+    rate: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "name", norm(self.name))
+
+    @property
+    def base(self) -> str:
+        return motion_base(self.name)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Motion):
+            return NotImplemented
+        return self.base == other.base
+
+    def __hash__(self) -> int:
+        return hash(self.base)
+
+
+@dataclass(frozen=True, slots=True)
+class SourceRef:
+    """Where a unit was read: file and the line of its first ``O`` line."""
+
+    path: str
+    line: int
+
+
+def _multiset_key(objs: Sequence[FoonObject]) -> tuple[int, ...]:
+    return tuple(sorted(o._hash for o in objs))
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class FunctionalUnit:
+    """Input objects → one motion → output objects."""
+
+    inputs: tuple[FoonObject, ...]
+    motion: Motion
+    outputs: tuple[FoonObject, ...]
+    source: SourceRef | None = None
+    _key: tuple[Any, ...] = field(init=False, repr=False)
+    _hash: int = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        key = (self.motion.base, _multiset_key(self.inputs), _multiset_key(self.outputs))
+        object.__setattr__(self, "_key", key)
+        object.__setattr__(self, "_hash", hash(key))
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, FunctionalUnit):
+            return NotImplemented
+        if self._hash != other._hash or self._key != other._key:
+            return False
+        # hashes of objects may collide: confirm on the full keys
+        return sorted(o.key for o in self.inputs) == sorted(o.key for o in other.inputs) and sorted(
+            o.key for o in self.outputs
+        ) == sorted(o.key for o in other.outputs)
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    def describe(self) -> str:
+        ins = ", ".join(o.describe() for o in self.inputs)
+        outs = ", ".join(o.describe() for o in self.outputs)
+        return f"[{ins}] --{self.motion.name}--> [{outs}]"
+
+    def __repr__(self) -> str:
+        return f"FunctionalUnit({self.describe()!r})"

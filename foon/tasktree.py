@@ -1,0 +1,186 @@
+"""Task trees: the ordered FUs that make a goal, their check, and their JSON form.
+
+The check (``shared/docs/retrieval.md``) walks the tree from the kitchen: an FU may run when all
+its inputs are present; its outputs then become present, and input objects whose label reappears
+among the outputs are replaced by them. The first FU that cannot run is named, with its first
+missing input.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from foon.errors import FoonError
+from foon.model import FoonObject, FunctionalUnit, Motion
+
+TREE_FORMAT = "foon-task-tree"
+TREE_VERSION = 1
+
+
+@dataclass(frozen=True)
+class InputDigest:
+    role: str  # foon | kitchen | motions | utensils | goals
+    path: str
+    sha256: str
+
+    @classmethod
+    def of(cls, role: str, path: str | Path) -> InputDigest:
+        p = Path(path)
+        return cls(role, str(p), hashlib.sha256(p.read_bytes()).hexdigest())
+
+    def to_dict(self) -> dict[str, str]:
+        return {"role": self.role, "path": self.path, "sha256": self.sha256}
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    ok: bool
+    failed_index: int | None = None  # index into the tree's units
+    missing_input: FoonObject | None = None
+    goal_made: bool = True
+    message: str = "executable"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "ok": self.ok,
+            "failed_index": self.failed_index,
+            "missing_input": self.missing_input.to_dict() if self.missing_input else None,
+            "goal_made": self.goal_made,
+            "message": self.message,
+        }
+
+
+def apply_unit(present: set[FoonObject], unit: FunctionalUnit) -> None:
+    """Run ``unit`` on ``present`` in place: inputs whose label reappears among outputs are replaced."""
+    out_labels = {o.label for o in unit.outputs}
+    for o in unit.inputs:
+        if o.label in out_labels:
+            present.discard(o)
+    present.update(unit.outputs)
+
+
+def check_units(
+    units: Sequence[FunctionalUnit], kitchen: Iterable[FoonObject], goal: FoonObject | None = None
+) -> CheckResult:
+    present = set(kitchen)
+    for i, u in enumerate(units):
+        for o in u.inputs:
+            if o not in present:
+                return CheckResult(
+                    False,
+                    i,
+                    o,
+                    False,
+                    f"FU {i} ({u.motion.name}) cannot run: input {o.describe()} is not present",
+                )
+        apply_unit(present, u)
+    if goal is not None and goal not in present:
+        return CheckResult(False, None, goal, False, f"goal {goal.describe()} is not made by the tree")
+    return CheckResult(True)
+
+
+@dataclass(frozen=True)
+class TaskTree:
+    goal: FoonObject
+    units: tuple[FunctionalUnit, ...]  # execution order
+    method: str
+    semantics: str
+    leaves: tuple[FoonObject, ...] = ()  # kitchen items the tree uses
+    missing: tuple[FoonObject, ...] = ()  # objects it could not make
+    objective: str | None = None  # optimal only: "rate" | "steps"
+    check: CheckResult = field(default_factory=lambda: CheckResult(True))
+    inputs: tuple[InputDigest, ...] = ()
+    notes: tuple[str, ...] = ()
+
+    @property
+    def executable(self) -> bool:
+        return self.check.ok
+
+    # -- JSON ---------------------------------------------------------------------------------
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "format": TREE_FORMAT,
+            "version": TREE_VERSION,
+            "goal": self.goal.to_dict(),
+            "method": self.method,
+            "semantics": self.semantics,
+            "objective": self.objective,
+            "executable": self.executable,
+            "check": self.check.to_dict(),
+            "units": [unit_to_json(u) for u in self.units],
+            "leaves": [o.to_dict() for o in self.leaves],
+            "missing": [o.to_dict() for o in self.missing],
+            "inputs": [d.to_dict() for d in self.inputs],
+            "notes": list(self.notes),
+        }
+
+    def dumps(self) -> str:
+        return json.dumps(self.to_json(), indent=2, sort_keys=False) + "\n"
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any], path: str = "<json>") -> TaskTree:
+        if not isinstance(d, dict) or d.get("format") != TREE_FORMAT:
+            raise FoonError(f'not a task tree (expected "format": "{TREE_FORMAT}")', path, 1)
+        try:
+            chk = d.get("check") or {}
+            mi = chk.get("missing_input")
+            return cls(
+                goal=FoonObject.from_dict(d["goal"]),
+                units=tuple(unit_from_json(u) for u in d["units"]),
+                method=str(d["method"]),
+                semantics=str(d["semantics"]),
+                leaves=tuple(FoonObject.from_dict(o) for o in d.get("leaves", ())),
+                missing=tuple(FoonObject.from_dict(o) for o in d.get("missing", ())),
+                objective=d.get("objective"),
+                check=CheckResult(
+                    bool(chk.get("ok", True)),
+                    chk.get("failed_index"),
+                    FoonObject.from_dict(mi) if mi else None,
+                    bool(chk.get("goal_made", True)),
+                    str(chk.get("message", "executable")),
+                ),
+                inputs=tuple(InputDigest(**x) for x in d.get("inputs", ())),
+                notes=tuple(d.get("notes", ())),
+            )
+        except (KeyError, TypeError, ValueError, AttributeError) as e:
+            raise FoonError(f"malformed task tree: {e!r}", path, 1) from None
+
+
+def unit_to_json(u: FunctionalUnit) -> dict[str, Any]:
+    m = u.motion
+    return {
+        "motion": m.name,
+        "inputs": [_obj_json(o) for o in u.inputs],
+        "outputs": [_obj_json(o) for o in u.outputs],
+        **({"rate": m.rate} if m.rate is not None else {}),
+        **({"source": f"{u.source.path}:{u.source.line}"} if u.source else {}),
+    }
+
+
+def _obj_json(o: FoonObject) -> dict[str, Any]:
+    d = o.to_dict()
+    if o.moving:
+        d["moving"] = True
+    return d
+
+
+def unit_from_json(d: dict[str, Any]) -> FunctionalUnit:
+    def obj(x: dict[str, Any]) -> FoonObject:
+        return FoonObject.make(
+            x["label"],
+            x.get("states") or (),
+            x.get("ingredients") or (),
+            x.get("container"),
+            moving=bool(x.get("moving", False)),
+        )
+
+    return FunctionalUnit(
+        tuple(obj(x) for x in d["inputs"]),
+        Motion(d["motion"], rate=d.get("rate")),
+        tuple(obj(x) for x in d["outputs"]),
+    )

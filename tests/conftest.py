@@ -1,0 +1,28 @@
+"""Shared fixtures. Dataset tests read FOON_DATA_DIR (default ../shared/foon-data) and skip without it."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+DATA_DIR = Path(os.environ.get("FOON_DATA_DIR", REPO.parent / "shared" / "foon-data"))
+
+
+@pytest.fixture(scope="session")
+def data_dir() -> Path:
+    if not (DATA_DIR / "course" / "FOON.txt").is_file():
+        pytest.skip(f"FOON dataset not found at {DATA_DIR} (set FOON_DATA_DIR)")
+    return DATA_DIR
+
+
+@pytest.fixture(scope="session")
+def course_dir(data_dir: Path) -> Path:
+    return data_dir / "course"
+
+
+@pytest.fixture(scope="session")
+def official_dir(data_dir: Path) -> Path:
+    return data_dir / "official"
