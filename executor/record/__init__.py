@@ -1,0 +1,1 @@
+"""Recorders: sinks of the executor's event stream (Rerun .rrd, MCAP .mcap)."""

@@ -1,0 +1,72 @@
+"""The recording layout: MCAP topics and schemas, Rerun entity paths. The one contract between
+the recorders (which write) and replay/diff/audit (which read).
+
+MCAP
+----
+Every ``foon.*`` channel carries JSON (``message_encoding="json"``) whose body is exactly
+``Event.to_dict()`` of the event it records (see ``executor.events``), validated by the JSON Schema
+file ``schemas/<schema name>.schema.json``. ``log_time`` and ``publish_time`` are the event's
+simulation time in nanoseconds (deterministic); ``sequence`` counts messages per channel.
+Wall-clock fields (``wall*``) are left out unless the run asks for them (``--wall-clock``), so two
+runs with the same seed give byte-identical files.
+
+Rerun
+-----
+Timelines ``step`` (sequence) and ``sim_time`` (duration); the log-time timeline is disabled.
+"""
+
+from __future__ import annotations
+
+from typing import Final
+
+# --- MCAP: topic -> schema name -------------------------------------------------------------
+TOPIC_RUN: Final = "/foon/run"  # RunStarted
+TOPIC_SCENE: Final = "/foon/scene"  # SceneBuilt
+TOPIC_TASK_TREE: Final = "/foon/task_tree"  # TaskTreeReady
+TOPIC_FU: Final = "/foon/fu"  # FUStarted, FUAttempt, FUFinished (discriminated by "type")
+TOPIC_STATE: Final = "/foon/state"  # StateTransition
+TOPIC_REPLAN: Final = "/foon/replan"  # Replanned
+TOPIC_TIMING: Final = "/foon/timing"  # one per FUFinished: index, motion, sim_duration_ns, steps, attempts
+TOPIC_SUMMARY: Final = "/foon/summary"  # RunFinished
+TOPIC_LOG: Final = "/log"  # foxglove.Log (LogMessage, and one line per FU finished)
+TOPIC_TF: Final = "/tf"  # foxglove.FrameTransforms (PoseBatch)
+TOPIC_SCENE3D: Final = "/scene"  # foxglove.SceneUpdate (SceneBuilt: boxes / cylinders / spheres)
+TOPIC_CAMERA: Final = "/camera"  # foxglove.CompressedImage (CameraFrame)
+
+SCHEMAS: Final[dict[str, str]] = {
+    TOPIC_RUN: "foon.RunHeader",
+    TOPIC_SCENE: "foon.Scene",
+    TOPIC_TASK_TREE: "foon.TaskTree",
+    TOPIC_FU: "foon.FUEvent",
+    TOPIC_STATE: "foon.StateTransition",
+    TOPIC_REPLAN: "foon.Replan",
+    TOPIC_TIMING: "foon.Timing",
+    TOPIC_SUMMARY: "foon.RunSummary",
+    TOPIC_LOG: "foxglove.Log",
+    TOPIC_TF: "foxglove.FrameTransforms",
+    TOPIC_SCENE3D: "foxglove.SceneUpdate",
+    TOPIC_CAMERA: "foxglove.CompressedImage",
+}
+
+# MCAP metadata record names and the attachment holding the task tree as FOON text.
+METADATA_RUN: Final = "foon.run"  # seed, method, semantics, goal, versions, run_id
+METADATA_INPUTS: Final = "foon.inputs"  # role:path -> sha256
+ATTACHMENT_TREE: Final = "task_tree.foon"  # media type text/plain
+
+# --- Rerun entity paths ---------------------------------------------------------------------
+ENTITY_TREE_GRAPH: Final = "task_tree/graph"  # GraphNodes + GraphEdges
+ENTITY_TREE_DOC: Final = "task_tree/markdown"  # TextDocument (markdown)
+ENTITY_FU: Final = "fu"  # one row per executed FU (at FUFinished): TextLog + AnyValues
+ENTITY_STATE: Final = "state"  # state transitions: TextLog per transition (+ state lanes)
+ENTITY_LOG: Final = "log"  # TextLog of LogMessage
+ENTITY_TIMING: Final = "timing"  # Scalars: timing/sim_duration_s, timing/steps, timing/attempts
+ENTITY_SCENE: Final = "scene"  # scene/<body name>: Boxes3D etc. + Transform3D
+ENTITY_CAMERA: Final = "camera"  # EncodedImage
+ENTITY_RUN: Final = "run"  # run header / summary as TextDocument + AnyValues
+
+# The files of one run directory (``foon run`` writes these).
+RUN_RRD: Final = "run.rrd"
+RUN_MCAP: Final = "run.mcap"
+RUN_SUMMARY: Final = "summary.json"
+RUN_TREE_FOON: Final = "task_tree.foon"
+RUN_TREE_JSON: Final = "task_tree.json"
