@@ -13,8 +13,11 @@ DATA_DIR = Path(os.environ.get("FOON_DATA_DIR", REPO.parent / "shared" / "foon-d
 
 @pytest.fixture(scope="session")
 def data_dir() -> Path:
-    if not (DATA_DIR / "course" / "FOON.txt").is_file():
-        pytest.skip(f"FOON dataset not found at {DATA_DIR} (set FOON_DATA_DIR)")
+    if not (DATA_DIR / "course" / "FOON.txt").is_file() or not (DATA_DIR / "official").is_dir():
+        reason = f"FOON dataset not found at {DATA_DIR} (set FOON_DATA_DIR)"
+        if os.environ.get("FOON_REQUIRE_DATA") == "1":
+            pytest.fail(reason + "; FOON_REQUIRE_DATA=1 forbids skipping dataset tests")
+        pytest.skip(reason)
     return DATA_DIR
 
 

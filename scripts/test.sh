@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The test command: set up (idempotent), lint, then the whole suite including slow checks.
+# Dataset tests read FOON_DATA_DIR (default ../shared/foon-data); with FOON_REQUIRE_DATA=1
+# (as .ci/run sets) a missing dataset fails those tests instead of skipping them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+export FOON_DATA_DIR="${FOON_DATA_DIR:-../shared/foon-data}"
+.venv/bin/ruff check .
+.venv/bin/ruff format --check .
+exec .venv/bin/python -m pytest -q "$@"
