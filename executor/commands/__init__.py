@@ -1,0 +1,1 @@
+"""``foon`` subcommands that live with the executor (run, replay, diff, audit, regress)."""

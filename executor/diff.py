@@ -1,0 +1,453 @@
+"""Semantic diff of two plans: task trees (FOON text or JSON) or recorded runs (.mcap/.rrd), mixed.
+
+Both sides become a :class:`Side`: an ordered list of :class:`Step` (one FU, with the run's outcome,
+attempts and timing when the side is a recording) plus a flat ``meta`` dict (method, goal, summary…).
+
+Alignment
+---------
+FUs are compared by identity (``FunctionalUnit`` equality: motion base, input and output multisets).
+:class:`difflib.SequenceMatcher` aligns the two FU sequences; then, among the FUs it left unmatched:
+
+1. an FU present on both sides (same identity) is **reordered** (paired in order of appearance);
+2. inside one replaced block, an A-FU and a B-FU that share their motion, their inputs or their
+   outputs (or at least half of their objects) are one FU **changed** (the differing fields named);
+3. what is left is **removed** (only in A) or **added** (only in B).
+
+Every aligned pair (equal, reordered, changed) then compares, when both sides have them, the
+outcome, the number of attempts and the simulated duration (a difference within the
+:class:`Tolerance` is not reported). ``meta`` keys present on both sides are compared last
+(``summary`` changes); keys known to one side only (a tree has no seed, a run no ``leaves``) are
+not differences.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from foon.errors import FoonError
+from foon.model import FoonObject, FunctionalUnit, Motion
+from foon.tasktree import TaskTree
+
+RECORDING_SUFFIXES = (".mcap", ".rrd")
+
+
+@dataclass(frozen=True)
+class Step:
+    """One FU of a side; run fields are None for a task tree."""
+
+    unit: FunctionalUnit
+    outcome: str | None = None
+    why: str | None = None
+    attempts: int | None = None
+    sim_duration_ns: int | None = None
+    steps: int | None = None
+
+
+@dataclass(frozen=True)
+class Side:
+    name: str
+    kind: str  # "tree" | "recording"
+    steps: tuple[Step, ...]
+    meta: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """Allowed timing difference: absolute seconds of sim time, or relative to the larger value."""
+
+    seconds: float = 0.0
+    relative: float = 0.0
+
+    @classmethod
+    def parse(cls, text: str | float | None) -> Tolerance:
+        """``"0.05"`` → 0.05 s; ``"5%"`` → 5 % of the larger duration."""
+        if text is None:
+            return cls()
+        s = str(text).strip()
+        try:
+            if s.endswith("%"):
+                v = float(s[:-1]) / 100.0
+                if v < 0:
+                    raise ValueError
+                return cls(relative=v)
+            v = float(s)
+            if v < 0:
+                raise ValueError
+            return cls(seconds=v)
+        except ValueError:
+            raise FoonError(f"bad tolerance {s!r}: expected seconds (0.05) or a percentage (5%)") from None
+
+    def exceeded(self, a_ns: int, b_ns: int) -> bool:
+        delta = abs(a_ns - b_ns)
+        limit = max(self.seconds * 1e9, self.relative * max(abs(a_ns), abs(b_ns)))
+        return delta > limit
+
+
+@dataclass(frozen=True)
+class Change:
+    """One difference. ``kind``: added | removed | reordered | changed | outcome | attempts | timing |
+    summary. ``fields`` names what changed (``motion``/``inputs``/``outputs`` for *changed*, the meta
+    key for *summary*)."""
+
+    kind: str
+    a_index: int | None
+    b_index: int | None
+    motion: str
+    detail: str
+    fields: tuple[str, ...] = ()
+    a: Any = None
+    b: Any = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "kind": self.kind,
+            "a_index": self.a_index,
+            "b_index": self.b_index,
+            "motion": self.motion,
+            "detail": self.detail,
+            "fields": list(self.fields),
+            "a": self.a,
+            "b": self.b,
+        }
+
+
+@dataclass(frozen=True)
+class Row:
+    """One line of the side-by-side view: ``tag`` is equal | reordered | changed | removed | added."""
+
+    tag: str
+    a_index: int | None
+    b_index: int | None
+
+
+@dataclass(frozen=True)
+class DiffResult:
+    a: Side
+    b: Side
+    rows: tuple[Row, ...]
+    changes: tuple[Change, ...]
+    tolerance: Tolerance
+
+    @property
+    def same(self) -> bool:
+        return not self.changes
+
+    def counts(self) -> dict[str, int]:
+        return dict(Counter(c.kind for c in self.changes))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "a": {"name": self.a.name, "kind": self.a.kind, "fus": len(self.a.steps)},
+            "b": {"name": self.b.name, "kind": self.b.kind, "fus": len(self.b.steps)},
+            "same": self.same,
+            "tolerance": {"seconds": self.tolerance.seconds, "relative": self.tolerance.relative},
+            "counts": self.counts(),
+            "changes": [c.to_dict() for c in self.changes],
+            "alignment": [{"tag": r.tag, "a": r.a_index, "b": r.b_index} for r in self.rows],
+        }
+
+
+# -- the engine ---------------------------------------------------------------------------------
+def diff_sides(a: Side, b: Side, tolerance: Tolerance | None = None) -> DiffResult:
+    tol = tolerance or Tolerance()
+    ua = [s.unit for s in a.steps]
+    ub = [s.unit for s in b.steps]
+    pairs: dict[int, tuple[int, str]] = {}  # a index -> (b index, tag)
+    blocks: list[tuple[list[int], list[int]]] = []
+    sm = difflib.SequenceMatcher(None, ua, ub, autojunk=False)
+    for tag, i1, i2, j1, j2 in sm.get_opcodes():
+        if tag == "equal":
+            for k in range(i2 - i1):
+                pairs[i1 + k] = (j1 + k, "equal")
+        else:
+            blocks.append((list(range(i1, i2)), list(range(j1, j2))))
+
+    # 1. reordered: the same FU unmatched on both sides
+    free_b: dict[FunctionalUnit, list[int]] = {}
+    for _, bs in blocks:
+        for j in bs:
+            free_b.setdefault(ub[j], []).append(j)
+    for j_list in free_b.values():
+        j_list.sort()
+    taken_b: set[int] = set()
+    for as_, _ in blocks:
+        for i in as_:
+            cand = free_b.get(ua[i])
+            if cand:
+                j = cand.pop(0)
+                pairs[i] = (j, "reordered")
+                taken_b.add(j)
+
+    # 2. changed: similar FUs inside one replaced block
+    for as_, bs in blocks:
+        rest_b = [j for j in bs if j not in taken_b]
+        for i in as_:
+            if i in pairs or not rest_b:
+                continue
+            off = i - as_[0]
+            best = max(rest_b, key=lambda j: (_similarity(ua[i], ub[j]), -abs(j - bs[0] - off)))
+            if _similarity(ua[i], ub[best]) >= 1.0:
+                pairs[i] = (best, "changed")
+                taken_b.add(best)
+                rest_b.remove(best)
+
+    rows = _rows(len(ua), len(ub), pairs)
+    changes: list[Change] = []
+    for r in rows:
+        if r.tag == "removed":
+            assert r.a_index is not None
+            changes.append(_one_side("removed", r.a_index, None, ua[r.a_index]))
+        elif r.tag == "added":
+            assert r.b_index is not None
+            changes.append(_one_side("added", None, r.b_index, ub[r.b_index]))
+        else:
+            assert r.a_index is not None and r.b_index is not None
+            changes.extend(_pair_changes(r, a.steps[r.a_index], b.steps[r.b_index], tol))
+    changes.extend(_meta_changes(a.meta, b.meta))
+    return DiffResult(a, b, tuple(rows), tuple(changes), tol)
+
+
+def _similarity(x: FunctionalUnit, y: FunctionalUnit) -> float:
+    """Fields equal (motion, inputs, outputs) plus object overlap; ≥ 1 means "the same FU, edited"."""
+    same = sum(
+        (
+            x.motion == y.motion,
+            Counter(x.inputs) == Counter(y.inputs),
+            Counter(x.outputs) == Counter(y.outputs),
+        )
+    )
+    ox = Counter(x.inputs) + Counter(x.outputs)
+    oy = Counter(y.inputs) + Counter(y.outputs)
+    union = sum((ox | oy).values()) or 1
+    overlap = sum((ox & oy).values()) / union
+    return same + (1.0 if overlap >= 0.5 else overlap)
+
+
+def _rows(na: int, nb: int, pairs: dict[int, tuple[int, str]]) -> list[Row]:
+    """Rows in B order, with each A-only FU placed after the row of its predecessor in A."""
+    b_to_a = {j: (i, tag) for i, (j, tag) in pairs.items()}
+    rows: list[Row] = []
+    i_next = 0  # A FUs before i_next are placed
+    placed: set[int] = set()
+
+    def flush_removed(upto: int) -> None:
+        nonlocal i_next
+        while i_next < upto:
+            if i_next not in pairs and i_next not in placed:
+                rows.append(Row("removed", i_next, None))
+                placed.add(i_next)
+            i_next += 1
+
+    for j in range(nb):
+        if j in b_to_a:
+            i, tag = b_to_a[j]
+            if tag != "reordered":
+                flush_removed(i)
+                i_next = max(i_next, i + 1)
+            rows.append(Row(tag, i, j))
+        else:
+            rows.append(Row("added", None, j))
+    flush_removed(na)
+    return rows
+
+
+def _objs(objs: Sequence[FoonObject]) -> list[str]:
+    return [o.describe() for o in objs]
+
+
+def _one_side(kind: str, ia: int | None, ib: int | None, u: FunctionalUnit) -> Change:
+    where = f"A#{ia}" if ia is not None else f"B#{ib}"
+    word = "only in A" if kind == "removed" else "only in B"
+    return Change(kind, ia, ib, u.motion.name, f"{where} {u.describe()} ({word})", a=None, b=None)
+
+
+def _multiset_delta(x: Sequence[FoonObject], y: Sequence[FoonObject]) -> str:
+    cx, cy = Counter(x), Counter(y)
+    gone = [o.describe() for o in (cx - cy).elements()]
+    new = [o.describe() for o in (cy - cx).elements()]
+    parts = []
+    if gone:
+        parts.append("- " + ", ".join(gone))
+    if new:
+        parts.append("+ " + ", ".join(new))
+    return "; ".join(parts)
+
+
+def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[Change]:
+    ia, ib = r.a_index, r.b_index
+    ua, ub = sa.unit, sb.unit
+    name = ub.motion.name
+    out: list[Change] = []
+    if r.tag == "reordered":
+        out.append(Change("reordered", ia, ib, name, f"{ua.describe()} moved from A#{ia} to B#{ib}"))
+    elif r.tag == "changed":
+        fields: list[str] = []
+        details: list[str] = []
+        if ua.motion != ub.motion:
+            fields.append("motion")
+            details.append(f"motion {ua.motion.name!r} -> {ub.motion.name!r}")
+        if Counter(ua.inputs) != Counter(ub.inputs):
+            fields.append("inputs")
+            details.append("inputs " + _multiset_delta(ua.inputs, ub.inputs))
+        if Counter(ua.outputs) != Counter(ub.outputs):
+            fields.append("outputs")
+            details.append("outputs " + _multiset_delta(ua.outputs, ub.outputs))
+        out.append(
+            Change(
+                "changed",
+                ia,
+                ib,
+                name,
+                f"A#{ia} -> B#{ib}: " + "; ".join(details),
+                tuple(fields),
+                a={"motion": ua.motion.name, "inputs": _objs(ua.inputs), "outputs": _objs(ua.outputs)},
+                b={"motion": ub.motion.name, "inputs": _objs(ub.inputs), "outputs": _objs(ub.outputs)},
+            )
+        )
+    if sa.outcome is not None and sb.outcome is not None and sa.outcome != sb.outcome:
+        out.append(
+            Change(
+                "outcome",
+                ia,
+                ib,
+                name,
+                f"{name}: {sa.outcome} ({sa.why}) -> {sb.outcome} ({sb.why})",
+                a=sa.outcome,
+                b=sb.outcome,
+            )
+        )
+    if sa.attempts is not None and sb.attempts is not None and sa.attempts != sb.attempts:
+        out.append(
+            Change(
+                "attempts",
+                ia,
+                ib,
+                name,
+                f"{name}: {sa.attempts} -> {sb.attempts} attempts",
+                a=sa.attempts,
+                b=sb.attempts,
+            )
+        )
+    da, db = sa.sim_duration_ns, sb.sim_duration_ns
+    if da is not None and db is not None and tol.exceeded(da, db):
+        out.append(
+            Change(
+                "timing",
+                ia,
+                ib,
+                name,
+                f"{name}: sim {da / 1e9:.3f} s -> {db / 1e9:.3f} s ({(db - da) / 1e9:+.3f} s)",
+                a=da,
+                b=db,
+            )
+        )
+    return out
+
+
+def _meta_changes(ma: dict[str, Any], mb: dict[str, Any]) -> list[Change]:
+    out = []
+    for key in [k for k in ma if k in mb]:
+        va, vb = ma[key], mb[key]
+        if va == vb:
+            continue
+        if isinstance(va, list) and isinstance(vb, list) and all(isinstance(x, str) for x in va + vb):
+            ca, cb = Counter(va), Counter(vb)
+            parts = [f"- {x}" for x in (ca - cb).elements()] + [f"+ {x}" for x in (cb - ca).elements()]
+            detail = f"{key}: " + "; ".join(parts)
+        else:
+            detail = f"{key}: {_short(va)} -> {_short(vb)}"
+        out.append(Change("summary", None, None, "", detail, (key,), a=va, b=vb))
+    return out
+
+
+def _short(v: Any) -> str:
+    s = v if isinstance(v, str) else json.dumps(v, sort_keys=True)
+    return s if len(s) <= 120 else s[:117] + "..."
+
+
+# -- sides from files ---------------------------------------------------------------------------
+def side_from_tree(tree: TaskTree, name: str) -> Side:
+    meta: dict[str, Any] = {
+        "method": tree.method,
+        "semantics": tree.semantics,
+        "goal": tree.goal.describe(),
+        "objective": tree.objective,
+        "executable": tree.executable,
+        "leaves": sorted(o.describe() for o in tree.leaves),
+        "missing": sorted(o.describe() for o in tree.missing),
+    }
+    return Side(name, "tree", tuple(Step(u) for u in tree.units), meta)
+
+
+def side_from_units(units: Sequence[FunctionalUnit], name: str) -> Side:
+    return Side(name, "tree", tuple(Step(u) for u in units), {})
+
+
+def unit_from_event(ev: dict[str, Any]) -> FunctionalUnit:
+    """The FU of a recorded ``fu_started`` event."""
+    return FunctionalUnit(
+        tuple(FoonObject.from_dict(o) for o in ev["inputs"]),
+        Motion(ev["motion"]),
+        tuple(FoonObject.from_dict(o) for o in ev["outputs"]),
+    )
+
+
+def side_from_recording(rec: Any, name: str) -> Side:
+    """A :class:`executor.record.read.Recording` as a side: the executed FUs with their outcomes."""
+    steps = []
+    for fu in rec.fus():
+        fin = fu.finished or {}
+        steps.append(
+            Step(
+                unit_from_event(fu.started),
+                outcome=fin.get("outcome"),
+                why=fin.get("why"),
+                attempts=fin.get("attempts", len(fu.attempts)),
+                sim_duration_ns=fin.get("sim_duration_ns"),
+                steps=fin.get("steps"),
+            )
+        )
+    return Side(name, "recording", tuple(steps), rec.comparable_meta())
+
+
+def load_side(path: str | Path) -> Side:
+    """A task tree (``.json`` task-tree JSON, else FOON text), a recording, or a run directory."""
+    p = Path(path)
+    if p.is_dir():
+        from executor.record.layout import RUN_MCAP, RUN_RRD
+
+        for fname in (RUN_MCAP, RUN_RRD):
+            if (p / fname).is_file():
+                p = p / fname
+                break
+        else:
+            raise FoonError(f"no {RUN_MCAP} or {RUN_RRD} in this directory", str(p))
+    if not p.exists():
+        raise FoonError("no such file", str(p))
+    if p.suffix.lower() in RECORDING_SUFFIXES:
+        from executor.record.read import read_recording
+
+        return side_from_recording(read_recording(p), str(p))
+    if p.suffix.lower() == ".json":
+        try:
+            data = json.loads(p.read_text(encoding="utf-8"))
+        except (UnicodeDecodeError, json.JSONDecodeError) as e:
+            line = getattr(e, "lineno", 0)
+            raise FoonError(f"not JSON: {e}", str(p), line) from None
+        return side_from_tree(TaskTree.from_json(data, str(p)), str(p))
+    from foon.parser import parse_file
+
+    units = parse_file(p).units
+    if not units:
+        raise FoonError("no functional units in this file", str(p))
+    return side_from_units(units, str(p))
+
+
+def diff_paths(a: str | Path, b: str | Path, tolerance: Tolerance | None = None) -> DiffResult:
+    return diff_sides(load_side(a), load_side(b), tolerance)
