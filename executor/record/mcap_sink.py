@@ -1,0 +1,306 @@
+"""MCAP sink: every event as JSON on the ``foon.*`` channels, the scene as Foxglove messages.
+
+Layout (topics, schema names, metadata and attachment names) is :mod:`executor.record.layout`.
+Messages are JSON (``message_encoding="json"``), schemas are the files in ``schemas/``
+(``jsonschema`` encoding), chunks are zstd-compressed with CRCs. ``log_time`` and
+``publish_time`` are simulation nanoseconds and ``sequence`` counts messages per channel, so the
+same events give a byte-identical file.
+
+The open chunk is ended and the stream flushed after the run header, after each task tree and
+after each finished FU, so a run killed at any point leaves a prefix from which every finished FU
+can be read with ``mcap.stream_reader.NonSeekingReader`` (``executor.record.read`` does that).
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+from pathlib import Path
+from typing import IO, Any
+
+from mcap.writer import CompressionType, Writer
+
+from executor.events import (
+    CameraFrame,
+    FUAttempt,
+    FUFinished,
+    FUStarted,
+    LogMessage,
+    PoseBatch,
+    Replanned,
+    RunFinished,
+    RunStarted,
+    SceneBuilt,
+    StateTransition,
+    TaskTreeReady,
+)
+from executor.record import layout as L
+from executor.record.base import Recorder, foxglove_time
+from executor.record.schemas import SCHEMA_ENCODING, schema_bytes
+
+LOG_LEVELS = {"debug": 1, "info": 2, "warning": 3, "error": 4, "fatal": 5}
+WORLD_FRAME = "world"
+LOG_NAME = "foon"
+PROFILE = ""  # no ROS profile: plain JSON channels
+
+_dumps = json.JSONEncoder(ensure_ascii=False, separators=(",", ":"), check_circular=False).encode
+
+
+def tree_attachment_name(revision: int) -> str:
+    """``task_tree.foon`` for the first plan, ``task_tree.rev<k>.foon`` for the k-th replan."""
+    if revision == 0:
+        return L.ATTACHMENT_TREE
+    stem, _, ext = L.ATTACHMENT_TREE.rpartition(".")
+    return f"{stem}.rev{revision}.{ext}"
+
+
+class McapSink(Recorder):
+    """Writes one run to ``out`` (a path or a binary stream it does not close)."""
+
+    def __init__(
+        self,
+        out: str | Path | IO[bytes],
+        *,
+        wall_clock: bool = False,
+        chunk_size: int = 1 << 20,
+        compression: CompressionType = CompressionType.ZSTD,
+    ) -> None:
+        super().__init__(wall_clock=wall_clock)
+        if isinstance(out, (str, Path)):
+            self._stream: IO[bytes] = open(out, "wb")  # noqa: SIM115 - closed in close()
+            self._owns = True
+        else:
+            self._stream, self._owns = out, False
+        self._writer = Writer(self._stream, chunk_size=chunk_size, compression=compression, enable_crcs=True)
+        self._writer.start(profile=PROFILE, library="foon")
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        self._seq: dict[int, int] = {}
+        self._bodies: tuple[str, ...] = ()
+        self._closed = False
+
+    # -- low level --------------------------------------------------------------------------
+    def _channel(self, topic: str) -> int:
+        cid = self._channels.get(topic)
+        if cid is None:
+            name = L.SCHEMAS[topic]
+            sid = self._schemas.get(name)
+            if sid is None:
+                sid = self._schemas[name] = self._writer.register_schema(
+                    name, SCHEMA_ENCODING, schema_bytes(name)
+                )
+            cid = self._channels[topic] = self._writer.register_channel(topic, "json", sid)
+            self._seq[cid] = 0
+        return cid
+
+    def write(self, topic: str, log_time: int, data: dict[str, Any]) -> None:
+        """Add one JSON message on ``topic`` at simulation time ``log_time`` (ns)."""
+        cid = self._channel(topic)
+        seq = self._seq[cid]
+        self._seq[cid] = seq + 1
+        self._writer.add_message(cid, int(log_time), _dumps(data).encode(), int(log_time), seq)
+
+    def end_chunk(self) -> None:
+        """End the open chunk and flush it to the file (a killed run keeps everything so far)."""
+        self._writer.flush()
+
+    def log_line(self, level: str, message: str, t_ns: int) -> None:
+        self.write(
+            L.TOPIC_LOG,
+            t_ns,
+            {
+                "timestamp": foxglove_time(t_ns),
+                "level": LOG_LEVELS.get(level, 0),
+                "message": message,
+                "name": LOG_NAME,
+                "file": "",
+                "line": 0,
+            },
+        )
+
+    # -- events -----------------------------------------------------------------------------
+    def on_run_started(self, ev: RunStarted) -> None:
+        body = self.body(ev)
+        self._writer.add_metadata(L.METADATA_RUN, run_metadata(body))
+        self._writer.add_metadata(L.METADATA_INPUTS, {f"{i.role}:{i.path}": i.sha256 for i in ev.inputs})
+        self.write(L.TOPIC_RUN, 0, body)
+        self.end_chunk()
+
+    def on_scene_built(self, ev: SceneBuilt) -> None:
+        self._bodies = tuple(b.name for b in ev.bodies)
+        self.write(L.TOPIC_SCENE, self.now_ns, self.body(ev))
+        self.write(L.TOPIC_SCENE3D, self.now_ns, scene_update(ev, self.now_ns))
+
+    def on_task_tree(self, ev: TaskTreeReady) -> None:
+        self.write(L.TOPIC_TASK_TREE, self.now_ns, self.body(ev))
+        self._writer.add_attachment(
+            0, self.now_ns, tree_attachment_name(ev.revision), "text/plain", ev.foon_text.encode()
+        )
+        self.end_chunk()
+
+    def on_fu_started(self, ev: FUStarted) -> None:
+        self.write(L.TOPIC_FU, ev.sim_ns, self.body(ev))
+
+    def on_fu_attempt(self, ev: FUAttempt) -> None:
+        self.now_ns = max(self.now_ns, ev.sim_ns_end)
+        self.write(L.TOPIC_FU, ev.sim_ns_end, self.body(ev))
+
+    def on_fu_finished(self, ev: FUFinished) -> None:
+        self.write(L.TOPIC_FU, ev.sim_ns, self.body(ev))
+        self.write(L.TOPIC_TIMING, ev.sim_ns, timing(ev, self.wall_clock))
+        tries = "attempt" if ev.attempts == 1 else "attempts"
+        self.log_line(
+            "info" if ev.outcome == "succeeded" else "warning",
+            f"FU {ev.index} {ev.motion}: {ev.outcome} after {ev.attempts} {tries} ({ev.why})",
+            ev.sim_ns,
+        )
+        self.end_chunk()
+
+    def on_state_transition(self, ev: StateTransition) -> None:
+        self.write(L.TOPIC_STATE, ev.sim_ns, self.body(ev))
+
+    def on_replan(self, ev: Replanned) -> None:
+        self.write(L.TOPIC_REPLAN, ev.sim_ns, self.body(ev))
+        self.log_line("warning", f"replan {ev.number}: {ev.reason}", ev.sim_ns)
+
+    def on_pose_batch(self, ev: PoseBatch) -> None:
+        names = self._bodies
+        times = ev.sim_ns.tolist()
+        pos = ev.positions.tolist()
+        quat = ev.quats_xyzw.tolist()
+        for t, p_t, q_t in zip(times, pos, quat, strict=True):
+            ts = foxglove_time(t)
+            self.write(
+                L.TOPIC_TF,
+                t,
+                {
+                    "transforms": [
+                        {
+                            "timestamp": ts,
+                            "parent_frame_id": WORLD_FRAME,
+                            "child_frame_id": name,
+                            "translation": {"x": p[0], "y": p[1], "z": p[2]},
+                            "rotation": {"x": q[0], "y": q[1], "z": q[2], "w": q[3]},
+                        }
+                        for name, p, q in zip(names, p_t, q_t, strict=True)
+                    ]
+                },
+            )
+        if times:
+            self.now_ns = max(self.now_ns, times[-1])
+
+    def on_camera_frame(self, ev: CameraFrame) -> None:
+        self.write(
+            L.TOPIC_CAMERA,
+            ev.sim_ns,
+            {
+                "timestamp": foxglove_time(ev.sim_ns),
+                "frame_id": "camera",
+                "data": base64.b64encode(ev.jpeg).decode("ascii"),
+                "format": "jpeg",
+            },
+        )
+
+    def on_log(self, ev: LogMessage) -> None:
+        self.log_line(ev.level, ev.message, ev.sim_ns)
+
+    def on_run_finished(self, ev: RunFinished) -> None:
+        self.write(L.TOPIC_SUMMARY, ev.sim_ns, self.body(ev))
+        self.log_line(
+            "info" if ev.status == "succeeded" else "error", f"run {ev.status}: {ev.reason}", ev.sim_ns
+        )
+        self.end_chunk()
+
+    def close(self) -> None:
+        """Write the summary section and footer; close the file if this sink opened it."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._writer.finish()
+            self._stream.flush()
+        finally:
+            if self._owns:
+                self._stream.close()
+
+
+def run_metadata(header: dict[str, Any]) -> dict[str, str]:
+    """The ``foon.run`` metadata record: scalar header fields as text, structured ones as JSON."""
+    out: dict[str, str] = {}
+    for k in ("run_id", "method", "semantics", "seed", "goal", "versions", "settings", "wall_time_start"):
+        if k in header:
+            v = header[k]
+            out[k] = v if isinstance(v, str) else _dumps(v)
+    return out
+
+
+def timing(ev: FUFinished, wall_clock: bool) -> dict[str, Any]:
+    d: dict[str, Any] = {
+        "type": "timing",
+        "index": ev.index,
+        "motion": ev.motion,
+        "outcome": ev.outcome,
+        "attempts": ev.attempts,
+        "sim_ns": ev.sim_ns,
+        "sim_duration_ns": ev.sim_duration_ns,
+        "steps": ev.steps,
+    }
+    if wall_clock:
+        d["wall_s"] = ev.wall_s
+    return d
+
+
+_IDENTITY_POSE = {
+    "position": {"x": 0.0, "y": 0.0, "z": 0.0},
+    "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
+}
+
+
+def scene_update(ev: SceneBuilt, t_ns: int) -> dict[str, Any]:
+    """One Foxglove entity per body, drawn at the origin of the body's frame (``/tf`` moves it)."""
+    ts = foxglove_time(t_ns)
+    entities = []
+    for b in ev.bodies:
+        r, g, bl, a = b.rgba
+        prim: dict[str, Any] = {"pose": _IDENTITY_POSE, "color": {"r": r, "g": g, "b": bl, "a": a}}
+        cubes: list[dict[str, Any]] = []
+        spheres: list[dict[str, Any]] = []
+        cylinders: list[dict[str, Any]] = []
+        if b.shape == "box":
+            hx, hy, hz = b.size
+            cubes.append({**prim, "size": {"x": 2 * hx, "y": 2 * hy, "z": 2 * hz}})
+        elif b.shape == "cylinder":
+            rad, half = b.size
+            cylinders.append(
+                {
+                    **prim,
+                    "size": {"x": 2 * rad, "y": 2 * rad, "z": 2 * half},
+                    "bottom_scale": 1.0,
+                    "top_scale": 1.0,
+                }
+            )
+        else:
+            d = 2 * b.size[0]
+            spheres.append({**prim, "size": {"x": d, "y": d, "z": d}})
+        entities.append(
+            {
+                "timestamp": ts,
+                "frame_id": b.name,
+                "id": b.name,
+                "lifetime": {"sec": 0, "nsec": 0},
+                "frame_locked": True,
+                "metadata": [{"key": "label", "value": b.label}, {"key": "kind", "value": b.kind}],
+                "arrows": [],
+                "cubes": cubes,
+                "spheres": spheres,
+                "cylinders": cylinders,
+                "lines": [],
+                "triangles": [],
+                "texts": [],
+                "models": [],
+            }
+        )
+    return {"deletions": [], "entities": entities}
+
+
+__all__ = ["McapSink", "run_metadata", "scene_update", "timing", "tree_attachment_name"]

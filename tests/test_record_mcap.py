@@ -1,0 +1,269 @@
+"""MCAP sink: schemas, read-back with CRCs, ``rerun mcap check``, determinism, killed-run prefix."""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import signal
+import struct
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from jsonschema import Draft202012Validator
+from mcap.exceptions import McapError
+from mcap.reader import NonSeekingReader, make_reader
+from record_events import finished_motions, make_events
+
+from executor.events import FUFinished
+from executor.record import layout as L
+from executor.record.mcap_sink import McapSink
+from executor.record.schemas import SCHEMA_DIR, load_schema, schema_bytes
+
+RERUN = Path(sys.executable).parent / "rerun"
+TESTS = Path(__file__).resolve().parent
+
+
+def write(path: Path, events, **kw) -> Path:
+    sink = McapSink(path, **kw)
+    for e in events:
+        sink.handle(e)
+    sink.close()
+    return path
+
+
+def read_all(path: Path):
+    with open(path, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        out = [(ch.topic, sc.name, sc, msg) for sc, ch, msg in reader.iter_messages(log_time_order=False)]
+        return out, reader.get_summary(), list(reader.iter_metadata()), list(reader.iter_attachments())
+
+
+# -- schemas ----------------------------------------------------------------------------------
+
+
+def test_every_layout_schema_has_a_valid_versioned_file() -> None:
+    names = set(L.SCHEMAS.values())
+    files = {p.name.removesuffix(".schema.json") for p in SCHEMA_DIR.glob("*.schema.json")}
+    assert names == files
+    for name in names:
+        s = load_schema(name)
+        Draft202012Validator.check_schema(s)
+        assert s["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+        assert s["$id"].endswith("/v1.json") and name in s["$id"]
+        assert s["title"] == name
+
+
+def test_shared_object_definition_is_identical_in_every_schema() -> None:
+    defs = [
+        load_schema(n)["$defs"]["object"]
+        for n in L.SCHEMAS.values()
+        if "object" in load_schema(n).get("$defs", {})
+    ]
+    assert len(defs) >= 5
+    assert all(d == defs[0] for d in defs)
+
+
+def test_schemas_reject_drift() -> None:
+    """additionalProperties false: a renamed event field fails validation."""
+    ev = make_events()[-1].to_dict()
+    ev.pop("wall_s")
+    v = Draft202012Validator(load_schema("foon.RunSummary"))
+    assert not list(v.iter_errors(ev))
+    ev["extra"] = 1
+    assert list(v.iter_errors(ev))
+
+
+# -- file contents ------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory) -> tuple[Path, list]:
+    events = make_events(seed=3, camera=True, fail_index=1)
+    return write(tmp_path_factory.mktemp("mcap") / "run.mcap", events), events
+
+
+def test_every_message_validates_against_its_registered_schema(recorded) -> None:
+    path, _ = recorded
+    msgs, summary, _, _ = read_all(path)
+    validators: dict[str, Draft202012Validator] = {}
+    for topic, name, sc, msg in msgs:
+        assert L.SCHEMAS[topic] == name
+        assert sc.encoding == "jsonschema" and sc.data == schema_bytes(name)
+        v = validators.setdefault(name, Draft202012Validator(json.loads(sc.data)))
+        body = json.loads(msg.data)
+        errors = [e.message for e in v.iter_errors(body)]
+        assert not errors, (topic, errors)
+    assert {c.message_encoding for c in summary.channels.values()} == {"json"}
+    assert summary.statistics.message_count == len(msgs)
+    assert {t for t, *_ in msgs} == set(L.SCHEMAS)  # every channel used (camera on, one replan)
+
+
+def test_bodies_are_the_event_dicts_without_wall_clock(recorded) -> None:
+    path, events = recorded
+    msgs, *_ = read_all(path)
+    fu = [json.loads(m.data) for t, _, _, m in msgs if t == L.TOPIC_FU]
+    want = [e.to_dict() for e in events if e.kind.startswith("fu_")]
+    for w in want:
+        for k in [k for k in w if k.startswith("wall")]:
+            del w[k]
+    assert fu == want
+    for _, _, _, m in msgs:
+        assert m.log_time == m.publish_time
+        assert "wall" not in m.data.decode()
+
+
+def test_fu_sequence_timing_log_and_sequence_numbers(recorded) -> None:
+    path, events = recorded
+    msgs, *_ = read_all(path)
+    fin = [json.loads(m.data) for t, _, _, m in msgs if t == L.TOPIC_FU and b'"fu_finished"' in m.data]
+    assert [(d["index"], d["motion"], d["outcome"]) for d in fin] == finished_motions(events)
+    timing = [json.loads(m.data) for t, _, _, m in msgs if t == L.TOPIC_TIMING]
+    assert [(d["index"], d["sim_duration_ns"]) for d in timing] == [
+        (e.index, e.sim_duration_ns) for e in events if isinstance(e, FUFinished)
+    ]
+    per_channel: dict[int, list[int]] = {}
+    for _, _, _, m in msgs:
+        per_channel.setdefault(m.channel_id, []).append(m.sequence)
+    assert all(s == list(range(len(s))) for s in per_channel.values())
+
+
+def test_scene_tf_and_camera_are_foxglove_shaped(recorded) -> None:
+    path, events = recorded
+    msgs, *_ = read_all(path)
+    scene = next(json.loads(m.data) for t, _, _, m in msgs if t == L.TOPIC_SCENE3D)
+    bodies = next(e for e in events if e.kind == "scene_built").bodies
+    assert [e["id"] for e in scene["entities"]] == [b.name for b in bodies]
+    table = scene["entities"][0]
+    assert table["cubes"][0]["size"] == pytest.approx({"x": 1.2, "y": 0.8, "z": 0.04})
+    tf = [(m.log_time, json.loads(m.data)) for t, _, _, m in msgs if t == L.TOPIC_TF]
+    batches = [e for e in events if e.kind == "pose_batch"]
+    assert len(tf) == sum(len(b.sim_ns) for b in batches)
+    t0, first = tf[0]
+    assert t0 == int(batches[0].sim_ns[0])
+    tr = first["transforms"][2]
+    assert tr["child_frame_id"] == bodies[2].name and tr["parent_frame_id"] == "world"
+    assert tr["translation"]["x"] == pytest.approx(float(batches[0].positions[0, 2, 0]))
+    assert tr["timestamp"] == {"sec": t0 // 10**9, "nsec": t0 % 10**9}
+    cam = [json.loads(m.data) for t, _, _, m in msgs if t == L.TOPIC_CAMERA]
+    frames = [e for e in events if e.kind == "camera_frame"]
+    assert [base64.b64decode(c["data"]) for c in cam] == [f.jpeg for f in frames]
+
+
+def test_metadata_and_task_tree_attachments(recorded) -> None:
+    path, events = recorded
+    _, _, metadata, attachments = read_all(path)
+    md = {m.name: m.metadata for m in metadata}
+    assert md[L.METADATA_RUN]["seed"] == "3" and md[L.METADATA_RUN]["method"] == "h1"
+    assert json.loads(md[L.METADATA_RUN]["versions"])["mujoco"] == "4.0.1"
+    assert md[L.METADATA_INPUTS] == {"foon:examples/kitchen_foon.txt": "a" * 64}
+    trees = [e for e in events if e.kind == "task_tree"]
+    assert [(a.name, a.media_type, a.data.decode()) for a in attachments] == [
+        (L.ATTACHMENT_TREE, "text/plain", trees[0].foon_text),
+        ("task_tree.rev1.foon", "text/plain", trees[1].foon_text),
+    ]
+
+
+def test_rerun_mcap_check_passes(recorded) -> None:
+    path, _ = recorded
+    r = subprocess.run([str(RERUN), "mcap", "check", str(path)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    rows = [
+        ln.split() for ln in r.stdout.splitlines() if ln.strip().startswith(("ok", "warn", "error", "fail"))
+    ]
+    assert len(rows) == len(L.SCHEMAS) and all(row[0] == "ok" for row in rows), r.stdout
+
+
+# -- determinism ------------------------------------------------------------------------------
+
+
+def test_same_seed_gives_byte_identical_files_whatever_the_wall_clock(tmp_path: Path) -> None:
+    a = write(tmp_path / "a.mcap", make_events(seed=5, wall=0.0))
+    b = write(tmp_path / "b.mcap", make_events(seed=5, wall=123.4))
+    assert a.read_bytes() == b.read_bytes()
+    c = write(tmp_path / "c.mcap", make_events(seed=6))
+    assert a.read_bytes() != c.read_bytes()
+
+
+def test_wall_clock_fields_are_kept_when_asked(tmp_path: Path) -> None:
+    p = write(tmp_path / "w.mcap", make_events(seed=5, wall=1.0), wall_clock=True)
+    msgs, *_ = read_all(p)
+    fin = next(json.loads(m.data) for t, _, _, m in msgs if t == L.TOPIC_SUMMARY)
+    assert fin["wall_s"] == 4.0
+    errors = list(Draft202012Validator(load_schema("foon.RunSummary")).iter_errors(fin))
+    assert not errors
+
+
+# -- killed runs ------------------------------------------------------------------------------
+
+
+def recover(path: Path) -> tuple[list[dict], bool]:
+    """Finished-FU bodies readable from a possibly truncated file, and whether it was truncated."""
+    out: list[dict] = []
+    with open(path, "rb") as f:
+        try:
+            for _, ch, msg in NonSeekingReader(f).iter_messages(log_time_order=False):
+                if ch.topic == L.TOPIC_FU and b'"fu_finished"' in msg.data:
+                    out.append(json.loads(msg.data))
+        except (McapError, struct.error):
+            return out, True
+    return out, False
+
+
+def test_prefix_after_each_finished_fu_is_recoverable(tmp_path: Path) -> None:
+    """What a SIGKILL leaves: the bytes on disk right after a FUFinished was handled."""
+    events = make_events(seed=2, camera=True)
+    path = tmp_path / "partial.mcap"
+    sink = McapSink(path)
+    done = 0
+    for e in events[:-1]:
+        sink.handle(e)
+        if isinstance(e, FUFinished):
+            done += 1
+            snap = tmp_path / f"snap{done}.mcap"
+            snap.write_bytes(path.read_bytes())
+            got, truncated = recover(snap)
+            assert truncated
+            assert [d["index"] for d in got] == list(range(done))
+            with open(snap, "rb") as f, pytest.raises((McapError, struct.error)):
+                list(make_reader(f).iter_messages())
+    assert done == 4
+
+
+SLOW_WRITER = """
+import sys, time
+sys.path.insert(0, {tests!r})
+from record_events import make_events
+from executor.record.mcap_sink import McapSink
+sink = McapSink(sys.argv[1])
+for e in make_events(seed=1):
+    sink.handle(e)
+    if e.kind == "fu_finished":
+        print(e.index, flush=True)
+        time.sleep(0.3 if e.index < 1 else 60)
+sink.close()
+"""
+
+
+def test_sigkill_mid_run_leaves_the_finished_fus(tmp_path: Path) -> None:
+    path = tmp_path / "killed.mcap"
+    proc = subprocess.Popen(
+        [sys.executable, "-c", SLOW_WRITER.format(tests=str(TESTS)), str(path)],
+        stdout=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONPATH": str(TESTS.parent)},
+    )
+    try:
+        assert proc.stdout is not None
+        lines = [proc.stdout.readline(), proc.stdout.readline()]
+        assert [ln.strip() for ln in lines] == ["0", "1"]
+        time.sleep(0.05)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=10)
+    got, truncated = recover(path)
+    assert truncated
+    assert [(d["index"], d["outcome"]) for d in got] == [(0, "succeeded"), (1, "succeeded")]
