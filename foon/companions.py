@@ -1,0 +1,156 @@
+"""Companion files of a FOON: kitchen and goal JSON, motion success-rate tables, utensil lists.
+
+Every loader raises :class:`~foon.errors.FoonError` naming the file and line for bad input:
+malformed JSON (the decoder's line), a wrong shape, a bad or duplicated rate, an empty file.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from foon.errors import FoonError
+from foon.model import FoonObject, motion_base, norm
+from foon.parser import read_text
+
+_OBJECT_KEYS = {"label", "states", "ingredients", "container"}
+
+
+def _list_items(text: str, name: str, what: str) -> list[tuple[Any, int]]:
+    """Decode a JSON list → [(item, line of the item)]. Malformed JSON names the decoder's line."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise FoonError(f"malformed JSON: {e.msg} (column {e.colno})", name, e.lineno) from None
+    if not isinstance(data, list):
+        raise FoonError(f"expected a JSON list of {what}, got {type(data).__name__}", name, 1)
+    # the text is valid JSON: walk the top-level list once more to learn where each item starts
+    dec = json.JSONDecoder()
+    ws = " \t\n\r"
+    idx = text.index("[") + 1
+    out: list[tuple[Any, int]] = []
+    while True:
+        while text[idx] in ws:
+            idx += 1
+        if text[idx] == "]":
+            break
+        item, end = dec.raw_decode(text, idx)
+        out.append((item, text.count("\n", 0, idx) + 1))
+        idx = end
+        while text[idx] in ws:
+            idx += 1
+        if text[idx] == ",":
+            idx += 1
+    return out
+
+
+def load_objects(path: str | Path, what: str = "objects") -> tuple[FoonObject, ...]:
+    """A JSON list of ``{"label", "states", "ingredients", "container"}`` → objects, in order."""
+    name = str(path)
+    items = _list_items(read_text(path), name, what)
+    if not items:
+        raise FoonError(f"no {what} in file (empty list)", name, 1)
+    return tuple(_object(d, name, line, i) for i, (d, line) in enumerate(items))
+
+
+def _object(d: Any, name: str, line: int, i: int) -> FoonObject:
+    def fail(msg: str) -> FoonError:
+        return FoonError(f"item {i}: {msg}", name, line)
+
+    if not isinstance(d, dict):
+        raise fail(f"expected an object with label/states/ingredients/container, got {type(d).__name__}")
+    unknown = set(d) - _OBJECT_KEYS
+    if unknown:
+        raise fail(f"unknown key(s) {', '.join(sorted(unknown))}")
+    label = d.get("label")
+    if not isinstance(label, str) or not label.strip():
+        raise fail("'label' must be a non-empty string")
+    states = d.get("states") or []
+    ingredients = d.get("ingredients") or []
+    container = d.get("container")
+    for key, val in (("states", states), ("ingredients", ingredients)):
+        if not isinstance(val, list) or not all(isinstance(x, str) and x.strip() for x in val):
+            raise fail(f"'{key}' must be a list of non-empty strings")
+    if container is not None and (not isinstance(container, str) or not container.strip()):
+        raise fail("'container' must be a non-empty string or null")
+    return FoonObject.make(label, states, ingredients, container)
+
+
+def load_kitchen(path: str | Path) -> tuple[FoonObject, ...]:
+    """The objects available before anything runs."""
+    return load_objects(path, "kitchen objects")
+
+
+def load_goals(path: str | Path) -> tuple[FoonObject, ...]:
+    """Goal objects, in file order."""
+    return load_objects(path, "goals")
+
+
+def load_motion_table(path: str | Path) -> dict[str, float]:
+    """``motion TAB rate`` per line → {motion_base(name): rate}; rate in [0, 1].
+
+    Blank lines and ``#`` comments are skipped. A motion listed twice with the same rate is
+    accepted; with different rates it is an error (which one to believe is a guess).
+    """
+    name = str(path)
+    text = read_text(path)
+    table: dict[str, float] = {}
+    where: dict[str, int] = {}
+    for n, raw in enumerate(text.splitlines(), 1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        fields = [f.strip() for f in raw.split("\t")]
+        fields = [f for f in fields if f]
+        if len(fields) != 2:
+            raise FoonError("expected 'motion TAB rate'", name, n, raw)
+        motion, rate_text = fields
+        try:
+            rate = float(rate_text)
+        except ValueError:
+            raise FoonError(f"rate {rate_text!r} is not a number", name, n, raw) from None
+        if math.isnan(rate) or not 0.0 <= rate <= 1.0:
+            raise FoonError(f"rate {rate_text} is outside [0, 1]", name, n, raw)
+        key = motion_base(motion)
+        if not key:
+            raise FoonError("empty motion name", name, n, raw)
+        if key in table and table[key] != rate:
+            raise FoonError(
+                f"motion {key!r} listed twice with different rates ({table[key]} at line {where[key]})",
+                name,
+                n,
+                raw,
+            )
+        table[key] = rate
+        where.setdefault(key, n)
+    if not table:
+        raise FoonError("no motions in file", name)
+    return table
+
+
+def load_utensils(path: str | Path) -> frozenset[str]:
+    """One label per line → normalised labels. Blank lines and ``#`` comments are skipped."""
+    name = str(path)
+    text = read_text(path)
+    out: set[str] = set()
+    for n, raw in enumerate(text.splitlines(), 1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        if "\t" in line:
+            raise FoonError("expected one utensil label per line", name, n, raw)
+        out.add(norm(line))
+    if not out:
+        raise FoonError("no utensils in file", name)
+    return frozenset(out)
+
+
+def load_json(path: str | Path) -> Any:
+    """Parse a JSON file; ``FoonError`` with the decoder's line on malformed input."""
+    text = read_text(path)
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise FoonError(f"malformed JSON: {e.msg} (column {e.colno})", str(path), e.lineno) from None

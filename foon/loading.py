@@ -1,0 +1,64 @@
+"""Load one or more FOON files into a merged universal :class:`~foon.universal.Foon`."""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Sequence
+from pathlib import Path
+
+from foon.errors import Diagnostic, FoonError
+from foon.parser import ParseResult, parse_file
+from foon.universal import Foon
+
+
+def file_digest(path: str | Path) -> str:
+    """SHA-256 of the file's bytes, as hex."""
+    p = Path(path)
+    if p.is_dir():
+        raise FoonError("is a directory, not a file", str(path))
+    try:
+        with p.open("rb") as f:
+            return hashlib.file_digest(f, "sha256").hexdigest()
+    except FileNotFoundError:
+        raise FoonError("no such file", str(path)) from None
+    except OSError as e:
+        raise FoonError(f"cannot read file ({e.strerror or e})", str(path)) from None
+
+
+def default_paths() -> tuple[Path, ...]:
+    """The bundled example FOON, used when no files are given."""
+    from foon.examples import FOON
+
+    return (FOON,)
+
+
+def parse_all(paths: Sequence[str | Path] = (), strict: bool = False) -> tuple[ParseResult, ...]:
+    """Parse each file in order (the bundled example when ``paths`` is empty).
+
+    ``strict``: raise :class:`FoonError` on the first diagnostic (in file order, then line order).
+    """
+    results = []
+    for p in paths or default_paths():
+        res = parse_file(p)
+        if strict and res.diagnostics:
+            raise FoonError.from_diagnostic(res.diagnostics[0])
+        results.append(res)
+    return tuple(results)
+
+
+def load_foon(paths: Sequence[str | Path] = (), strict: bool = False) -> Foon:
+    """Parse and merge FOON files in order into one universal FOON (duplicates removed).
+
+    With no paths, the bundled example (:data:`foon.examples.FOON`). Every diagnostic of every
+    file is kept on the result; ``strict`` turns the first into a :class:`FoonError`.
+    """
+    return merge_results(parse_all(paths, strict))
+
+
+def merge_results(results: Sequence[ParseResult]) -> Foon:
+    diags: list[Diagnostic] = []
+    units = []
+    for r in results:
+        units.extend(r.units)
+        diags.extend(r.diagnostics)
+    return Foon.from_units(units, diags, [r.path for r in results])
