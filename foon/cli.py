@@ -15,7 +15,7 @@ import sys
 from foon import __version__
 from foon.errors import FoonError
 
-COMMANDS: tuple[str, ...] = ("executor.commands.diff",)
+COMMANDS: tuple[str, ...] = ("executor.commands.diff", "foon.commands.info")
 
 
 def build_parser() -> argparse.ArgumentParser:
