@@ -55,22 +55,36 @@ class CheckResult:
         }
 
 
+def consumed_inputs(unit: FunctionalUnit) -> tuple[FoonObject, ...]:
+    """The check's replacement rule: the inputs whose label reappears among the outputs."""
+    out_labels = {o.label for o in unit.outputs}
+    return tuple(o for o in unit.inputs if o.label in out_labels)
+
+
 def apply_unit(present: set[FoonObject], unit: FunctionalUnit) -> None:
     """Run ``unit`` on ``present`` in place: inputs whose label reappears among outputs are replaced."""
-    out_labels = {o.label for o in unit.outputs}
-    for o in unit.inputs:
-        if o.label in out_labels:
-            present.discard(o)
+    present.difference_update(consumed_inputs(unit))
     present.update(unit.outputs)
 
 
 def check_units(
     units: Sequence[FunctionalUnit], kitchen: Iterable[FoonObject], goal: FoonObject | None = None
 ) -> CheckResult:
-    present = set(kitchen)
+    """Walk ``units`` from ``kitchen`` (see the module docstring).
+
+    A set or frozenset kitchen is not copied: the walk keeps what was added and removed on top of
+    it, so checking a short tree against a large kitchen costs only the tree.
+    """
+    base = kitchen if isinstance(kitchen, (set, frozenset)) else frozenset(kitchen)
+    added: set[FoonObject] = set()
+    removed: set[FoonObject] = set()
+
+    def present(o: FoonObject) -> bool:
+        return o in added or (o in base and o not in removed)
+
     for i, u in enumerate(units):
         for o in u.inputs:
-            if o not in present:
+            if not present(o):
                 return CheckResult(
                     False,
                     i,
@@ -78,8 +92,13 @@ def check_units(
                     False,
                     f"FU {i} ({u.motion.name}) cannot run: input {o.describe()} is not present",
                 )
-        apply_unit(present, u)
-    if goal is not None and goal not in present:
+        for o in consumed_inputs(u):
+            added.discard(o)
+            removed.add(o)
+        for o in u.outputs:
+            added.add(o)
+            removed.discard(o)
+    if goal is not None and not present(goal):
         return CheckResult(False, None, goal, False, f"goal {goal.describe()} is not made by the tree")
     return CheckResult(True)
 
@@ -96,6 +115,7 @@ class TaskTree:
     check: CheckResult = field(default_factory=lambda: CheckResult(True))
     inputs: tuple[InputDigest, ...] = ()
     notes: tuple[str, ...] = ()
+    score: float | None = None  # optimal only: product of rates, or FU applications for "steps"
 
     @property
     def executable(self) -> bool:
@@ -117,6 +137,7 @@ class TaskTree:
             "missing": [o.to_dict() for o in self.missing],
             "inputs": [d.to_dict() for d in self.inputs],
             "notes": list(self.notes),
+            "score": self.score,
         }
 
     def dumps(self) -> str:
@@ -146,6 +167,7 @@ class TaskTree:
                 ),
                 inputs=tuple(InputDigest(**x) for x in d.get("inputs", ())),
                 notes=tuple(d.get("notes", ())),
+                score=d.get("score"),
             )
         except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise FoonError(f"malformed task tree: {e!r}", path, 1) from None

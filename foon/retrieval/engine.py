@@ -1,0 +1,213 @@
+"""The search engine: one classic mode, one strict mode, any candidate policy.
+
+Both modes work on :class:`~foon.retrieval.index.SearchIndex` ids and ask a
+:class:`~foon.retrieval.policies.Ranking` for the producers of an object; neither knows which
+method it runs.
+
+Classic mode (``retrieval.md``, *Classic semantics*) is the published course algorithm, step by
+step: FIFO queue from the goal, an explored set, the ranking's first producer, the utensil rule
+(through ``SearchIndex.explored``), the tree reversed at the end. "Enqueue each input that is not
+already queued" is implemented with a set of every object ever queued: an object that was queued
+and popped is explored, so queuing it again could only lead to it being skipped.
+
+Strict mode simulates the world while it regresses from the goal, so what it returns passes the
+check by construction:
+
+* ``achieve(o, b)`` succeeds at once when ``o`` is present *now* (in the kitchen or made earlier in
+  the plan: a sub-plan already built is shared, and the tree lists each FU once); otherwise, when
+  ``b > 0``, it tries the producers of ``o`` in ranking order, skipping FUs already in the plan,
+  excluded FUs and FUs with an input the forward fixpoint proves unreachable (dead-end filter).
+  A producer is taken when each of its explored inputs is achieved within ``b - 1`` without
+  passing through an object already on the current path, and then *all* its inputs are present
+  (an input can be consumed by a sibling's sub-plan: the inputs are revisited until nothing
+  changes; an unexplored utensil must be present by then, as the check requires it). Running it
+  applies the check's rule: inputs whose label reappears among the outputs are replaced.
+  A failed producer is undone exactly (undo log), so the state is as before.
+* Failures are memoised per ``(object, bound, state)``; a failure caused by the path (a cycle
+  cut) is not memoised, since it may succeed on a shorter path.
+* ``ids`` deepens ``b`` from 1 to the caller's bound and returns the first plan found at the
+  smallest bound. The depth is counted from the current state: an object made earlier in the plan
+  costs 0 when reused. With ``h1``/``h2`` the search is one greedy pass without a depth bound
+  (best producer first, first one that works).
+
+The strict mode is sound (its trees always pass the check); it is complete for FOONs where no FU
+consumes what another needs; with consumption it is the usual linear-regression compromise.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections import deque
+from collections.abc import Collection
+
+from foon.retrieval.index import SearchIndex
+from foon.retrieval.policies import Ranking
+
+OK, FAIL, FAIL_PATH = 0, 1, 2
+
+
+def classic_search(
+    index: SearchIndex,
+    ranking: Ranking,
+    goal: int,
+    kitchen: Collection[int],
+    excluded: Collection[int],
+) -> tuple[list[int], list[int], list[int]]:
+    """The course algorithm. Returns (tree in execution order, missing objects, expanded objects)."""
+    explored_inputs = index.explored
+    queue = deque((goal,))
+    queued = {goal}
+    explored: set[int] = set()
+    expanded: list[int] = []
+    tree: list[int] = []
+    in_tree: set[int] = set()
+    missing: list[int] = []
+    first = ranking.first
+    while queue:
+        o = queue.popleft()
+        if o in explored:
+            continue
+        explored.add(o)
+        if o in kitchen:
+            continue
+        expanded.append(o)
+        u = next((p for p in ranking.ordered(o) if p not in excluded), -1) if excluded else first(o)
+        if u < 0:
+            missing.append(o)
+            continue
+        if u in in_tree:
+            continue
+        tree.append(u)
+        in_tree.add(u)
+        for i in explored_inputs[u]:
+            if i not in queued:
+                queued.add(i)
+                queue.append(i)
+    tree.reverse()
+    return tree, missing, expanded
+
+
+class StrictSearch:
+    """State-simulating AND-OR regression (see the module docstring). One instance per goal."""
+
+    def __init__(
+        self,
+        index: SearchIndex,
+        ranking: Ranking,
+        kitchen_mask: bytearray,
+        reachable: bytearray,
+        excluded: Collection[int],
+    ) -> None:
+        self.index = index
+        self.ranking = ranking
+        self.kitchen_mask = kitchen_mask
+        self.reachable = reachable
+        self.excluded = excluded
+        self.expanded: set[int] = set()
+        self._reset()
+
+    def _reset(self) -> None:
+        self.state = bytearray(self.kitchen_mask)
+        self.on_path = bytearray(len(self.kitchen_mask))
+        self.in_plan: set[int] = set()
+        self.plan: list[int] = []
+        self.undo: list[tuple[int, int]] = []
+        self.token = 0
+        self._tokens = 0
+        self.failed: set[tuple[int, int, int]] = set()
+
+    def run(self, goal: int, bound: int) -> list[int] | None:
+        """Plan for ``goal`` within ``bound`` from the kitchen, or None."""
+        self._reset()
+        limit = sys.getrecursionlimit()
+        need = 4 * min(bound, len(self.kitchen_mask)) + 100
+        if need > limit:
+            sys.setrecursionlimit(need)
+        try:
+            return list(self.plan) if self.achieve(goal, bound) == OK else None
+        finally:
+            sys.setrecursionlimit(limit)
+
+    def deepen(self, goal: int, start: int, bound: int) -> tuple[list[int] | None, int]:
+        """Iterative deepening: the plan at the smallest bound in ``start..bound`` and that bound."""
+        for d in range(start, bound + 1):
+            plan = self.run(goal, d)
+            if plan is not None:
+                return plan, d
+        return None, bound
+
+    def achieve(self, o: int, b: int) -> int:
+        if self.state[o]:
+            return OK
+        if b <= 0 or not self.reachable[o]:
+            return FAIL
+        if self.on_path[o]:
+            return FAIL_PATH
+        key = (o, b, self.token)
+        if key in self.failed:
+            return FAIL
+        self.expanded.add(o)
+        self.on_path[o] = 1
+        result = FAIL
+        reachable = self.reachable
+        inputs = self.index.inputs
+        for u in self.ranking.ordered(o):
+            if u in self.in_plan or u in self.excluded:
+                continue
+            if not all(reachable[i] for i in inputs[u]):
+                continue
+            mark = (len(self.undo), len(self.plan), self.token)
+            r = self._inputs(u, b - 1)
+            if r == OK:
+                self._apply(u)
+                self.on_path[o] = 0
+                return OK
+            self._rollback(mark)
+            if r == FAIL_PATH:
+                result = FAIL_PATH
+        self.on_path[o] = 0
+        if result == FAIL:
+            self.failed.add(key)
+        return result
+
+    def _inputs(self, u: int, b: int) -> int:
+        explored = self.index.explored[u]
+        needed = self.index.inputs[u]
+        state = self.state
+        while True:
+            progress = False
+            for i in explored:
+                if not state[i]:
+                    r = self.achieve(i, b)
+                    if r != OK:
+                        return r
+                    progress = True
+            if all(state[i] for i in needed):
+                return OK
+            if not progress:
+                return FAIL
+
+    def _apply(self, u: int) -> None:
+        state, undo = self.state, self.undo
+        for i in self.index.consumed[u]:
+            if state[i]:
+                undo.append((i, 1))
+                state[i] = 0
+        for o in self.index.adds[u]:
+            if not state[o]:
+                undo.append((o, 0))
+                state[o] = 1
+        self.plan.append(u)
+        self.in_plan.add(u)
+        self._tokens += 1
+        self.token = self._tokens
+
+    def _rollback(self, mark: tuple[int, int, int]) -> None:
+        n_undo, n_plan, token = mark
+        state, undo = self.state, self.undo
+        while len(undo) > n_undo:
+            i, old = undo.pop()
+            state[i] = old
+        while len(self.plan) > n_plan:
+            self.in_plan.discard(self.plan.pop())
+        self.token = token

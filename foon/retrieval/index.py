@@ -1,0 +1,162 @@
+"""Integer-indexed view of a :class:`~foon.universal.Foon`, built once and shared by every search.
+
+Retrieval runs many times over one network (25 goals × 3 methods in a few milliseconds), so the
+graph is turned into plain tuples of ints once per ``(foon, utensils)`` and cached:
+
+* every object node gets an id (``obj_id``), in order of first appearance;
+* ``inputs[u]`` are the distinct input ids of FU ``u`` (a repeated input object is one node);
+* ``explored[u]`` are the inputs a search must achieve: all of them except a *utensil* whose
+  ingredients are exactly one item X when another input of the same FU is X inside that utensil
+  (``retrieval.md``, classic step 4; the same rule is used by every method so that all of them
+  agree on what a FU needs searching for);
+* ``outputs[u]`` are the distinct non-bare outputs (a bare tool produces nothing);
+* ``producers[o]`` the FUs making object ``o`` in FU order, ``consumers[o]`` the FUs that explore
+  it, ``users[o]`` the FUs having it among all their inputs.
+
+Per-motion-table data (rates) lives in :class:`RateTable`, cached per index and table.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from foon.model import FoonObject, FunctionalUnit
+from foon.tasktree import consumed_inputs
+from foon.universal import Foon
+
+
+@dataclass(frozen=True, eq=False)
+class SearchIndex:
+    foon: Foon
+    utensils: frozenset[str]
+    objects: tuple[FoonObject, ...]
+    obj_id: dict[FoonObject, int]
+    unit_id: dict[FunctionalUnit, int]
+    inputs: tuple[tuple[int, ...], ...]
+    explored: tuple[tuple[int, ...], ...]
+    outputs: tuple[tuple[int, ...], ...]
+    adds: tuple[tuple[int, ...], ...]  # every output, bare ones too: what running the FU makes present
+    consumed: tuple[tuple[int, ...], ...]  # inputs whose label reappears among the outputs
+    producers: tuple[tuple[int, ...], ...]
+    consumers: tuple[tuple[int, ...], ...]
+    users: tuple[tuple[int, ...], ...]  # FUs having the object among all their inputs
+    motion: tuple[str, ...]  # motion_base per FU
+    n_inputs: tuple[int, ...]  # len(unit.inputs) as written (h2 counts input objects)
+    _rates: dict[tuple[tuple[str, float], ...] | None, RateTable] = field(default_factory=dict, repr=False)
+
+    @property
+    def n_units(self) -> int:
+        return len(self.inputs)
+
+    def rates(self, motions: Mapping[str, float] | None) -> RateTable:
+        key = None if motions is None else tuple(sorted(motions.items()))
+        table = self._rates.get(key)
+        if table is None:
+            table = RateTable.build(self, motions)
+            if len(self._rates) > 8:
+                self._rates.clear()
+            self._rates[key] = table
+        return table
+
+
+@dataclass(frozen=True, eq=False)
+class RateTable:
+    """Success rate per FU and the motions absent from the table (rate 0, warned about once)."""
+
+    given: bool
+    rate: tuple[float, ...]
+    absent: frozenset[str]  # motion bases of the FOON missing from the table
+    neg_log: tuple[tuple[int, float], ...]  # (zero-rate count, -log rate) per FU, for ``optimal``
+
+    @classmethod
+    def build(cls, index: SearchIndex, motions: Mapping[str, float] | None) -> RateTable:
+        table = motions or {}
+        rate = tuple(float(table.get(m, 0.0)) for m in index.motion)
+        absent = frozenset(m for m in index.motion if m not in table)
+        neg_log = tuple((1, 0.0) if r <= 0.0 else (0, -math.log(r)) for r in rate)
+        return cls(motions is not None, rate, absent, neg_log)
+
+
+_CACHE: dict[int, dict[frozenset[str], SearchIndex]] = {}
+
+
+def search_index(foon: Foon, utensils: frozenset[str] = frozenset()) -> SearchIndex:
+    """The cached index of ``foon`` for this utensil list (built in O(size of the FOON))."""
+    per_foon = _CACHE.get(id(foon))
+    if per_foon is None:
+        per_foon = {}
+        _CACHE[id(foon)] = per_foon
+        weakref.finalize(foon, _CACHE.pop, id(foon), None)
+    idx = per_foon.get(utensils)
+    if idx is None:
+        idx = _build(foon, utensils)
+        per_foon[utensils] = idx
+    return idx
+
+
+def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
+    obj_id: dict[FoonObject, int] = {}
+    objects: list[FoonObject] = []
+
+    def oid(o: FoonObject) -> int:
+        i = obj_id.get(o)
+        if i is None:
+            i = len(objects)
+            obj_id[o] = i
+            objects.append(o)
+        return i
+
+    inputs: list[tuple[int, ...]] = []
+    explored: list[tuple[int, ...]] = []
+    outputs: list[tuple[int, ...]] = []
+    adds: list[tuple[int, ...]] = []
+    consumed: list[tuple[int, ...]] = []
+    for u in foon.units:
+        ins = tuple(dict.fromkeys(oid(o) for o in u.inputs))
+        skip = {oid(o) for o in u.inputs if _utensil_skipped(o, u.inputs, utensils)}
+        inputs.append(ins)
+        explored.append(tuple(i for i in ins if i not in skip))
+        outputs.append(tuple(dict.fromkeys(oid(o) for o in u.outputs if not o.is_bare)))
+        adds.append(tuple(dict.fromkeys(oid(o) for o in u.outputs)))
+        consumed.append(tuple(dict.fromkeys(oid(o) for o in consumed_inputs(u))))
+    n = len(objects)
+    prod: list[list[int]] = [[] for _ in range(n)]
+    cons: list[list[int]] = [[] for _ in range(n)]
+    users: list[list[int]] = [[] for _ in range(n)]
+    for ui, outs in enumerate(outputs):
+        for o in outs:
+            prod[o].append(ui)
+    for ui, ex in enumerate(explored):
+        for o in ex:
+            cons[o].append(ui)
+    for ui, ins in enumerate(inputs):
+        for o in ins:
+            users[o].append(ui)
+    return SearchIndex(
+        foon=foon,
+        utensils=utensils,
+        objects=tuple(objects),
+        obj_id=obj_id,
+        unit_id={u: i for i, u in enumerate(foon.units)},
+        inputs=tuple(inputs),
+        explored=tuple(explored),
+        outputs=tuple(outputs),
+        adds=tuple(adds),
+        consumed=tuple(consumed),
+        producers=tuple(tuple(p) for p in prod),
+        consumers=tuple(tuple(c) for c in cons),
+        users=tuple(tuple(c) for c in users),
+        motion=tuple(u.motion.base for u in foon.units),
+        n_inputs=tuple(len(u.inputs) for u in foon.units),
+    )
+
+
+def _utensil_skipped(node: FoonObject, inputs: tuple[FoonObject, ...], utensils: frozenset[str]) -> bool:
+    """The utensil rule: ``bowl (contains {onion})`` is not explored when ``onion (in [bowl])`` is."""
+    if node.label not in utensils or len(node.ingredients) != 1:
+        return False
+    x = node.ingredients[0]
+    return any(o is not node and o.label == x and o.container == node.label for o in inputs)

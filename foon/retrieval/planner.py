@@ -1,0 +1,280 @@
+"""The retrieval front door: a :class:`Planner` prepared once per FOON and kitchen, and
+:func:`retrieve` for a single call.
+
+Choices where ``retrieval.md`` is silent (a planning researcher's reading):
+
+* **Unreachable goal.** Nothing is raised: the tree comes back with ``check.ok`` False, a message
+  saying why, and ``missing`` listing the leaf objects that are neither in the kitchen nor made by
+  any FU (for a goal that is not in the FOON at all: the goal itself, and the nearest known
+  objects in ``notes``). The caller decides whether that is an error (the CLI exits 1).
+  In strict semantics the ``units`` are then empty; classic semantics returns whatever the course
+  algorithm built, with the objects it found no producer for as ``missing``.
+* **Warnings** (absent motions, an empty motion table for ``h1``) go into ``TaskTree.notes``,
+  each motion once.
+* ``optimal`` has its own algorithm; the ``semantics`` argument is only recorded. Its tree is
+  the AND-OR optimum and is checked like any other (consumption can make it non-executable).
+* ``exclude`` removes FUs from every method (replanning around a failed FU); the kitchen is
+  whatever the caller passes (the executor passes the current world state).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+from foon.errors import FoonError
+from foon.model import FoonObject, FunctionalUnit, motion_base, norm
+from foon.retrieval import analysis
+from foon.retrieval.engine import StrictSearch, classic_search
+from foon.retrieval.index import RateTable, SearchIndex, search_index
+from foon.retrieval.optimal import INF, extract_tree, knuth, unit_weights
+from foon.retrieval.policies import POLICIES, Ranking
+from foon.tasktree import CheckResult, InputDigest, TaskTree, check_units
+from foon.universal import Foon
+
+METHODS = ("ids", "h1", "h2", "optimal")
+SEMANTICS = ("strict", "classic")
+OBJECTIVES = ("rate", "steps")
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a search found, before it becomes a :class:`TaskTree`."""
+
+    units: tuple[int, ...]
+    missing: tuple[FoonObject, ...] = ()
+    failure: str | None = None  # why no tree, when the search itself gave up
+    notes: tuple[str, ...] = ()
+    score: float | None = None
+
+
+class Planner:
+    """Retrieval over one FOON from one kitchen, with one motion table and utensil list.
+
+    Building it maps the kitchen onto the FOON's objects once; :meth:`retrieve` is then cheap
+    (the course's 25 goals × ids/h1/h2 classic run in a few milliseconds).
+    """
+
+    def __init__(
+        self,
+        foon: Foon,
+        kitchen: Iterable[FoonObject],
+        motions: Mapping[str, float] | None = None,
+        utensils: Iterable[str] = frozenset(),
+        inputs: Sequence[InputDigest] = (),
+    ) -> None:
+        self.foon = foon
+        self.index: SearchIndex = search_index(foon, frozenset(norm(u) for u in utensils))
+        self.kitchen: frozenset[FoonObject] = frozenset(kitchen)
+        oid = self.index.obj_id
+        self.kitchen_ids: frozenset[int] = frozenset(oid[o] for o in self.kitchen if o in oid)
+        mask = bytearray(len(self.index.objects))
+        for i in self.kitchen_ids:
+            mask[i] = 1
+        self.kitchen_mask = mask
+        table = None if motions is None else {motion_base(k): float(v) for k, v in motions.items()}
+        self.rates: RateTable = self.index.rates(table)
+        self.inputs = tuple(inputs)
+        self._rankings: dict[str, Ranking] = {}
+        self._rounds: dict[frozenset[int], list[int]] = {}
+
+    # -- helpers ------------------------------------------------------------------------------
+    def ranking(self, method: str) -> Ranking:
+        r = self._rankings.get(method)
+        if r is None:
+            r = POLICIES[method].rank(self.index, self.rates)
+            self._rankings[method] = r
+        return r
+
+    def rounds(self, excluded: frozenset[int]) -> list[int]:
+        r = self._rounds.get(excluded)
+        if r is None:
+            r = analysis.forward_rounds(self.index, self.kitchen_ids, excluded)
+            if len(self._rounds) > 16:
+                self._rounds.clear()
+            self._rounds[excluded] = r
+        return r
+
+    def _excluded(self, exclude: Iterable[FunctionalUnit]) -> frozenset[int]:
+        uid = self.index.unit_id
+        return frozenset(uid[u] for u in exclude if u in uid)
+
+    # -- the one entry point ------------------------------------------------------------------
+    def retrieve(
+        self,
+        goal: FoonObject,
+        method: str = "h1",
+        semantics: str = "strict",
+        objective: str = "rate",
+        max_depth: int | None = None,
+        exclude: Iterable[FunctionalUnit] = (),
+    ) -> TaskTree:
+        if method not in METHODS:
+            raise FoonError(f"unknown method {method!r} (choose from {', '.join(METHODS)})")
+        if semantics not in SEMANTICS:
+            raise FoonError(f"unknown semantics {semantics!r} (choose from {', '.join(SEMANTICS)})")
+        if objective not in OBJECTIVES:
+            raise FoonError(f"unknown objective {objective!r} (choose from {', '.join(OBJECTIVES)})")
+        excluded = self._excluded(exclude)
+        g = self.index.obj_id.get(goal)
+        if goal in self.kitchen:
+            out = Outcome(())
+        elif g is None:
+            out = self._unknown_goal(goal)
+        elif method == "optimal":
+            out = self._optimal(g, objective, excluded)
+        elif semantics == "classic":
+            out = self._classic(g, method, excluded)
+        else:
+            out = self._strict(g, method, excluded, max_depth)
+        return self._tree(goal, method, semantics, objective if method == "optimal" else None, out)
+
+    # -- methods ------------------------------------------------------------------------------
+    def _classic(self, g: int, method: str, excluded: frozenset[int]) -> Outcome:
+        ranking = self.ranking(method)
+        tree, missing, expanded = classic_search(self.index, ranking, g, self.kitchen_ids, excluded)
+        notes = self._rate_notes(POLICIES[method].uses_rates, expanded)
+        objs = self.index.objects
+        return Outcome(tuple(tree), tuple(objs[i] for i in missing), None, notes)
+
+    def _strict(self, g: int, method: str, excluded: frozenset[int], max_depth: int | None) -> Outcome:
+        policy = POLICIES[method]
+        rounds = self.rounds(excluded)
+        if rounds[g] == analysis.UNREACHED:
+            return self._unreachable(g, excluded, rounds)
+        reachable = bytearray(r != analysis.UNREACHED for r in rounds)
+        search = StrictSearch(self.index, self.ranking(method), self.kitchen_mask, reachable, excluded)
+        bound = self.index.n_units if max_depth is None else max_depth
+        notes: list[str] = []
+        if policy.deepening:
+            plan, depth = search.deepen(g, 1, bound)
+            failure = None if plan is not None else f"no executable plan within depth {bound} (ids bound)"
+            if plan is not None:
+                notes.append(f"ids: shallowest plan at depth {depth}")
+        else:
+            plan = search.run(g, bound)
+            failure = None if plan is not None else self._blocked_message(g, bound)
+        notes.extend(self._rate_notes(policy.uses_rates, search.expanded))
+        return Outcome(tuple(plan or ()), (), failure, tuple(notes))
+
+    def _optimal(self, g: int, objective: str, excluded: frozenset[int]) -> Outcome:
+        weights = unit_weights(self.index, self.rates, objective)
+        cost, best = knuth(self.index, weights, g, self.kitchen_ids, excluded)
+        if cost[g] == INF:
+            return self._unreachable(g, excluded, self.rounds(excluded))
+        tree = extract_tree(self.index, best, g)
+        if objective == "steps":
+            score = cost[g][1]
+            notes = (f"optimal: {int(score)} FU applications (a shared sub-plan counts each use)",)
+        else:
+            zeros, neg = cost[g]
+            score = 0.0 if zeros else math.exp(-neg)
+            expanded = {o for u in tree for o in self.index.outputs[u]}
+            notes = (
+                *self._rate_notes(True, expanded),
+                f"optimal: product of success rates {score:.6g}",
+            )
+        return Outcome(tuple(tree), (), None, notes, score)
+
+    # -- failures -----------------------------------------------------------------------------
+    def _unknown_goal(self, goal: FoonObject) -> Outcome:
+        near = analysis.nearest_objects(goal, self.index.objects)
+        listing = "; ".join(o.describe() for o in near)
+        return Outcome(
+            (),
+            (goal,),
+            f"goal {goal.describe()} is not in the FOON; nearest known objects: {listing}",
+            (f"nearest known objects: {listing}",),
+        )
+
+    def _unreachable(self, g: int, excluded: frozenset[int], rounds: list[int]) -> Outcome:
+        leaves = analysis.dead_leaves(self.index, g, self.kitchen_ids, rounds, excluded)
+        goal = self.index.objects[g]
+        if leaves:
+            names = ", ".join(self.index.objects[i].describe() for i in leaves[:10])
+            more = f" and {len(leaves) - 10} more" if len(leaves) > 10 else ""
+            why = f"needs objects that are neither in the kitchen nor producible: {names}{more}"
+        else:
+            why = "every way of making it passes through itself (a cycle) or an excluded FU"
+        objs = self.index.objects
+        return Outcome((), tuple(objs[i] for i in leaves), f"goal {goal.describe()} cannot be made: {why}")
+
+    def _blocked_message(self, g: int, bound: int) -> str:
+        goal = self.index.objects[g]
+        return (
+            f"goal {goal.describe()} is reachable ignoring consumption, but no executable order was "
+            "found: every plan needs an object that another step of it uses up"
+        )
+
+    def _rate_notes(self, uses_rates: bool, expanded: Iterable[int]) -> tuple[str, ...]:
+        """Warnings about rates, once per motion, for the objects whose producers were compared."""
+        if not uses_rates:
+            return ()
+        if not self.rates.given:
+            return ("no motion table given: every success rate is 0",)
+        if not self.rates.absent:
+            return ()
+        absent = self.rates.absent
+        seen: dict[str, None] = {}
+        motion, producers = self.index.motion, self.index.producers
+        for o in expanded:
+            for u in producers[o]:
+                if motion[u] in absent:
+                    seen.setdefault(motion[u])
+        return tuple(f"motion {m!r} is not in the motion table: rate 0" for m in seen)
+
+    # -- result -------------------------------------------------------------------------------
+    def _tree(
+        self, goal: FoonObject, method: str, semantics: str, objective: str | None, out: Outcome
+    ) -> TaskTree:
+        units = self.index.foon.units
+        tree_units = tuple(units[u] for u in out.units)
+        if out.failure is not None:
+            check = CheckResult(False, None, goal, False, out.failure)
+        else:
+            check = check_units(tree_units, self.kitchen, goal)
+        return TaskTree(
+            goal=goal,
+            units=tree_units,
+            method=method,
+            semantics=semantics,
+            leaves=_leaves(tree_units, self.kitchen),
+            missing=out.missing,
+            objective=objective,
+            check=check,
+            inputs=self.inputs,
+            notes=out.notes,
+            score=out.score,
+        )
+
+
+def _leaves(units: Sequence[FunctionalUnit], kitchen: frozenset[FoonObject]) -> tuple[FoonObject, ...]:
+    """Kitchen items the tree takes from the kitchen, in order of first use."""
+    made: set[FoonObject] = set()
+    leaves: dict[FoonObject, None] = {}
+    for u in units:
+        for o in u.inputs:
+            if o in kitchen and o not in made:
+                leaves.setdefault(o)
+        made.update(u.outputs)
+    return tuple(leaves)
+
+
+def retrieve(
+    foon: Foon,
+    goal: FoonObject,
+    kitchen: Iterable[FoonObject],
+    method: str = "h1",
+    semantics: str = "strict",
+    motions: Mapping[str, float] | None = None,
+    utensils: frozenset[str] = frozenset(),
+    objective: str = "rate",
+    max_depth: int | None = None,
+    exclude: Iterable[FunctionalUnit] = (),
+    inputs: Sequence[InputDigest] = (),
+) -> TaskTree:
+    """One retrieval (see the module docstring and ``retrieval.md``). For many goals over the same
+    FOON and kitchen, build a :class:`Planner` once instead."""
+    planner = Planner(foon, kitchen, motions, utensils, inputs)
+    return planner.retrieve(goal, method, semantics, objective, max_depth, exclude)
