@@ -164,7 +164,7 @@ def make_events(
             t_samples = max(2, steps * POSE_HZ * TIMESTEP // 1 + 1)
             k = np.arange(int(t_samples))
             sample_steps = step + (k * steps) // (len(k) - 1)
-            sample_ns = (sample_steps * TIMESTEP * 1e9).astype(np.int64)
+            sample_ns = sample_steps.astype(np.int64) * int(TIMESTEP * 1e9)
             pos = pos + rng.normal(0, 0.002, pos.shape)
             positions = pos[None, :, :] + rng.normal(0, 0.001, (len(k), n, 3))
             quats = np.tile(np.array([0.0, 0.0, 0.0, 1.0]), (len(k), n, 1))

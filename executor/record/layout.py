@@ -57,6 +57,10 @@ ATTACHMENT_TREE: Final = "task_tree.foon"  # media type text/plain
 ENTITY_TREE_GRAPH: Final = "task_tree/graph"  # GraphNodes + GraphEdges
 ENTITY_TREE_DOC: Final = "task_tree/markdown"  # TextDocument (markdown)
 ENTITY_FU: Final = "fu"  # one row per executed FU (at FUFinished): TextLog + AnyValues
+ENTITY_FU_CURRENT: Final = (
+    "fu_current"  # StateChange lane: the FU running ("<index>: <motion>"), null between
+)
+ENTITY_FU_ATTEMPTS: Final = "fu_attempts"  # TextLog: one line per FUAttempt
 ENTITY_STATE: Final = "state"  # state transitions: TextLog per transition (+ state lanes)
 ENTITY_LOG: Final = "log"  # TextLog of LogMessage
 ENTITY_TIMING: Final = "timing"  # Scalars: timing/sim_duration_s, timing/steps, timing/attempts

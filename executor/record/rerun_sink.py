@@ -1,0 +1,385 @@
+"""Rerun sink: one run as a headless ``.rrd`` file.
+
+Timelines are ``step`` (physics steps) and ``sim_time`` (simulation duration); the log-time
+timeline is disabled unless the run asks for wall clock, so two runs with the same seed compare
+equal with ``rerun rrd compare --unordered``. Entity paths are :mod:`executor.record.layout`:
+
+* ``task_tree/graph`` (GraphNodes + GraphEdges: objects and FUs) and ``task_tree/markdown``,
+  re-logged for each replan;
+* ``fu``: one row per executed FU (TextLog + AnyValues) at its FUFinished; ``fu_current``: a state
+  lane with the FU running; ``fu_attempts``: one TextLog line per attempt;
+* ``state``: one TextLog line per state transition, ``state/<label>``: a state lane per object;
+* ``timing/*``: Scalars per finished FU; ``log``: LogMessage lines;
+* ``scene/<body>``: Boxes3D / Cylinders3D / Ellipsoids3D (static) moved by Transform3D columns
+  sent in one ``send_columns`` per body and pose batch; ``camera``: EncodedImage;
+* ``run``: run header and summary (TextDocument + AnyValues).
+"""
+
+from __future__ import annotations
+
+import uuid
+from datetime import timedelta
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from executor.events import (
+    CameraFrame,
+    FUAttempt,
+    FUFinished,
+    FUStarted,
+    LogMessage,
+    PoseBatch,
+    Replanned,
+    RunFinished,
+    RunStarted,
+    SceneBuilt,
+    StateTransition,
+    TaskTreeReady,
+)
+from executor.record import layout as L
+from executor.record.base import Recorder
+
+APP_ID = "foon"
+TIMELINE_STEP = "step"
+TIMELINE_SIM = "sim_time"
+LEVELS = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR", "fatal": "CRITICAL"}
+FU_NODE_COLOR = (230, 160, 40, 255)
+OBJ_NODE_COLOR = (90, 150, 220, 255)
+GOAL_NODE_COLOR = (60, 180, 90, 255)
+
+
+def recording_id_for(run_id: str) -> str:
+    """A stable recording id for a run id (a UUID, as Rerun wants)."""
+    return str(uuid.uuid5(uuid.NAMESPACE_URL, f"foon-run:{run_id}"))
+
+
+def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
+    """3D scene, task tree (graph + markdown), FU / state / log lines and timing series."""
+    left: list[Any] = [rrb.Spatial3DView(origin=f"/{L.ENTITY_SCENE}", name="Scene")]
+    if camera:
+        left.append(rrb.Spatial2DView(origin=f"/{L.ENTITY_CAMERA}", name="Camera"))
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(*left),
+            rrb.Vertical(
+                rrb.GraphView(origin=f"/{L.ENTITY_TREE_GRAPH}", name="Task tree"),
+                rrb.TextDocumentView(origin=f"/{L.ENTITY_TREE_DOC}", name="Plan"),
+            ),
+            rrb.Vertical(
+                rrb.TextLogView(
+                    origin="/",
+                    contents=[
+                        f"/{L.ENTITY_FU}",
+                        f"/{L.ENTITY_FU_ATTEMPTS}",
+                        f"/{L.ENTITY_STATE}",
+                        f"/{L.ENTITY_LOG}",
+                    ],
+                    name="Log",
+                ),
+                rrb.StateTimelineView(
+                    origin="/", contents=[f"/{L.ENTITY_FU_CURRENT}", f"/{L.ENTITY_STATE}/**"], name="States"
+                ),
+                rrb.TimeSeriesView(origin=f"/{L.ENTITY_TIMING}", name="Timing"),
+            ),
+            column_shares=[2, 2, 2],
+        ),
+        collapse_panels=False,
+    )
+
+
+def deterministic_batcher() -> rr.ChunkBatcherConfig:
+    """Chunks cut by size and row count only (no time tick), so the same calls give the same chunks.
+
+    The sink also flushes at every FU boundary; with the default 200 ms tick, how rows were grouped
+    into chunks depended on timing and ``rerun rrd compare --unordered`` could fail on two
+    identical runs.
+    """
+    return rr.ChunkBatcherConfig(
+        flush_tick=timedelta(days=365), flush_num_bytes=1 << 20, flush_num_rows=1 << 16
+    )
+
+
+def entity_part(text: str) -> str:
+    return rr.escape_entity_path_part(text)
+
+
+class RerunSink(Recorder):
+    """Writes one run to ``path`` (a headless file sink; the footer is written on :meth:`close`)."""
+
+    def __init__(
+        self,
+        path: str | Path,
+        *,
+        recording_id: str | None = None,
+        camera: bool = False,
+        wall_clock: bool = False,
+        application_id: str = APP_ID,
+    ) -> None:
+        super().__init__(wall_clock=wall_clock)
+        self.rec = rr.RecordingStream(
+            application_id,
+            recording_id=recording_id or str(uuid.uuid4()),
+            batcher_config=deterministic_batcher(),
+        )
+        self.rec.set_log_time_enabled(wall_clock)
+        self.rec.save(str(path), default_blueprint=default_blueprint(camera=camera))
+        self.step = 0
+        self._bodies: tuple[str, ...] = ()
+        self._started_step: dict[int, int] = {}
+        self._attempt_steps: dict[int, int] = {}
+        self._closed = False
+
+    # -- helpers ----------------------------------------------------------------------------
+    def at(self, sim_ns: int, step: int | None = None) -> None:
+        """Set both timelines (``step`` defaults to the latest step seen)."""
+        if step is not None:
+            self.step = max(self.step, int(step))
+        self.rec.set_time(TIMELINE_STEP, sequence=self.step if step is None else int(step))
+        self.rec.set_time(TIMELINE_SIM, duration=np.timedelta64(int(sim_ns), "ns"))
+
+    # -- events -----------------------------------------------------------------------------
+    def on_run_started(self, ev: RunStarted) -> None:
+        self.at(0, 0)
+        goal = _describe(ev.goal)
+        lines = [
+            f"# Run `{ev.run_id}`",
+            "",
+            f"* goal: **{goal}**",
+            f"* method: `{ev.method}`, semantics: `{ev.semantics}`, seed: {ev.seed}",
+            *(f"* {i.role}: `{i.path}` (sha256 {i.sha256[:12]}…)" for i in ev.inputs),
+            "* versions: " + ", ".join(f"{k} {v}" for k, v in sorted(ev.versions.items())),
+        ]
+        self.rec.log(
+            L.ENTITY_RUN,
+            rr.TextDocument("\n".join(lines), media_type=rr.MediaType.MARKDOWN),
+            rr.AnyValues(run_id=ev.run_id, goal=goal, method=ev.method, semantics=ev.semantics, seed=ev.seed),
+        )
+
+    def on_scene_built(self, ev: SceneBuilt) -> None:
+        self._bodies = tuple(b.name for b in ev.bodies)
+        for b in ev.bodies:
+            color = [round(c * 255) for c in b.rgba]
+            if b.shape == "box":
+                shape: Any = rr.Boxes3D(half_sizes=[b.size], colors=[color], fill_mode="solid")
+            elif b.shape == "cylinder":
+                shape = rr.Cylinders3D(
+                    lengths=[2 * b.size[1]], radii=[b.size[0]], colors=[color], fill_mode="solid"
+                )
+            else:
+                r = b.size[0]
+                shape = rr.Ellipsoids3D(half_sizes=[[r, r, r]], colors=[color], fill_mode="solid")
+            # no empty strings: an AnyValues "" is dropped, and the column then differs between runs
+            tags = rr.AnyValues(label=b.label or b.name, kind=b.kind)
+            self.rec.log(self._body_path(b.name), shape, tags, static=True)
+        self.rec.log(L.ENTITY_SCENE, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+
+    def _body_path(self, name: str) -> str:
+        return f"{L.ENTITY_SCENE}/{entity_part(name)}"
+
+    def on_task_tree(self, ev: TaskTreeReady) -> None:
+        self.at(self.now_ns)
+        ids, labels, colors, edges = tree_graph(ev.tree)
+        self.rec.log(
+            L.ENTITY_TREE_GRAPH,
+            rr.GraphNodes(ids, labels=labels, colors=colors),
+            rr.GraphEdges(edges, graph_type="directed"),
+        )
+        self.rec.log(L.ENTITY_TREE_DOC, rr.TextDocument(tree_markdown(ev), media_type=rr.MediaType.MARKDOWN))
+
+    def on_fu_started(self, ev: FUStarted) -> None:
+        self._started_step[ev.index] = ev.step
+        self.at(ev.sim_ns, ev.step)
+        self.rec.log(L.ENTITY_FU_CURRENT, rr.StateChange(state=f"{ev.index}: {ev.motion}"))
+
+    def on_fu_attempt(self, ev: FUAttempt) -> None:
+        self.now_ns = max(self.now_ns, ev.sim_ns_end)
+        self._attempt_steps[ev.index] = self._attempt_steps.get(ev.index, 0) + ev.steps
+        self.at(ev.sim_ns_end, self._started_step.get(ev.index, self.step) + self._attempt_steps[ev.index])
+        self.rec.log(
+            L.ENTITY_FU_ATTEMPTS,
+            rr.TextLog(
+                f"FU {ev.index} {ev.motion} attempt {ev.attempt + 1}: {ev.outcome} ({ev.why})",
+                level="INFO" if ev.outcome == "succeeded" else "WARN",
+            ),
+        )
+
+    def on_fu_finished(self, ev: FUFinished) -> None:
+        step = self._started_step.get(ev.index, self.step) + ev.steps
+        self.at(ev.sim_ns, step)
+        tries = "attempt" if ev.attempts == 1 else "attempts"
+        values: dict[str, Any] = {
+            "index": ev.index,
+            "motion": ev.motion,
+            "outcome": ev.outcome,
+            "attempts": ev.attempts,
+            "sim_duration_ns": ev.sim_duration_ns,
+            "steps": ev.steps,
+        }
+        if self.wall_clock:
+            values["wall_s"] = ev.wall_s
+        self.rec.log(
+            L.ENTITY_FU,
+            rr.TextLog(
+                f"FU {ev.index} {ev.motion}: {ev.outcome} after {ev.attempts} {tries} ({ev.why})",
+                level="INFO" if ev.outcome == "succeeded" else "WARN",
+            ),
+            rr.AnyValues(**values),
+        )
+        self.rec.log(L.ENTITY_FU_CURRENT, rr.StateChange(state=[None]))
+        self.rec.log(f"{L.ENTITY_TIMING}/sim_duration_s", rr.Scalars(ev.sim_duration_ns / 1e9))
+        self.rec.log(f"{L.ENTITY_TIMING}/steps", rr.Scalars(ev.steps))
+        self.rec.log(f"{L.ENTITY_TIMING}/attempts", rr.Scalars(ev.attempts))
+        if self.wall_clock:
+            self.rec.log(f"{L.ENTITY_TIMING}/wall_s", rr.Scalars(ev.wall_s))
+        self.rec.flush()
+
+    def on_state_transition(self, ev: StateTransition) -> None:
+        self.at(ev.sim_ns, ev.step)
+        before = _describe(ev.before) if ev.before else "∅"
+        after = _describe(ev.after) if ev.after else "consumed"
+        self.rec.log(
+            L.ENTITY_STATE, rr.TextLog(f"[FU {ev.index}] {ev.label}: {before} → {after}", level="INFO")
+        )
+        lane = f"{L.ENTITY_STATE}/{entity_part(ev.label)}"
+        self.rec.log(lane, rr.StateChange(state=[_state_text(ev.after) if ev.after else None]))
+
+    def on_replan(self, ev: Replanned) -> None:
+        self.at(ev.sim_ns)
+        verdict = f"new plan of {ev.new_length} FUs" if ev.succeeded else "no new plan"
+        self.rec.log(
+            L.ENTITY_LOG,
+            rr.TextLog(
+                f"replan {ev.number} after FU {ev.failed_index} {ev.failed_motion}: {verdict} ({ev.reason})",
+                level="WARN",
+            ),
+        )
+
+    def on_pose_batch(self, ev: PoseBatch) -> None:
+        if len(ev.sim_ns) == 0:
+            return
+        index = [
+            rr.TimeColumn(TIMELINE_STEP, sequence=np.asarray(ev.steps, dtype=np.int64)),
+            rr.TimeColumn(
+                TIMELINE_SIM, duration=np.asarray(ev.sim_ns, dtype=np.int64).astype("timedelta64[ns]")
+            ),
+        ]
+        pos = np.asarray(ev.positions, dtype=np.float32)
+        quat = np.asarray(ev.quats_xyzw, dtype=np.float32)
+        for i, name in enumerate(self._bodies):
+            self.rec.send_columns(
+                self._body_path(name),
+                indexes=index,
+                columns=rr.Transform3D.columns(translation=pos[:, i], quaternion=quat[:, i]),
+            )
+        self.step = max(self.step, int(ev.steps[-1]))
+        self.now_ns = max(self.now_ns, int(ev.sim_ns[-1]))
+
+    def on_camera_frame(self, ev: CameraFrame) -> None:
+        self.at(ev.sim_ns, ev.step)
+        self.rec.log(L.ENTITY_CAMERA, rr.EncodedImage(contents=ev.jpeg, media_type="image/jpeg"))
+
+    def on_log(self, ev: LogMessage) -> None:
+        self.at(ev.sim_ns, ev.step)
+        self.rec.log(L.ENTITY_LOG, rr.TextLog(ev.message, level=LEVELS.get(ev.level, "INFO")))
+
+    def on_run_finished(self, ev: RunFinished) -> None:
+        self.at(ev.sim_ns, ev.steps)
+        lines = [
+            f"# Run {ev.status}",
+            "",
+            f"{ev.reason}",
+            "",
+            f"* FUs executed: {ev.fus_executed} ({ev.fus_succeeded} succeeded), attempts: {ev.attempts}, "
+            f"replans: {ev.replans}",
+            f"* sim time: {ev.sim_ns / 1e9:.3f} s, steps: {ev.steps}, goal made: {ev.goal_made}",
+            "",
+            "## Final state",
+            *(f"* {_describe(o)}" for o in ev.final_state),
+        ]
+        self.rec.log(
+            L.ENTITY_RUN,
+            rr.TextDocument("\n".join(lines), media_type=rr.MediaType.MARKDOWN),
+            rr.AnyValues(status=ev.status, fus_executed=ev.fus_executed, goal_made=ev.goal_made),
+        )
+        self.rec.log(
+            L.ENTITY_LOG,
+            rr.TextLog(
+                f"run {ev.status}: {ev.reason}", level="INFO" if ev.status == "succeeded" else "ERROR"
+            ),
+        )
+
+    def close(self) -> None:
+        """Flush and disconnect: writes the footer, after which ``rerun rrd verify`` accepts the file."""
+        if self._closed:
+            return
+        self._closed = True
+        self.rec.flush()
+        self.rec.disconnect()
+
+
+def _describe(o: dict[str, Any]) -> str:
+    parts = list(o.get("states") or ())
+    if o.get("ingredients"):
+        parts.append("contains {" + ",".join(o["ingredients"]) + "}")
+    if o.get("container"):
+        parts.append(f"in [{o['container']}]")
+    return f"{o['label']} ({'; '.join(parts)})" if parts else o["label"]
+
+
+def _state_text(o: dict[str, Any]) -> str:
+    d = _describe(o)
+    return d[len(o["label"]) :].strip(" ()") or "present"
+
+
+def tree_graph(
+    tree: dict[str, Any],
+) -> tuple[list[str], list[str], list[tuple[int, ...]], list[tuple[str, str]]]:
+    """Nodes (objects and FUs) and directed edges (input → FU → output) of a task tree JSON."""
+    ids: list[str] = []
+    labels: list[str] = []
+    colors: list[tuple[int, ...]] = []
+    seen: set[str] = set()
+    goal = _describe(tree["goal"])
+
+    def node(nid: str, label: str, color: tuple[int, ...]) -> None:
+        if nid not in seen:
+            seen.add(nid)
+            ids.append(nid)
+            labels.append(label)
+            colors.append(color)
+
+    edges: list[tuple[str, str]] = []
+    for k, u in enumerate(tree["units"]):
+        fu = f"fu{k}"
+        node(fu, f"{k}: {u['motion']}", FU_NODE_COLOR)
+        for o in u["inputs"]:
+            d = _describe(o)
+            node(d, d, GOAL_NODE_COLOR if d == goal else OBJ_NODE_COLOR)
+            edges.append((d, fu))
+        for o in u["outputs"]:
+            d = _describe(o)
+            node(d, d, GOAL_NODE_COLOR if d == goal else OBJ_NODE_COLOR)
+            edges.append((fu, d))
+    return ids, labels, colors, edges
+
+
+def tree_markdown(ev: TaskTreeReady) -> str:
+    t = ev.tree
+    head = "Task tree" if ev.revision == 0 else f"Task tree (replan {ev.revision})"
+    lines = [
+        f"# {head}",
+        "",
+        f"goal: **{_describe(t['goal'])}** — method `{t.get('method')}`, semantics `{t.get('semantics')}`, "
+        f"{len(t['units'])} FUs",
+        "",
+    ]
+    for k, u in enumerate(t["units"]):
+        ins = ", ".join(_describe(o) for o in u["inputs"])
+        outs = ", ".join(_describe(o) for o in u["outputs"])
+        lines.append(f"{k}. **{u['motion']}**: {ins} → {outs}")
+    lines += ["", "```", ev.foon_text.rstrip("\n"), "```"]
+    return "\n".join(lines)

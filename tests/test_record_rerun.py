@@ -1,0 +1,124 @@
+"""Rerun sink: ``rerun rrd verify``, read-back with RrdReader, one FU row per FU, determinism."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pyarrow as pa
+import pytest
+from record_events import finished_motions, make_events
+from rerun.chunk import RrdReader
+
+from executor.record import layout as L
+from executor.record.rerun_sink import RerunSink, recording_id_for, tree_graph
+
+RERUN = Path(sys.executable).parent / "rerun"
+
+
+def write(path: Path, events, run_id: str = "r", **kw) -> Path:
+    sink = RerunSink(path, recording_id=recording_id_for(run_id), **kw)
+    for e in events:
+        sink.handle(e)
+    sink.close()
+    return path
+
+
+def rows(path: Path, entity: str) -> list[dict]:
+    """Every row logged at exactly ``entity`` (columns as Python values, durations as int ns)."""
+    out: list[dict] = []
+    for c in RrdReader(path).stream().filter(content=f"/{entity}").to_chunks():
+        b = c.to_record_batch()
+        cols = {}
+        for name, col in zip(b.schema.names, b.columns, strict=True):
+            if pa.types.is_duration(col.type):
+                col = col.cast(pa.int64())
+            cols[name] = col.to_pylist()
+        out.extend(dict(zip(cols, vals, strict=True)) for vals in zip(*cols.values(), strict=True))
+    return sorted(out, key=lambda r: (r.get("step") or 0, r.get("sim_time") or 0))
+
+
+def rerun_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([str(RERUN), *args], capture_output=True, text=True, timeout=120)
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory) -> tuple[Path, list]:
+    events = make_events(seed=4, camera=True, fail_index=2)
+    return write(tmp_path_factory.mktemp("rrd") / "run.rrd", events, camera=True), events
+
+
+def test_rrd_verifies(recorded) -> None:
+    path, _ = recorded
+    r = rerun_cli("rrd", "verify", str(path))
+    assert r.returncode == 0, r.stderr
+
+
+def test_one_fu_row_per_executed_fu_in_order(recorded) -> None:
+    path, events = recorded
+    fu = rows(path, L.ENTITY_FU)
+    assert [(r["index"][0], r["motion"][0], r["outcome"][0]) for r in fu] == finished_motions(events)
+    fins = [e for e in events if e.kind == "fu_finished"]
+    assert [r["sim_time"] for r in fu] == [e.sim_ns for e in fins]
+    assert all(r["TextLog:text"][0].startswith(f"FU {r['index'][0]} ") for r in fu)
+    assert "wall_s" not in fu[0]
+
+
+def test_timelines_and_no_log_time(recorded) -> None:
+    path, _ = recorded
+    fu = rows(path, L.ENTITY_FU)
+    assert {"step", "sim_time"} <= set(fu[0]) and "log_time" not in fu[0]
+    assert [r["step"] for r in fu] == sorted(r["step"] for r in fu)
+
+
+def test_pose_columns_scene_shapes_graph_and_camera(recorded) -> None:
+    path, events = recorded
+    batches = [e for e in events if e.kind == "pose_batch"]
+    n_samples = sum(len(b.sim_ns) for b in batches)
+    body = rows(path, "scene/obj02_knife")
+    poses = [r for r in body if r.get("Transform3D:translation")]
+    assert len(poses) == n_samples
+    assert poses[0]["Transform3D:translation"][0] == pytest.approx(
+        batches[0].positions[0, 4].tolist(), abs=1e-6
+    )
+    static = [r for r in body if r.get("Boxes3D:half_sizes")]
+    assert static and static[0]["Boxes3D:half_sizes"][0] == pytest.approx([0.1, 0.01, 0.005])
+    graph = rows(path, L.ENTITY_TREE_GRAPH)
+    trees = [e for e in events if e.kind == "task_tree"]
+    assert len(graph) == len(trees)
+    ids, _, _, edges = tree_graph(trees[0].tree)
+    assert graph[0]["GraphNodes:node_ids"] == ids and len(graph[0]["GraphEdges:edges"]) == len(edges)
+    doc = rows(path, L.ENTITY_TREE_DOC)
+    assert "**pour and blend**" in doc[0]["TextDocument:text"][0]
+    cam = rows(path, L.ENTITY_CAMERA)
+    assert len(cam) == sum(1 for e in events if e.kind == "camera_frame")
+
+
+def test_state_lines_lanes_timing_and_run_summary(recorded) -> None:
+    path, events = recorded
+    trans = [e for e in events if e.kind == "state_transition"]
+    assert len(rows(path, L.ENTITY_STATE)) == len(trans)
+    lane = rows(path, f"{L.ENTITY_STATE}/banana")
+    assert [r["StateChange:state"][0] for r in lane] == ["cut"]
+    timing = rows(path, f"{L.ENTITY_TIMING}/sim_duration_s")
+    fins = [e for e in events if e.kind == "fu_finished"]
+    assert [r["Scalars:scalars"][0] for r in timing] == pytest.approx([e.sim_duration_ns / 1e9 for e in fins])
+    run = rows(path, L.ENTITY_RUN)
+    assert run[-1]["status"] == ["succeeded"] and "# Run succeeded" in run[-1]["TextDocument:text"][0]
+    current = rows(path, L.ENTITY_FU_CURRENT)
+    assert len(current) == 2 * len(fins)
+
+
+def test_blueprint_is_stored(recorded) -> None:
+    path, _ = recorded
+    assert RrdReader(path).blueprints()
+
+
+def test_same_seed_compares_equal_unordered(tmp_path: Path) -> None:
+    a = write(tmp_path / "a.rrd", make_events(seed=8, fail_index=1), run_id="a")
+    b = write(tmp_path / "b.rrd", make_events(seed=8, fail_index=1, wall=42.0), run_id="b")
+    r = rerun_cli("rrd", "compare", "--unordered", str(a), str(b))
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    c = write(tmp_path / "c.rrd", make_events(seed=9, fail_index=1), run_id="c")
+    assert rerun_cli("rrd", "compare", "--unordered", str(a), str(c)).returncode != 0
