@@ -1,0 +1,84 @@
+"""Run directory: partial names while recording, committed files, summary, same FU sequence everywhere."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from mcap.reader import make_reader
+from record_events import finished_motions, make_events
+from rerun.chunk import RrdReader
+
+from executor.record import layout as L
+from executor.record.rundir import revision_name
+from executor.record.session import RecordingSession
+
+
+def mcap_fus(path: Path) -> list[tuple[int, str, str]]:
+    with open(path, "rb") as f:
+        out = []
+        for _, _ch, msg in make_reader(f, validate_crcs=True).iter_messages(
+            topics=[L.TOPIC_FU], log_time_order=False
+        ):
+            d = json.loads(msg.data)
+            if d["type"] == "fu_finished":
+                out.append((d["index"], d["motion"], d["outcome"]))
+        return out
+
+
+def rrd_fus(path: Path) -> list[tuple[int, str, str]]:
+    out = []
+    for c in RrdReader(path).stream().filter(content=f"/{L.ENTITY_FU}").to_chunks():
+        d = c.to_record_batch().to_pydict()
+        out += [(i[0], m[0], o[0]) for i, m, o in zip(d["index"], d["motion"], d["outcome"], strict=True)]
+    return sorted(out)
+
+
+def test_session_commits_every_file_and_the_fu_sequences_agree(tmp_path: Path) -> None:
+    events = make_events(seed=11, fail_index=0)
+    s = RecordingSession(tmp_path / "run", run_id="smoothie-h1-s11")
+    for e in events:
+        s.recorders.handle(e)
+    summary = s.finish()
+    names = sorted(p.name for p in (tmp_path / "run").iterdir())
+    assert names == sorted(
+        [
+            L.RUN_RRD,
+            L.RUN_MCAP,
+            L.RUN_SUMMARY,
+            L.RUN_TREE_FOON,
+            L.RUN_TREE_JSON,
+            revision_name(L.RUN_TREE_FOON, 1),
+            revision_name(L.RUN_TREE_JSON, 1),
+        ]
+    )
+    on_disk = json.loads((tmp_path / "run" / L.RUN_SUMMARY).read_text())
+    assert on_disk == summary
+    want = finished_motions(events)
+    assert [(f["index"], f["motion"], f["outcome"]) for f in summary["fus"]] == want
+    assert mcap_fus(tmp_path / "run" / L.RUN_MCAP) == want
+    assert rrd_fus(tmp_path / "run" / L.RUN_RRD) == want
+    assert summary["status"] == "succeeded" and summary["replans"][0]["failed_index"] == 0
+    assert summary["plan_lengths"] == [4, 4]
+    assert set(summary["files"]) == set(names)
+    tree = json.loads((tmp_path / "run" / L.RUN_TREE_JSON).read_text())
+    assert tree["format"] == "foon-task-tree" and len(tree["units"]) == 4
+    assert (tmp_path / "run" / L.RUN_TREE_FOON).read_text().startswith("//\nO\tbanana")
+    assert "wall" not in json.dumps(summary)
+
+
+def test_an_unfinished_session_leaves_only_partial_files(tmp_path: Path) -> None:
+    s = RecordingSession(tmp_path / "run", run_id="x", rrd=False)
+    for e in make_events(seed=1)[:-1]:
+        s.recorders.handle(e)
+    names = [p.name for p in (tmp_path / "run").iterdir()]
+    assert names == [f".{L.RUN_MCAP}.partial"]
+
+
+def test_no_rrd_no_mcap_switches(tmp_path: Path) -> None:
+    s = RecordingSession(tmp_path / "a", run_id="a", mcap=False, wall_clock=True)
+    for e in make_events(seed=1):
+        s.recorders.handle(e)
+    summary = s.finish()
+    assert L.RUN_MCAP not in summary["files"] and L.RUN_RRD in summary["files"]
+    assert summary["fus"][0]["wall_s"] == 0.5 and "wall_time_start" in summary
