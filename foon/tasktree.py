@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import hashlib
 import json
-from collections.abc import Iterable, Sequence
+from collections.abc import Container, Hashable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion
@@ -67,40 +67,82 @@ def apply_unit(present: set[FoonObject], unit: FunctionalUnit) -> None:
     present.update(unit.outputs)
 
 
+N = TypeVar("N", bound=Hashable)
+
+
+@dataclass(frozen=True)
+class Walk(Generic[N]):
+    """The check's walk over a tree: the first FU that cannot run, and what the tree takes."""
+
+    failed_index: int | None  # first FU with an input not present
+    missing_input: N | None
+    leaves: tuple[N, ...]  # inputs taken from the kitchen, in order of first use
+    goal_present: bool  # after the last FU (False when an FU failed)
+
+
+def walk(
+    steps: Iterable[tuple[Iterable[N], Iterable[N], Iterable[N]]], kitchen: Container[N], goal: N | None
+) -> Walk[N]:
+    """The check, for any node type: ``steps`` are ``(inputs, consumed inputs, outputs)`` per FU.
+
+    The kitchen is not copied: the walk keeps what was added and removed on top of it, so
+    checking a short tree against a large kitchen costs only the tree. After the first FU that
+    cannot run the walk goes on (treating its missing inputs as borrowed) only to list every
+    kitchen item the tree uses.
+    """
+    added: set[N] = set()
+    removed: set[N] = set()
+    leaves: dict[N, None] = {}
+    failed: int | None = None
+    missing: N | None = None
+    for i, (ins, consumed, outs) in enumerate(steps):
+        for o in ins:
+            if o in added:
+                continue
+            if o in kitchen and o not in removed:
+                if o not in leaves:
+                    leaves[o] = None
+            elif failed is None:
+                failed, missing = i, o
+        if consumed:
+            added.difference_update(consumed)
+            removed.update(consumed)
+        added.update(outs)
+        if removed:
+            removed.difference_update(outs)
+    ok = failed is None and (goal is None or goal in added or (goal in kitchen and goal not in removed))
+    return Walk(failed, missing, tuple(leaves), ok)
+
+
+def check_result(units: Sequence[FunctionalUnit], w: Walk[Any], goal: FoonObject | None) -> CheckResult:
+    """The :class:`CheckResult` of a walk over ``units`` (nodes mapped back to objects by the caller)."""
+    if w.failed_index is not None:
+        u = units[w.failed_index]
+        o = w.missing_input
+        return CheckResult(
+            False,
+            w.failed_index,
+            o,
+            False,
+            f"FU {w.failed_index} ({u.motion.name}) cannot run: input {o.describe()} is not present",
+        )
+    if goal is not None and not w.goal_present:
+        return CheckResult(False, None, goal, False, f"goal {goal.describe()} is not made by the tree")
+    return CheckResult(True)
+
+
+def walk_units(
+    units: Sequence[FunctionalUnit], kitchen: Iterable[FoonObject], goal: FoonObject | None = None
+) -> Walk[FoonObject]:
+    base = kitchen if isinstance(kitchen, (set, frozenset)) else frozenset(kitchen)
+    return walk(((u.inputs, consumed_inputs(u), u.outputs) for u in units), base, goal)
+
+
 def check_units(
     units: Sequence[FunctionalUnit], kitchen: Iterable[FoonObject], goal: FoonObject | None = None
 ) -> CheckResult:
-    """Walk ``units`` from ``kitchen`` (see the module docstring).
-
-    A set or frozenset kitchen is not copied: the walk keeps what was added and removed on top of
-    it, so checking a short tree against a large kitchen costs only the tree.
-    """
-    base = kitchen if isinstance(kitchen, (set, frozenset)) else frozenset(kitchen)
-    added: set[FoonObject] = set()
-    removed: set[FoonObject] = set()
-
-    def present(o: FoonObject) -> bool:
-        return o in added or (o in base and o not in removed)
-
-    for i, u in enumerate(units):
-        for o in u.inputs:
-            if not present(o):
-                return CheckResult(
-                    False,
-                    i,
-                    o,
-                    False,
-                    f"FU {i} ({u.motion.name}) cannot run: input {o.describe()} is not present",
-                )
-        for o in consumed_inputs(u):
-            added.discard(o)
-            removed.add(o)
-        for o in u.outputs:
-            added.add(o)
-            removed.discard(o)
-    if goal is not None and not present(goal):
-        return CheckResult(False, None, goal, False, f"goal {goal.describe()} is not made by the tree")
-    return CheckResult(True)
+    """Walk ``units`` from ``kitchen`` (see the module docstring); a set kitchen is not copied."""
+    return check_result(units, walk_units(units, kitchen, goal), goal)
 
 
 @dataclass(frozen=True)

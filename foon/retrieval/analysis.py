@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 from collections.abc import Collection, Iterable
+from dataclasses import dataclass
 
 from foon.model import FoonObject
 from foon.retrieval.index import SearchIndex
@@ -52,30 +53,48 @@ def _fire(index: SearchIndex, u: int, rounds: list[int], r: int) -> list[int]:
     return made
 
 
-def dead_leaves(
-    index: SearchIndex, goal: int, kitchen: Collection[int], rounds: list[int], excluded: Collection[int]
-) -> list[int]:
-    """Why ``goal`` cannot be made: the objects it depends on that nothing can provide.
+@dataclass(frozen=True)
+class Blockage:
+    """Why a goal is unreachable: dead leaves, and cycles every way of making it runs into."""
 
-    Walks back from the goal through the producers of every unreachable object (breadth first,
-    FU order) and collects the objects that are neither in the kitchen nor made by any
-    (non-excluded) FU. An empty result means every leaf exists but the plan is blocked by cycles,
-    consumption or the depth bound.
+    leaves: tuple[int, ...]  # neither in the kitchen nor made by any (non-excluded) FU
+    cycles: tuple[tuple[int, ...], ...]  # unreachable objects that only cycle back into each other
+
+
+def blockage(
+    index: SearchIndex, goal: int, kitchen: Collection[int], rounds: list[int], excluded: Collection[int]
+) -> Blockage:
+    """Walk back from the goal through the producers of every unreachable object (breadth first,
+    FU order); collect the dead leaves, and the cycles (strongly connected groups, a self-loop
+    included) of the unreachable objects met on the way, each listed from the goal's side.
     """
+    import networkx as nx
+
     seen = {goal}
     queue = [goal]
     leaves: list[int] = []
+    graph = nx.DiGraph()
     for o in queue:
         prods = [u for u in index.producers[o] if u not in excluded]
         if not prods and o not in kitchen:
             leaves.append(o)
             continue
+        graph.add_node(o)
         for u in prods:
             for i in index.inputs[u]:
-                if rounds[i] == UNREACHED and i not in seen:
-                    seen.add(i)
-                    queue.append(i)
-    return leaves
+                if rounds[i] == UNREACHED:
+                    graph.add_edge(o, i)
+                    if i not in seen:
+                        seen.add(i)
+                        queue.append(i)
+    rank = {o: k for k, o in enumerate(queue)}
+    cycles = [
+        tuple(sorted(c, key=rank.__getitem__))
+        for c in nx.strongly_connected_components(graph)
+        if len(c) > 1 or graph.has_edge(next(iter(c)), next(iter(c)))
+    ]
+    cycles.sort(key=lambda c: rank[c[0]])
+    return Blockage(tuple(leaves), tuple(cycles))
 
 
 def nearest_objects(goal: FoonObject, known: Iterable[FoonObject], n: int = 5) -> list[FoonObject]:

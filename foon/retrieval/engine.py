@@ -17,11 +17,13 @@ check by construction:
   the plan: a sub-plan already built is shared, and the tree lists each FU once); otherwise, when
   ``b > 0``, it tries the producers of ``o`` in ranking order, skipping FUs already in the plan,
   excluded FUs and FUs with an input the forward fixpoint proves unreachable (dead-end filter).
-  A producer is taken when each of its explored inputs is achieved within ``b - 1`` without
-  passing through an object already on the current path, and then *all* its inputs are present
+  A producer is taken when each of its inputs is achieved within ``b - 1`` without passing
+  through an object already on the current path, so that *all* its inputs are present together
   (an input can be consumed by a sibling's sub-plan: the inputs are revisited until nothing
-  changes; an unexplored utensil must be present by then, as the check requires it). Running it
-  applies the check's rule: inputs whose label reappears among the outputs are replaced.
+  changes). The utensil rule orders the inputs: the item inside the utensil is searched first and
+  the utensil only if it is still missing then (the check needs it; the course's data often
+  has the item in the kitchen but not the utensil's state). Running the FU applies the check's
+  rule: inputs whose label reappears among the outputs are replaced.
   A failed producer is undone exactly (undo log), so the state is as before.
 * Failures are memoised per ``(object, bound, state)``; a failure caused by the path (a cycle
   cut) is not memoised, since it may succeed on a shorter path.
@@ -53,25 +55,25 @@ def classic_search(
     kitchen: Collection[int],
     excluded: Collection[int],
 ) -> tuple[list[int], list[int], list[int]]:
-    """The course algorithm. Returns (tree in execution order, missing objects, expanded objects)."""
+    """The course algorithm. Returns (tree in execution order, missing objects, expanded objects).
+
+    Every object is queued at most once (``queued``), so every pop is of an object not yet
+    explored: the course's "skip it if already explored" test can never fire and is left out.
+    """
     explored_inputs = index.explored
     queue = deque((goal,))
     queued = {goal}
-    explored: set[int] = set()
     expanded: list[int] = []
     tree: list[int] = []
     in_tree: set[int] = set()
     missing: list[int] = []
-    first = ranking.first
+    first = ranking.firsts()
     while queue:
         o = queue.popleft()
-        if o in explored:
-            continue
-        explored.add(o)
         if o in kitchen:
             continue
         expanded.append(o)
-        u = next((p for p in ranking.ordered(o) if p not in excluded), -1) if excluded else first(o)
+        u = next((p for p in ranking.ordered(o) if p not in excluded), -1) if excluded else first[o]
         if u < 0:
             missing.append(o)
             continue
@@ -115,6 +117,7 @@ class StrictSearch:
         self.token = 0
         self._tokens = 0
         self.failed: set[tuple[int, int, int]] = set()
+        self.cut = False  # did the depth bound stop any branch?
 
     def run(self, goal: int, bound: int) -> list[int] | None:
         """Plan for ``goal`` within ``bound`` from the kitchen, or None."""
@@ -128,18 +131,28 @@ class StrictSearch:
         finally:
             sys.setrecursionlimit(limit)
 
-    def deepen(self, goal: int, start: int, bound: int) -> tuple[list[int] | None, int]:
-        """Iterative deepening: the plan at the smallest bound in ``start..bound`` and that bound."""
+    def deepen(self, goal: int, start: int, bound: int) -> tuple[list[int] | None, int, bool]:
+        """Iterative deepening over ``start..bound``: (plan at the smallest bound, that bound, cut).
+
+        ``cut`` tells whether the last search was stopped by its bound. When a search fails
+        without the bound ever cutting it off, a larger bound explores exactly the same space, so
+        deepening stops early.
+        """
         for d in range(start, bound + 1):
             plan = self.run(goal, d)
             if plan is not None:
-                return plan, d
-        return None, bound
+                return plan, d, self.cut
+            if not self.cut:
+                return None, d, False
+        return None, bound, True
 
     def achieve(self, o: int, b: int) -> int:
         if self.state[o]:
             return OK
-        if b <= 0 or not self.reachable[o]:
+        if not self.reachable[o]:
+            return FAIL
+        if b <= 0:
+            self.cut = True
             return FAIL
         if self.on_path[o]:
             return FAIL_PATH
@@ -171,18 +184,17 @@ class StrictSearch:
         return result
 
     def _inputs(self, u: int, b: int) -> int:
-        explored = self.index.explored[u]
-        needed = self.index.inputs[u]
+        needs = self.index.needs[u]
         state = self.state
         while True:
             progress = False
-            for i in explored:
+            for i in needs:
                 if not state[i]:
                     r = self.achieve(i, b)
                     if r != OK:
                         return r
                     progress = True
-            if all(state[i] for i in needed):
+            if all(state[i] for i in needs):
                 return OK
             if not progress:
                 return FAIL

@@ -5,13 +5,15 @@ graph is turned into plain tuples of ints once per ``(foon, utensils)`` and cach
 
 * every object node gets an id (``obj_id``), in order of first appearance;
 * ``inputs[u]`` are the distinct input ids of FU ``u`` (a repeated input object is one node);
-* ``explored[u]`` are the inputs a search must achieve: all of them except a *utensil* whose
-  ingredients are exactly one item X when another input of the same FU is X inside that utensil
-  (``retrieval.md``, classic step 4; the same rule is used by every method so that all of them
-  agree on what a FU needs searching for);
+* ``explored[u]`` are the inputs the classic search explores: all of them except a *utensil*
+  whose ingredients are exactly one item X when another input of the same FU is X inside that
+  utensil (``retrieval.md``, classic step 4);
+* ``needs[u]`` are all the distinct inputs with such utensils last: the check needs every input,
+  so strict and optimal search for all of them, but the item inside first (making it usually
+  brings the utensil's state along, and then the utensil needs no search of its own);
 * ``outputs[u]`` are the distinct non-bare outputs (a bare tool produces nothing);
-* ``producers[o]`` the FUs making object ``o`` in FU order, ``consumers[o]`` the FUs that explore
-  it, ``users[o]`` the FUs having it among all their inputs.
+* ``producers[o]`` the FUs making object ``o`` in FU order, ``users[o]`` the FUs having it among
+  their inputs.
 
 Per-motion-table data (rates) lives in :class:`RateTable`, cached per index and table.
 """
@@ -37,12 +39,13 @@ class SearchIndex:
     unit_id: dict[FunctionalUnit, int]
     inputs: tuple[tuple[int, ...], ...]
     explored: tuple[tuple[int, ...], ...]
+    needs: tuple[tuple[int, ...], ...]
     outputs: tuple[tuple[int, ...], ...]
     adds: tuple[tuple[int, ...], ...]  # every output, bare ones too: what running the FU makes present
     consumed: tuple[tuple[int, ...], ...]  # inputs whose label reappears among the outputs
     producers: tuple[tuple[int, ...], ...]
-    consumers: tuple[tuple[int, ...], ...]
     users: tuple[tuple[int, ...], ...]  # FUs having the object among all their inputs
+    steps: tuple[tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...]], ...]  # (inputs, consumed, adds)
     motion: tuple[str, ...]  # motion_base per FU
     n_inputs: tuple[int, ...]  # len(unit.inputs) as written (h2 counts input objects)
     _rates: dict[tuple[tuple[str, float], ...] | None, RateTable] = field(default_factory=dict, repr=False)
@@ -111,6 +114,7 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
 
     inputs: list[tuple[int, ...]] = []
     explored: list[tuple[int, ...]] = []
+    needs: list[tuple[int, ...]] = []
     outputs: list[tuple[int, ...]] = []
     adds: list[tuple[int, ...]] = []
     consumed: list[tuple[int, ...]] = []
@@ -119,19 +123,16 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
         skip = {oid(o) for o in u.inputs if _utensil_skipped(o, u.inputs, utensils)}
         inputs.append(ins)
         explored.append(tuple(i for i in ins if i not in skip))
+        needs.append(explored[-1] + tuple(i for i in ins if i in skip))
         outputs.append(tuple(dict.fromkeys(oid(o) for o in u.outputs if not o.is_bare)))
         adds.append(tuple(dict.fromkeys(oid(o) for o in u.outputs)))
         consumed.append(tuple(dict.fromkeys(oid(o) for o in consumed_inputs(u))))
     n = len(objects)
     prod: list[list[int]] = [[] for _ in range(n)]
-    cons: list[list[int]] = [[] for _ in range(n)]
     users: list[list[int]] = [[] for _ in range(n)]
     for ui, outs in enumerate(outputs):
         for o in outs:
             prod[o].append(ui)
-    for ui, ex in enumerate(explored):
-        for o in ex:
-            cons[o].append(ui)
     for ui, ins in enumerate(inputs):
         for o in ins:
             users[o].append(ui)
@@ -143,12 +144,13 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
         unit_id={u: i for i, u in enumerate(foon.units)},
         inputs=tuple(inputs),
         explored=tuple(explored),
+        needs=tuple(needs),
         outputs=tuple(outputs),
         adds=tuple(adds),
         consumed=tuple(consumed),
         producers=tuple(tuple(p) for p in prod),
-        consumers=tuple(tuple(c) for c in cons),
         users=tuple(tuple(c) for c in users),
+        steps=tuple(zip(inputs, consumed, adds, strict=True)),
         motion=tuple(u.motion.base for u in foon.units),
         n_inputs=tuple(len(u.inputs) for u in foon.units),
     )

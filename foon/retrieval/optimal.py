@@ -1,8 +1,9 @@
 """``optimal``: Knuth's generalised Dijkstra over the AND-OR graph.
 
 The cost of an object is 0 in the kitchen, else the least ``w(u) + Σ cost(i)`` over its producers
-``u`` and their explored inputs ``i`` (each distinct input object once per FU). A sub-plan used
-by two FUs counts twice, as in AND-OR search; the returned tree lists each FU once.
+``u`` and all their inputs ``i`` (each distinct input object once per FU; the check needs every
+input, so the course's utensil shortcut is not taken here). A sub-plan used by two FUs counts
+twice, as in AND-OR search; the returned tree lists each FU once.
 
 * ``objective="rate"``: ``w(u) = (1, 0)`` for a motion with rate 0 (or absent), else
   ``(0, -log rate)``, compared lexicographically: the fewest zero-rate motions first, then the
@@ -11,7 +12,7 @@ by two FUs counts twice, as in AND-OR search; the returned tree lists each FU on
 * ``objective="steps"``: ``w(u) = (0, 1)``: the fewest FU applications.
 
 The sum is a superior function (monotone, never below any argument), so objects are finalised
-in order of cost and an FU fires only once all its explored inputs are final: cycles can never
+in order of cost and an FU fires only once all its inputs are final: cycles can never
 lower a cost, which makes the search cycle-safe. Ties are broken by the heap order
 (cost, then object id, i.e. first appearance in the FOON).
 """
@@ -50,8 +51,8 @@ def knuth(
         cost[o] = (0, 0.0)
         heap.append(((0, 0.0), o))
     heapq.heapify(heap)
-    explored, outputs, consumers = index.explored, index.outputs, index.consumers
-    waiting = [len(ex) for ex in explored]
+    outputs, users = index.outputs, index.users
+    waiting = [len(ins) for ins in index.inputs]
     acc: list[Cost] = [(0, 0.0)] * index.n_units
 
     def fire(u: int) -> None:
@@ -74,7 +75,7 @@ def knuth(
         done[o] = 1
         if o == goal:
             break
-        for u in consumers[o]:
+        for u in users[o]:
             waiting[u] -= 1
             a = acc[u]
             acc[u] = (a[0] + c[0], a[1] + c[1])
@@ -96,7 +97,7 @@ def extract_tree(index: SearchIndex, best: list[int], goal: int) -> list[int]:
         if u < 0:
             stack.pop()
             continue
-        ex = index.explored[u]
+        ex = index.needs[u]
         if k < len(ex):
             stack[-1] = (o, k + 1)
             i = ex[k]

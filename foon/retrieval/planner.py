@@ -30,7 +30,7 @@ from foon.retrieval.engine import StrictSearch, classic_search
 from foon.retrieval.index import RateTable, SearchIndex, search_index
 from foon.retrieval.optimal import INF, extract_tree, knuth, unit_weights
 from foon.retrieval.policies import POLICIES, Ranking
-from foon.tasktree import CheckResult, InputDigest, TaskTree, check_units
+from foon.tasktree import CheckResult, InputDigest, TaskTree, Walk, check_result, check_units, walk
 from foon.universal import Foon
 
 METHODS = ("ids", "h1", "h2", "optimal")
@@ -148,13 +148,17 @@ class Planner:
         bound = self.index.n_units if max_depth is None else max_depth
         notes: list[str] = []
         if policy.deepening:
-            plan, depth = search.deepen(g, 1, bound)
-            failure = None if plan is not None else f"no executable plan within depth {bound} (ids bound)"
+            plan, depth, cut = search.deepen(g, 1, bound)
             if plan is not None:
+                failure = None
                 notes.append(f"ids: shallowest plan at depth {depth}")
+            elif cut:
+                failure = f"no executable plan within depth {bound} (the ids bound)"
+            else:
+                failure = self._blocked_message(g, excluded)
         else:
             plan = search.run(g, bound)
-            failure = None if plan is not None else self._blocked_message(g, bound)
+            failure = None if plan is not None else self._blocked_message(g, excluded)
         notes.extend(self._rate_notes(policy.uses_rates, search.expanded))
         return Outcome(tuple(plan or ()), (), failure, tuple(notes))
 
@@ -189,22 +193,45 @@ class Planner:
         )
 
     def _unreachable(self, g: int, excluded: frozenset[int], rounds: list[int]) -> Outcome:
-        leaves = analysis.dead_leaves(self.index, g, self.kitchen_ids, rounds, excluded)
-        goal = self.index.objects[g]
-        if leaves:
-            names = ", ".join(self.index.objects[i].describe() for i in leaves[:10])
-            more = f" and {len(leaves) - 10} more" if len(leaves) > 10 else ""
-            why = f"needs objects that are neither in the kitchen nor producible: {names}{more}"
-        else:
-            why = "every way of making it passes through itself (a cycle) or an excluded FU"
+        why = analysis.blockage(self.index, g, self.kitchen_ids, rounds, excluded)
         objs = self.index.objects
-        return Outcome((), tuple(objs[i] for i in leaves), f"goal {goal.describe()} cannot be made: {why}")
+        goal = objs[g]
+        parts = []
+        if why.leaves:
+            parts.append(
+                f"needs objects that are neither in the kitchen nor producible: {_names(objs, why.leaves)}"
+            )
+        for cyc in why.cycles[:3]:
+            if len(cyc) == 1:
+                parts.append(f"{objs[cyc[0]].describe()} is only made by FUs that need it already")
+            else:
+                parts.append(f"{_names(objs, cyc, 4)} are only made from each other (a cycle)")
+        if not parts:
+            parts.append("every way of making it needs an excluded FU")
+        return Outcome(
+            (),
+            tuple(objs[i] for i in why.leaves),
+            f"goal {goal.describe()} cannot be made: " + "; ".join(parts),
+        )
 
-    def _blocked_message(self, g: int, bound: int) -> str:
+    def _blocked_message(self, g: int, excluded: frozenset[int]) -> str:
+        """Reachable if nothing were used up, but no executable order: show where the AND-OR plan breaks."""
         goal = self.index.objects[g]
+        weights = unit_weights(self.index, self.rates, "steps")
+        _, best = knuth(self.index, weights, g, self.kitchen_ids, excluded)
+        units = self.index.foon.units
+        tree = [units[u] for u in extract_tree(self.index, best, g)]
+        chk = check_units(tree, self.kitchen, goal)
+        detail = ""
+        if not chk.ok and chk.failed_index is not None and chk.missing_input is not None:
+            fu = tree[chk.failed_index]
+            detail = (
+                f" (e.g. the shortest plan ignoring that breaks at step {chk.failed_index}, {fu.motion.name}:"
+                f" {chk.missing_input.describe()} was used up by an earlier step)"
+            )
         return (
-            f"goal {goal.describe()} is reachable ignoring consumption, but no executable order was "
-            "found: every plan needs an object that another step of it uses up"
+            f"goal {goal.describe()} can be reached only if used-up objects came back: no executable "
+            f"order found{detail}"
         )
 
     def _rate_notes(self, uses_rates: bool, expanded: Iterable[int]) -> tuple[str, ...]:
@@ -228,18 +255,28 @@ class Planner:
     def _tree(
         self, goal: FoonObject, method: str, semantics: str, objective: str | None, out: Outcome
     ) -> TaskTree:
-        units = self.index.foon.units
+        index = self.index
+        units = index.foon.units
         tree_units = tuple(units[u] for u in out.units)
+        g = index.obj_id.get(goal, -1)
+        w = walk(map(index.steps.__getitem__, out.units), self.kitchen_ids, g)
+        objs = index.objects
         if out.failure is not None:
             check = CheckResult(False, None, goal, False, out.failure)
         else:
-            check = check_units(tree_units, self.kitchen, goal)
+            mapped = Walk(
+                w.failed_index,
+                None if w.missing_input is None else objs[w.missing_input],
+                (),
+                w.goal_present or goal in self.kitchen,
+            )
+            check = check_result(tree_units, mapped, goal)
         return TaskTree(
             goal=goal,
             units=tree_units,
             method=method,
             semantics=semantics,
-            leaves=_leaves(tree_units, self.kitchen),
+            leaves=tuple(objs[i] for i in w.leaves),
             missing=out.missing,
             objective=objective,
             check=check,
@@ -249,16 +286,9 @@ class Planner:
         )
 
 
-def _leaves(units: Sequence[FunctionalUnit], kitchen: frozenset[FoonObject]) -> tuple[FoonObject, ...]:
-    """Kitchen items the tree takes from the kitchen, in order of first use."""
-    made: set[FoonObject] = set()
-    leaves: dict[FoonObject, None] = {}
-    for u in units:
-        for o in u.inputs:
-            if o in kitchen and o not in made:
-                leaves.setdefault(o)
-        made.update(u.outputs)
-    return tuple(leaves)
+def _names(objs: Sequence[FoonObject], ids: Sequence[int], n: int = 10) -> str:
+    shown = ", ".join(objs[i].describe() for i in ids[:n])
+    return shown + (f" and {len(ids) - n} more" if len(ids) > n else "")
 
 
 def retrieve(

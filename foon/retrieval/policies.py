@@ -40,7 +40,7 @@ class Ranking:
         self._index = index
         self._key = key
         self._ordered: dict[int, tuple[int, ...]] = {}
-        self._first: dict[int, int] = {}
+        self._first: list[int] | None = None
 
     def ordered(self, obj: int) -> tuple[int, ...]:
         r = self._ordered.get(obj)
@@ -50,19 +50,18 @@ class Ranking:
             self._ordered[obj] = r
         return r
 
-    def first(self, obj: int) -> int:
-        """The best producer (classic semantics); -1 when there is none."""
-        f = self._first.get(obj)
-        if f is None:
-            prods = self._index.producers[obj]
-            if not prods:
-                f = -1
-            elif self._key is None or len(prods) < 2:
-                f = prods[0]
-            else:
-                f = min(prods, key=self._key)  # min returns the first of equal keys: ties → FU order
-            self._first[obj] = f
-        return f
+    def firsts(self) -> list[int]:
+        """The best producer of every object (-1: none), for the classic search's inner loop.
+
+        ``min`` returns the first of equal keys, so ties keep FU order.
+        """
+        if self._first is None:
+            key = self._key
+            self._first = [
+                (-1 if not prods else prods[0] if key is None or len(prods) < 2 else min(prods, key=key))
+                for prods in self._index.producers
+            ]
+        return self._first
 
 
 def _fu_order(index: SearchIndex, rates: RateTable) -> SortKey | None:
