@@ -7,7 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from foon.errors import Diagnostic, FoonError
-from foon.parser import ParseResult, parse_file
+from foon.parser import ParseResult, parse_file, paused_gc
 from foon.universal import Foon
 
 
@@ -52,7 +52,8 @@ def load_foon(paths: Sequence[str | Path] = (), strict: bool = False) -> Foon:
     With no paths, the bundled example (:data:`foon.examples.FOON`). Every diagnostic of every
     file is kept on the result; ``strict`` turns the first into a :class:`FoonError`.
     """
-    return merge_results(parse_all(paths, strict))
+    with paused_gc():
+        return merge_results(parse_all(paths, strict))
 
 
 def merge_results(results: Sequence[ParseResult]) -> Foon:

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from operator import attrgetter
 from typing import Any
 
 CONTAINS = "contains"
@@ -51,16 +52,26 @@ class State:
     bracket: str | None = None
     args: tuple[str, ...] = ()
     id: int | None = field(default=None, compare=False)
+    _key: tuple[str, str, tuple[str, ...]] = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "name", norm(self.name))
-        object.__setattr__(self, "args", tuple(norm(a) for a in self.args))
+    def __init__(
+        self, name: str, bracket: str | None = None, args: tuple[str, ...] = (), id: int | None = None
+    ) -> None:
+        name = norm(name)
+        args = tuple(map(norm, args)) if args else ()
+        # identity key: a list argument is a multiset (sorted); "" stands for "no bracket" so
+        # that keys sort without comparing None with a string
+        key = (name, "{", tuple(sorted(args))) if bracket == "{" else (name, bracket or "", args)
+        _set = object.__setattr__
+        _set(self, "name", name)
+        _set(self, "bracket", bracket)
+        _set(self, "args", args)
+        _set(self, "id", id)
+        _set(self, "_key", key)
 
     @property
-    def key(self) -> tuple[str, str | None, tuple[str, ...]]:
-        if self.bracket == "{":
-            return (self.name, "{", tuple(sorted(self.args)))
-        return (self.name, self.bracket, self.args)
+    def key(self) -> tuple[str, str, tuple[str, ...]]:
+        return self._key
 
     def text(self) -> str:
         """Human form, e.g. ``contains {a,b}`` or ``in [bowl]``."""
@@ -72,6 +83,30 @@ class State:
 
 
 ObjectKey = tuple[str, tuple[Any, ...], tuple[str, ...], str | None]
+# What an object's states contribute to its identity: (sorted other-state keys, sorted
+# ingredient multiset, container).
+StatesIdentity = tuple[tuple[Any, ...], tuple[str, ...], str | None]
+
+
+def state_identity(states: Sequence[State]) -> StatesIdentity:
+    """The identity part of a state list: ``contains {…}`` gives ingredients (a multiset), the
+    first ``in […]`` the container; every other state counts with its argument."""
+    ingredients: list[str] = []
+    container: str | None = None
+    others = []
+    for s in states:
+        k = s._key
+        if k[1] == "{" and k[0] == CONTAINS:
+            ingredients.extend(s.args)
+        elif k[1] == "[" and k[0] == IN and container is None and s.args:
+            container = s.args[0]
+        else:
+            others.append(k)
+    if len(others) > 1:
+        others.sort()
+    if len(ingredients) > 1:
+        ingredients.sort()
+    return (tuple(others), tuple(ingredients), container)
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -91,22 +126,34 @@ class FoonObject:
     _key: ObjectKey = field(init=False, repr=False)
     _hash: int = field(init=False, repr=False)
 
-    def __post_init__(self) -> None:
-        label = norm(self.label)
-        object.__setattr__(self, "label", label)
-        ingredients: list[str] = []
-        container: str | None = None
-        others = []
-        for s in self.states:
-            if s.name == CONTAINS and s.bracket == "{":
-                ingredients.extend(s.args)
-            elif s.name == IN and s.bracket == "[" and container is None and s.args:
-                container = s.args[0]
-            else:
-                others.append(s.key)
-        key: ObjectKey = (label, tuple(sorted(others, key=repr)), tuple(sorted(ingredients)), container)
-        object.__setattr__(self, "_key", key)
-        object.__setattr__(self, "_hash", hash(key))
+    # A hand-written __init__ (dataclass keeps it): parsers build thousands of objects, and
+    # computing the identity key in one call is much cheaper than a generated __init__ plus
+    # __post_init__.
+    def __init__(
+        self,
+        label: str,
+        states: tuple[State, ...] = (),
+        moving: bool = False,
+        id: int | None = None,
+        marker: int | None = None,
+        goal_mark: bool = False,
+        identity: StatesIdentity | None = None,
+    ) -> None:
+        """``identity`` may pass ``state_identity(states)`` already computed (parsers cache it)."""
+        label = norm(label)
+        if type(states) is not tuple:
+            states = tuple(states)
+        others, ingredients, container = identity or state_identity(states)
+        key: ObjectKey = (label, others, ingredients, container)
+        _set = object.__setattr__
+        _set(self, "label", label)
+        _set(self, "states", states)
+        _set(self, "moving", moving)
+        _set(self, "id", id)
+        _set(self, "marker", marker)
+        _set(self, "goal_mark", goal_mark)
+        _set(self, "_key", key)
+        _set(self, "_hash", hash(key))
 
     # -- identity -------------------------------------------------------------------------
     def __eq__(self, other: object) -> bool:
@@ -211,20 +258,23 @@ class Motion:
     agent: str | None = None
     rate: float | None = None
 
+    _base: str = field(init=False, repr=False)
+
     def __post_init__(self) -> None:
         object.__setattr__(self, "name", norm(self.name))
+        object.__setattr__(self, "_base", motion_base(self.name))
 
     @property
     def base(self) -> str:
-        return motion_base(self.name)
+        return self._base
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, Motion):
             return NotImplemented
-        return self.base == other.base
+        return self._base == other._base
 
     def __hash__(self) -> int:
-        return hash(self.base)
+        return hash(self._base)
 
 
 @dataclass(frozen=True, slots=True)
@@ -234,9 +284,16 @@ class SourceRef:
     path: str
     line: int
 
+    def __init__(self, path: str, line: int) -> None:
+        object.__setattr__(self, "path", path)
+        object.__setattr__(self, "line", line)
+
+
+_hash_of = attrgetter("_hash")
+
 
 def _multiset_key(objs: Sequence[FoonObject]) -> tuple[int, ...]:
-    return tuple(sorted(o._hash for o in objs))
+    return tuple(sorted(map(_hash_of, objs)))
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -250,10 +307,25 @@ class FunctionalUnit:
     _key: tuple[Any, ...] = field(init=False, repr=False)
     _hash: int = field(init=False, repr=False)
 
-    def __post_init__(self) -> None:
-        key = (self.motion.base, _multiset_key(self.inputs), _multiset_key(self.outputs))
-        object.__setattr__(self, "_key", key)
-        object.__setattr__(self, "_hash", hash(key))
+    def __init__(
+        self,
+        inputs: tuple[FoonObject, ...],
+        motion: Motion,
+        outputs: tuple[FoonObject, ...],
+        source: SourceRef | None = None,
+    ) -> None:
+        if type(inputs) is not tuple:
+            inputs = tuple(inputs)
+        if type(outputs) is not tuple:
+            outputs = tuple(outputs)
+        key = (motion._base, tuple(sorted(map(_hash_of, inputs))), tuple(sorted(map(_hash_of, outputs))))
+        _set = object.__setattr__
+        _set(self, "inputs", inputs)
+        _set(self, "motion", motion)
+        _set(self, "outputs", outputs)
+        _set(self, "source", source)
+        _set(self, "_key", key)
+        _set(self, "_hash", hash(key))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, FunctionalUnit):

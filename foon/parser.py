@@ -23,12 +23,15 @@ Unambiguous variants are normalised silently: ``assumed``/``Assume`` → ``Assum
 
 from __future__ import annotations
 
+import gc
 import re
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
 from foon.errors import Diagnostic, FoonError
-from foon.model import FoonObject, FunctionalUnit, Motion, SourceRef, State
+from foon.model import FoonObject, FunctionalUnit, Motion, SourceRef, State, StatesIdentity, state_identity
 
 COURSE, SEED, LAB = "course", "seed", "lab"
 _DIALECTS = (COURSE, SEED, LAB)
@@ -36,6 +39,7 @@ _DIALECTS = (COURSE, SEED, LAB)
 AGENTS = {"robot": "Robot", "human": "Human"}
 ASSUMED = "Assumed"
 _FAST = frozenset("OSM#/")
+_BRACKETS = frozenset("{}[]")
 _BROKEN = Motion("?")
 _TIME = re.compile(r"\d+:[0-5]\d(?::[0-5]\d)?")
 
@@ -75,53 +79,58 @@ def _parse_flag(text: str) -> bool | None:
     return None
 
 
-def _parse_object_block(
-    lines: tuple[str, ...], state_cache: dict[str, tuple[State | None, tuple[tuple[str, str], ...]]]
-) -> tuple[FoonObject | None, list[_Problem], int]:
-    """Parse an ``O`` line and its ``S`` lines. Returns (object or None, problems, dialect level).
+# Cached parse of one O line: label, moving, id, marker, goal mark, problems (message,
+# severity), dialect level, fatal.
+_Head = tuple[str, bool, int | None, int | None, bool, tuple[tuple[str, str], ...], int, bool]
+# Cached parse of one S line (raw text): state or None, problems, dialect level. A blank or
+# comment line gives (None, (), 0).
+_StateHit = tuple[State | None, tuple[tuple[str, str], ...], int]
 
-    The dialect level is 0 (course), 1 (flags/markers/goal marks: seed) or 2 (IDs: lab).
-    """
-    problems: list[_Problem] = []
-    level = 0
-    head = lines[0]
+
+def _parse_head(head: str) -> _Head:
+    """Parse an ``O`` line (see the module docstring for what is an error)."""
+    problems: list[tuple[str, str]] = []
     fields = _split(head)
     ok, oid = _node_id(fields[0], "O")
-    if not ok:  # the main loop only hands over lines starting with "O"
-        return None, [(0, "unrecognised line (expected 'O[ID] TAB label')", head, _ERROR)], 0
-    if oid is not None:
-        level = 2
+    if not ok:
+        return (
+            "",
+            False,
+            None,
+            None,
+            False,
+            (("unrecognised line (expected 'O[ID] TAB label')", _ERROR),),
+            0,
+            True,
+        )
+    level = 2 if oid is not None else 0
     goal = False
-    if any(f == "!" for f in fields[2:]):
-        goal = True
-        fields = [f for i, f in enumerate(fields) if i < 2 or f != "!"]
+    if "!" in head:
+        if "!" in fields[2:]:
+            goal = True
+            fields = [f for i, f in enumerate(fields) if i < 2 or f != "!"]
+        if len(fields) > 1 and (fields[1].startswith("!") or fields[1].endswith("!")):
+            goal = True
+            fields[1] = fields[1].strip("!").strip()
+        if goal:
+            level = max(level, 1)
     label = fields[1] if len(fields) > 1 else ""
-    if label.startswith("!") or label.endswith("!"):
-        goal = True
-        label = label.strip("!").strip()
-    if goal:
-        level = max(level, 1)
     moving = False
     marker: int | None = None
     fatal = False
     if not label:
-        problems.append((0, "object line without a label", head, _ERROR))
+        problems.append(("object line without a label", _ERROR))
         fatal = True
     if len(fields) > 4:
         problems.append(
-            (
-                0,
-                "object line has too many fields (expected 'O[ID] TAB label [TAB flag [TAB marker]]')",
-                head,
-                _ERROR,
-            )
+            ("object line has too many fields (expected 'O[ID] TAB label [TAB flag [TAB marker]]')", _ERROR)
         )
         fatal = True
     if len(fields) >= 3:
         level = max(level, 1)
         flag = _parse_flag(fields[2])
         if flag is None:
-            problems.append((0, f"bad motion flag {fields[2]!r} (expected 0 or 1)", head, _ERROR))
+            problems.append((f"bad motion flag {fields[2]!r} (expected 0 or 1)", _ERROR))
             fatal = True
         else:
             moving = flag
@@ -130,35 +139,82 @@ def _parse_object_block(
         if m.isascii() and m.isdigit():
             marker = int(m)
         else:
-            problems.append((0, f"bad category marker {m!r} (expected a number)", head, _ERROR))
+            problems.append((f"bad category marker {m!r} (expected a number)", _ERROR))
             fatal = True
+    return (label, moving, oid, marker, goal, tuple(problems), level, fatal)
+
+
+# Cached parse of the S lines of a block (their text): states, their identity part, problems
+# (offset from the O line, message, text, severity), dialect level, fatal.
+_Body = tuple[tuple[State, ...], StatesIdentity, tuple[_Problem, ...], int, bool]
+
+
+def _parse_body(body: str, state_cache: dict[str, _StateHit]) -> _Body:
+    """Parse the lines of a block after its ``O`` line."""
+    problems: list[_Problem] = []
     states: list[State] = []
-    for off in range(1, len(lines)):
-        line = lines[off]
-        s = line.strip()
-        if not s or s[0] == "#":
-            continue
-        hit = state_cache.get(s)
+    level = 0
+    fatal = False
+    for off, line in enumerate(body.split("\n"), 1):
+        hit = state_cache.get(line)
         if hit is None:
-            hit = state_cache[s] = _parse_state(s)
-        st, found = hit
-        for msg, sev in found:
-            problems.append((off, msg, s, sev))
+            hit = state_cache[line] = _parse_state(line)
+        st, found, lvl = hit
+        if found:
+            for msg, sev in found:
+                problems.append((off, msg, line.strip(), sev))
         if st is None:
-            fatal = True
+            fatal = fatal or bool(found)
             continue
-        if st.id is not None:
-            level = 2
+        if lvl > level:
+            level = lvl
         states.append(st)
-    if fatal:
-        return None, problems, level
-    obj = FoonObject(label, tuple(states), moving=moving, id=oid, marker=marker, goal_mark=goal)
-    return obj, problems, level
+    sts = tuple(states)
+    return sts, state_identity(sts), tuple(problems), level, fatal
 
 
-def _parse_state(line: str) -> tuple[State | None, tuple[tuple[str, str], ...]]:
-    """One (trimmed) ``S`` line → (state or None, problems as (message, severity)); cacheable."""
+_NO_BODY: _Body = ((), state_identity(()), (), 0, False)
+
+
+def _parse_object_block(
+    key: str, heads: dict[str, _Head], bodies: dict[str, _Body], state_cache: dict[str, _StateHit]
+) -> tuple[FoonObject | None, list[_Problem], int]:
+    """Parse a block: ``key`` is its text without the leading ``O`` of its ``O`` line.
+
+    Returns (object or None, problems, dialect level): 0 course, 1 flags/markers/goal marks
+    (seed), 2 IDs (lab).
+    """
+    head, nl, body = key.partition("\n")
+    h = heads.get(head)
+    if h is None:
+        h = heads[head] = _parse_head("O" + head)
+    label, moving, oid, marker, goal, found, level, fatal = h
+    if nl:
+        b = bodies.get(body)
+        if b is None:
+            b = bodies[body] = _parse_body(body, state_cache)
+    else:
+        b = _NO_BODY
+    states, identity, body_problems, body_level, body_fatal = b
+    problems: list[_Problem] = [(0, msg, "O" + head, sev) for msg, sev in found] if found else []
+    if body_problems:
+        problems.extend(body_problems)
+    if fatal or body_fatal:
+        return None, problems, max(level, body_level)
+    obj = FoonObject(label, states, moving, oid, marker, goal, identity)
+    return obj, problems, max(level, body_level)
+
+
+def _parse_state(line: str) -> _StateHit:
+    """One line of an object block → (state or None, problems, dialect level); cacheable."""
+    st, problems = _parse_state_line(line.strip())
+    return st, problems, 2 if st is not None and st.id is not None else 0
+
+
+def _parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], ...]]:
     problems: list[tuple[str, str]] = []
+    if not line or line[0] == "#":
+        return None, ()
     fields = _split(line)
     ok, sid = _node_id(fields[0], "S")
     if not ok:
@@ -173,7 +229,7 @@ def _parse_state(line: str) -> tuple[State | None, tuple[tuple[str, str], ...]]:
         cut = min(i for i in (name.find("{"), name.find("[")) if i >= 0)
         fields = [fields[0], name[:cut].strip(), name[cut:]]
         name = fields[1]
-    if not name or any(c in name for c in "{}[]"):
+    if not name or not _BRACKETS.isdisjoint(name):
         problems.append(("brackets in a state name (the argument goes in its own TAB field)", _ERROR))
         return None, tuple(problems)
     if len(fields) == 2:
@@ -184,19 +240,19 @@ def _parse_state(line: str) -> tuple[State | None, tuple[tuple[str, str], ...]]:
     arg = fields[2]
     if len(arg) >= 2 and arg[0] == "{" and arg[-1] == "}":
         inner = arg[1:-1]
-        if any(c in inner for c in "{}[]"):
+        if not _BRACKETS.isdisjoint(inner):
             problems.append(("malformed ingredient list", _ERROR))
             return None, tuple(problems)
-        items = [a.strip() for a in inner.split(",")] if inner.strip() else []
+        items = list(map(str.strip, inner.split(","))) if inner.strip() else []
         if len(items) > 1 and not items[-1]:
             items.pop()  # a trailing comma: ``{a,b,}``
-        if any(not a for a in items):
+        if "" in items:
             problems.append(("empty item in an ingredient list (ignored)", _WARNING))
             items = [a for a in items if a]
         return State(name, "{", tuple(items), sid), tuple(problems)
     if len(arg) >= 2 and arg[0] == "[" and arg[-1] == "]":
         inner = arg[1:-1].strip()
-        if any(c in inner for c in "{}[]"):
+        if not _BRACKETS.isdisjoint(inner):
             problems.append(("malformed related object", _ERROR))
             return None, tuple(problems)
         if not inner:
@@ -300,7 +356,7 @@ class _Unit:
 class _Parser:
     """One file's parse: caches, the units kept and the diagnostics.
 
-    :meth:`unit_fast` reads a unit that has only ``O``/``S``/``M`` lines with C-level string
+    :meth:`text` reads a unit that has only ``O``/``S``/``M`` lines with C-level string
     splits; anything unusual (a comment, a blank line, a defect, a missing part) makes it hand the
     unit to :meth:`lines_slow`, the line-by-line reader that produces every diagnostic. Both use the
     same block and motion parsers and caches, so they build the same units.
@@ -312,7 +368,11 @@ class _Parser:
         self.diags: list[Diagnostic] = []
         self.blocks: dict[str, tuple[FoonObject | None, list[_Problem], int]] = {}
         self.motions: dict[str, tuple[Motion | None, list[_Problem], int]] = {}
-        self.states: dict[str, tuple[State | None, tuple[tuple[str, str], ...]]] = {}
+        self.states: dict[str, _StateHit] = {}
+        self.heads: dict[str, _Head] = {}
+        self.bodies: dict[str, _Body] = {}
+        self.good: dict[str, FoonObject] = {}  # blocks without problems (the fast path's cache)
+        self.good_motions: dict[str, Motion] = {}  # M lines without problems, by text after "M"
         self.level = 0
 
     # -- cached pieces ------------------------------------------------------------------------
@@ -320,10 +380,35 @@ class _Parser:
         """``key`` is a block's text without its leading ``O``."""
         hit = self.blocks.get(key)
         if hit is None:
-            hit = self.blocks[key] = _parse_object_block(tuple(("O" + key).split("\n")), self.states)
+            hit = self.blocks[key] = _parse_object_block(key, self.heads, self.bodies, self.states)
             if hit[2] > self.level:
                 self.level = hit[2]
         return hit
+
+    def good_block(self, key: str) -> FoonObject | None:
+        """The object of a block without problems (cached in ``self.good``), else None."""
+        obj = self.good.get(key)
+        if obj is None:
+            hit = self.blocks.get(key)
+            if hit is None:
+                hit = self.blocks[key] = _parse_object_block(key, self.heads, self.bodies, self.states)
+                if hit[2] > self.level:
+                    self.level = hit[2]
+            obj = hit[0]
+            if obj is None or hit[1]:
+                return None
+            self.good[key] = obj
+        return obj
+
+    def good_motion(self, tail: str) -> Motion | None:
+        """The motion of ``"M" + tail`` if it has no problems, else None."""
+        m = self.good_motions.get(tail)
+        if m is None:
+            m, problems, _ = self.motion("M" + tail)
+            if m is None or problems:
+                return None
+            self.good_motions[tail] = m
+        return m
 
     def motion(self, line: str) -> tuple[Motion | None, list[_Problem], int]:
         hit = self.motions.get(line)
@@ -345,51 +430,60 @@ class _Parser:
     def text(self, text: str) -> None:
         if "\r" in text:
             text = text.replace("\r\n", "\n").replace("\r", "\n")
-        parts = ("\n" + text).split("\n//")
+        text = "\n" + text.rstrip("\n")  # trailing blank lines are ignorable; "\n" starts line 1
+        parts = text.split("\n//")
         # every part after the first must start where its separator line ended
         if any(p and p[0] != "\n" for p in parts[1:]):
-            self.lines_slow(text.split("\n"), 1)
+            self.lines_slow(text.split("\n")[1:], 1)
             return
-        base = 0  # newlines of "\n" + text before the current part
-        fast = self.unit_fast
-        for p in parts:
-            if not fast(p, base):
-                self.lines_slow(p.split("\n")[1:], base + 1)
-            base += p.count("\n") + 1
-
-    def unit_fast(self, p: str, base: int) -> bool:
-        """Read part ``p`` (one unit, starting with a newline) if it is plain; False to read it slowly."""
-        if len(p) < 2:
-            return True  # nothing between two separators (or after the last)
-        if p[1] != "O" or p.count("\nM") != 1:
-            return False
-        n = p.count("\n")
-        if p.count("\nO") + p.count("\nS") + 1 != n:
-            return False
-        ins, _, rest = p.partition("\nM")
-        mtail, _, outs = rest.partition("\n")
-        if outs[:1] != "O":
-            return False
-        motion, problems, _ = self.motion("M" + mtail)
-        if motion is None or problems:
-            return False
-        block = self.block
-        inputs = []
-        for b in ins[2:].split("\nO"):
-            obj, problems, _ = block(b)
-            if obj is None or problems:
-                return False
-            inputs.append(obj)
-        outputs = []
-        for b in outs[1:].split("\nO"):
-            obj, problems, _ = block(b)
-            if obj is None or problems:
-                return False
-            outputs.append(obj)
-        self.units.append(
-            FunctionalUnit(tuple(inputs), motion, tuple(outputs), SourceRef(self.path, base + 1))
+        # Fast path, per unit: C-level splits and dict lookups. A part qualifies when every line
+        # starts with O, S or M, its first line is an O line, it has one M line followed by an O
+        # line, and every block and the M line parsed without a problem. Otherwise (comments,
+        # blank lines, defects, no outputs...) it goes to the line-by-line reader. When all
+        # lines after the first separator start with O, S, M or are "//" (one count over the
+        # text), the per-part line check is skipped for those parts.
+        cut = len(parts[0])
+        plain_tail = text.count("\n", cut) == (
+            text.count("\nO", cut) + text.count("\nS", cut) + text.count("\nM", cut) + len(parts) - 1
         )
-        return True
+        good = self.good.get
+        good_block = self.good_block
+        motions = self.good_motions.get
+        good_motion = self.good_motion
+        units = self.units
+        path = self.path
+        unit = FunctionalUnit
+        ref = SourceRef
+        base = 0  # newlines of the text before the current part
+        first = True
+        for p in parts:
+            n = p.count("\n")
+            if (
+                n
+                and p[1:2] == "O"
+                and ((plain_tail and not first) or p.count("\nO") + p.count("\nS") + p.count("\nM") == n)
+            ):
+                ins, sep, rest = p.partition("\nM")
+                mtail, _, outs = rest.partition("\n")
+                if sep and outs[:1] == "O" and "\nM" not in outs:
+                    motion = motions(mtail) or good_motion(mtail)
+                    in_keys = ins[2:].split("\nO")
+                    out_keys = outs[1:].split("\nO")
+                    inputs = tuple(map(good, in_keys))
+                    if not all(inputs):
+                        inputs = tuple(map(good_block, in_keys))
+                    outputs = tuple(map(good, out_keys))
+                    if not all(outputs):
+                        outputs = tuple(map(good_block, out_keys))
+                    if motion is not None and all(inputs) and all(outputs):
+                        units.append(unit(inputs, motion, outputs, ref(path, base + 1)))
+                        base += n + 1
+                        first = False
+                        continue
+            if len(p) > 1:
+                self.lines_slow(p.split("\n")[1:], base + 1)
+            base += n + 1
+            first = False
 
     def lines_slow(self, lines: list[str], first: int) -> None:
         """The reference reader: ``lines`` start at line number ``first``; reports every defect."""
@@ -482,10 +576,27 @@ class _Parser:
         finish_unit()
 
 
+@contextmanager
+def paused_gc() -> Iterator[None]:
+    """Pause the cyclic garbage collector while building many small acyclic objects.
+
+    Parsing allocates tens of thousands of tuples and nodes and no cycles; generation scans
+    triggered by those allocations would cost more than the parse itself.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
+
+
 def parse_text(text: str, path: str = "<string>") -> ParseResult:
     """Parse FOON text. Never raises for bad content: every defect is a diagnostic."""
     p = _Parser(path)
-    p.text(text)
+    with paused_gc():
+        p.text(text)
     diags = sorted(p.diags, key=lambda d: d.line)
     return ParseResult(path, tuple(p.units), tuple(diags), _DIALECTS[p.level])
 

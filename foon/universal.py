@@ -34,23 +34,23 @@ class Foon:
         diagnostics: Iterable[Diagnostic] = (),
         sources: Iterable[str] = (),
     ) -> Foon:
-        seen: set[FunctionalUnit] = set()
-        kept: list[FunctionalUnit] = []
-        read = 0
-        for u in units:
-            read += 1
-            if u in seen:
-                continue
-            seen.add(u)
-            kept.append(u)
+        all_units = units if isinstance(units, (list, tuple)) else list(units)
+        kept = list(dict.fromkeys(all_units))  # first occurrence wins, in order (one hash each)
+        read = len(all_units)
         producers: dict[FoonObject, list[int]] = {}
         consumers: dict[FoonObject, list[int]] = {}
+        pset = producers.setdefault
+        cset = consumers.setdefault
         for i, u in enumerate(kept):
-            for o in dict.fromkeys(u.outputs):  # an object listed twice is produced once
-                if not o.is_bare:  # a bare tool (no states) produces nothing
-                    producers.setdefault(o, []).append(i)
-            for o in dict.fromkeys(u.inputs):
-                consumers.setdefault(o, []).append(i)
+            for o in u.outputs:
+                if o.states:  # a bare tool (no states) produces nothing
+                    lst = pset(o, [])
+                    if not lst or lst[-1] != i:  # an object listed twice is produced once
+                        lst.append(i)
+            for o in u.inputs:
+                lst = cset(o, [])
+                if not lst or lst[-1] != i:
+                    lst.append(i)
         return cls(
             units=tuple(kept),
             producers={k: tuple(v) for k, v in producers.items()},
