@@ -15,7 +15,12 @@ import sys
 from foon import __version__
 from foon.errors import FoonError
 
-COMMANDS: tuple[str, ...] = ("executor.commands.diff", "foon.commands.info")
+COMMANDS: tuple[str, ...] = (
+    "executor.commands.diff",
+    "foon.commands.info",
+    "foon.commands.retrieve",
+    "foon.commands.check",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -182,6 +182,49 @@ class TaskTree:
             "score": self.score,
         }
 
+    def to_foon_text(self, dialect: str = "course") -> str:
+        """The tree's FUs, in execution order, as FOON text (:func:`foon.writer.dumps_units`)."""
+        from foon.writer import dumps_units
+
+        return dumps_units(self.units, dialect)
+
+    def to_dot(self) -> str:
+        """Graphviz: objects as ellipses (kitchen leaves green, goal bold, missing red), FUs as boxes."""
+        leaves, missing = set(self.leaves), set(self.missing)
+        ids: dict[FoonObject, str] = {}
+        lines = [
+            "digraph task_tree {",
+            "  rankdir=LR;",
+            f'  label="{_dot_escape(self.goal.describe())} [{self.method}, {self.semantics}]";',
+            "  node [fontname=Helvetica, fontsize=10];",
+        ]
+
+        def node(o: FoonObject) -> str:
+            if o not in ids:
+                ids[o] = f"o{len(ids)}"
+                style = ["shape=ellipse"]
+                if o == self.goal:
+                    style.append("penwidth=2.5")
+                if o in leaves:
+                    style.append('style=filled, fillcolor="#d9f2d9"')
+                if o in missing:
+                    style.append('style=filled, fillcolor="#f7d4d4"')
+                lines.append(f'  {ids[o]} [label="{_dot_escape(o.describe())}", {", ".join(style)}];')
+            return ids[o]
+
+        for i, u in enumerate(self.units):
+            bad = not self.check.ok and self.check.failed_index == i
+            color = ', color="#c0392b", penwidth=2' if bad else ""
+            lines.append(f'  u{i} [shape=box, label="{i}: {_dot_escape(u.motion.name)}"{color}];')
+            for o in dict.fromkeys(u.inputs):
+                lines.append(f"  {node(o)} -> u{i};")
+            for o in dict.fromkeys(u.outputs):
+                lines.append(f"  u{i} -> {node(o)};")
+        if not self.units:
+            node(self.goal)
+        lines.append("}")
+        return "\n".join(lines) + "\n"
+
     def dumps(self) -> str:
         return json.dumps(self.to_json(), indent=2, sort_keys=False) + "\n"
 
@@ -213,6 +256,10 @@ class TaskTree:
             )
         except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise FoonError(f"malformed task tree: {e!r}", path, 1) from None
+
+
+def _dot_escape(text: str) -> str:
+    return text.replace("\\", "\\\\").replace('"', '\\"')
 
 
 def unit_to_json(u: FunctionalUnit) -> dict[str, Any]:
