@@ -9,8 +9,11 @@ on a CPU).
 
 from __future__ import annotations
 
-import io
 import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless: must precede the first mujoco import
+
+import io
 from dataclasses import dataclass
 
 import mujoco
