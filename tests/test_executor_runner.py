@@ -253,7 +253,7 @@ def test_camera_frames_when_gl_is_available() -> None:
         pytest.skip(why)
     cam.close()
     tree = tree_for("whipped cream", "optimal")
-    res, events = run(tree, success="always", camera=True, camera_size=(160, 120), camera_hz=2.0)
+    _, events = run(tree, success="always", camera=True, camera_size=(160, 120), camera_hz=2.0)
     frames = [e for e in events if isinstance(e, CameraFrame)]
     assert frames and all(f.jpeg[:2] == b"\xff\xd8" for f in frames)
     assert (frames[0].width, frames[0].height) == (160, 120)
