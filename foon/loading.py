@@ -7,22 +7,13 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from foon.errors import Diagnostic, FoonError
-from foon.parser import ParseResult, parse_file, paused_gc
+from foon.parser import ParseResult, parse_file, paused_gc, read_bytes
 from foon.universal import Foon
 
 
 def file_digest(path: str | Path) -> str:
-    """SHA-256 of the file's bytes, as hex."""
-    p = Path(path)
-    if p.is_dir():
-        raise FoonError("is a directory, not a file", str(path))
-    try:
-        with p.open("rb") as f:
-            return hashlib.file_digest(f, "sha256").hexdigest()
-    except FileNotFoundError:
-        raise FoonError("no such file", str(path)) from None
-    except OSError as e:
-        raise FoonError(f"cannot read file ({e.strerror or e})", str(path)) from None
+    """SHA-256 of the file's bytes, as hex (``FoonError`` for a directory or missing file)."""
+    return hashlib.sha256(read_bytes(path)).hexdigest()
 
 
 def default_paths() -> tuple[Path, ...]:

@@ -609,18 +609,8 @@ def parse_text_slow(text: str, path: str = "<string>") -> ParseResult:
     return ParseResult(path, tuple(p.units), tuple(diags), _DIALECTS[p.level])
 
 
-def read_text(path: str | Path) -> str:
-    """Read a FOON or companion file as UTF-8 text; ``FoonError`` naming the file (and line) otherwise."""
-    p = Path(path)
-    name = str(path)
-    if p.is_dir():
-        raise FoonError("is a directory, not a file", name)
-    try:
-        data = p.read_bytes()
-    except FileNotFoundError:
-        raise FoonError("no such file", name) from None
-    except OSError as e:
-        raise FoonError(f"cannot read file ({e.strerror or e})", name) from None
+def decode_text(data: bytes, name: str) -> str:
+    """Bytes of a text file → str; ``FoonError`` naming the file and line for empty or binary data."""
     if not data.strip():
         raise FoonError("empty file", name)
     if b"\x00" in data:
@@ -630,16 +620,39 @@ def read_text(path: str | Path) -> str:
         text = data.decode("utf-8")
     except UnicodeDecodeError as e:
         line = data[: e.start].count(b"\n") + 1
-        raise FoonError(f"invalid UTF-8 at byte {e.start}", name, line) from None
+        raise FoonError(f"invalid UTF-8 at byte {e.start}: not a text file", name, line) from None
     if text.startswith("\ufeff"):
         text = text[1:]
     return text
 
 
+def read_bytes(path: str | Path) -> bytes:
+    """A file's bytes; ``FoonError`` naming it for a directory or a missing/unreadable file."""
+    p = Path(path)
+    name = str(path)
+    if p.is_dir():
+        raise FoonError("is a directory, not a file", name)
+    try:
+        return p.read_bytes()
+    except FileNotFoundError:
+        raise FoonError("no such file", name) from None
+    except OSError as e:
+        raise FoonError(f"cannot read file ({e.strerror or e})", name) from None
+
+
+def read_text(path: str | Path) -> str:
+    """Read a FOON or companion file as UTF-8 text; ``FoonError`` naming the file (and line) otherwise."""
+    return decode_text(read_bytes(path), str(path))
+
+
+def parse_bytes(data: bytes, path: str = "<bytes>") -> ParseResult:
+    """Parse the bytes of a FOON file (what :func:`parse_file` does after reading it)."""
+    res = parse_text(decode_text(data, path), path)
+    if not res.units and not res.diagnostics:
+        raise FoonError("no functional units in file", path)
+    return res
+
+
 def parse_file(path: str | Path) -> ParseResult:
     """Parse one FOON file. ``FoonError`` for a directory, a missing/unreadable or empty file, binary data."""
-    text = read_text(path)
-    res = parse_text(text, str(path))
-    if not res.units and not res.diagnostics:
-        raise FoonError("no functional units in file", str(path))
-    return res
+    return parse_bytes(read_bytes(path), str(path))
