@@ -1,0 +1,89 @@
+"""Task trees: the check, leaves, JSON round trip, FOON text and dot output."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from test_retrieval_helpers import fu, kitchen, obj
+
+from foon.errors import FoonError
+from foon.parser import parse_text
+from foon.retrieval import retrieve
+from foon.tasktree import TaskTree, apply_unit, check_units, walk_units
+from foon.universal import Foon
+
+CHAIN = (
+    fu(["bowl:empty", "flour"], "pour", ["bowl{flour}"]),
+    fu(["bowl{flour}", "egg"], "pour", ["bowl{egg,flour}"]),
+    fu(["bowl{egg,flour}", "whisk!"], "mix", ["batter@bowl", "whisk!"]),
+)
+
+
+def test_check_passes_and_lists_leaves_in_order_of_use() -> None:
+    k = kitchen("bowl:empty", "flour", "egg", "whisk!", "spoon")
+    r = check_units(CHAIN, k, obj("batter@bowl"))
+    assert r.ok and r.failed_index is None and r.message == "executable"
+    assert walk_units(CHAIN, k).leaves == tuple(kitchen("bowl:empty", "flour", "egg", "whisk!"))
+
+
+def test_check_names_the_first_fu_that_cannot_run_and_its_input() -> None:
+    r = check_units(CHAIN, kitchen("bowl:empty", "flour"), obj("batter@bowl"))
+    assert not r.ok and r.failed_index == 1 and r.missing_input == obj("egg")
+    assert r.message == "FU 1 (pour) cannot run: input egg (s) is not present"
+    assert not r.goal_made
+
+
+def test_replaced_inputs_are_gone() -> None:
+    """The bowl's label reappears among the outputs: the empty bowl is used up by FU 0."""
+    again = (*CHAIN[:1], fu(["bowl:empty", "egg"], "pour", ["bowl{egg}"]))
+    r = check_units(again, kitchen("bowl:empty", "flour", "egg"))
+    assert not r.ok and r.failed_index == 1 and r.missing_input == obj("bowl:empty")
+    present = set(kitchen("bowl:empty", "flour"))
+    apply_unit(present, CHAIN[0])
+    assert present == {obj("bowl{flour}"), obj("flour")}  # flour's label is not among the outputs
+
+
+def test_goal_not_made_and_kitchen_not_mutated() -> None:
+    k = frozenset(kitchen("bowl:empty", "flour", "egg", "whisk!"))
+    r = check_units(CHAIN[:2], k, obj("batter@bowl"))
+    assert not r.ok and r.failed_index is None and "is not made by the tree" in r.message
+    assert obj("bowl:empty") in k
+    assert check_units([], k, obj("egg")).ok  # the goal is in the kitchen
+
+
+def _tree() -> TaskTree:
+    f = Foon.from_units(CHAIN)
+    return retrieve(f, obj("batter@bowl"), kitchen("bowl:empty", "flour", "egg", "whisk!"), "optimal")
+
+
+def test_json_round_trip() -> None:
+    t = _tree()
+    back = TaskTree.from_json(json.loads(t.dumps()))
+    assert back.units == t.units and back.goal == t.goal and back.leaves == t.leaves
+    assert back.check == t.check and back.score == pytest.approx(t.score) and back.notes == t.notes
+    assert back.to_json() == t.to_json()
+
+
+def test_json_errors_are_foon_errors() -> None:
+    with pytest.raises(FoonError, match="not a task tree"):
+        TaskTree.from_json({"format": "x"}, "t.json")
+    d = _tree().to_json()
+    del d["units"][0]["motion"]
+    with pytest.raises(FoonError, match="malformed task tree"):
+        TaskTree.from_json(d, "t.json")
+
+
+def test_foon_text_parses_back_to_the_same_units() -> None:
+    t = _tree()
+    res = parse_text(t.to_foon_text(), "tree.txt")
+    assert res.diagnostics == () and res.units == t.units
+
+
+def test_dot_has_every_unit_and_escapes_quotes() -> None:
+    t = _tree()
+    dot = t.to_dot()
+    assert dot.startswith("digraph task_tree {") and dot.rstrip().endswith("}")
+    assert dot.count("shape=box") == len(t.units) == 3
+    odd = TaskTree(obj('say "hi"'), (), "h1", "strict")
+    assert 'label="say \\"hi\\" (s)"' in odd.to_dot()
