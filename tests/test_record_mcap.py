@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from jsonschema import Draft202012Validator
 from mcap.exceptions import McapError
@@ -20,7 +21,7 @@ from record_events import finished_motions, make_events
 
 from executor.events import FUFinished
 from executor.record import layout as L
-from executor.record.mcap_sink import McapSink
+from executor.record.mcap_sink import McapSink, TfEncoder, _dumps, frame_transforms
 from executor.record.schemas import SCHEMA_DIR, load_schema, schema_bytes
 
 RERUN = Path(sys.executable).parent / "rerun"
@@ -237,7 +238,7 @@ SLOW_WRITER = """
 import sys, time
 sys.path.insert(0, {tests!r})
 from record_events import make_events
-from executor.record.mcap_sink import McapSink
+from executor.record.mcap_sink import McapSink, TfEncoder, _dumps, frame_transforms
 sink = McapSink(sys.argv[1])
 for e in make_events(seed=1):
     sink.handle(e)
@@ -267,3 +268,20 @@ def test_sigkill_mid_run_leaves_the_finished_fus(tmp_path: Path) -> None:
     got, truncated = recover(path)
     assert truncated
     assert [(d["index"], d["outcome"]) for d in got] == [(0, "succeeded"), (1, "succeeded")]
+
+
+def test_tf_encoder_is_byte_identical_to_the_json_form() -> None:
+    """Fast path == reference path, including resting bodies, -0.0 vs 0.0 and across batches."""
+    rng = np.random.default_rng(0)
+    names = ("table", 'we"ird %s name', "gripper")
+    enc = TfEncoder(names)
+    for batch in range(3):
+        pos = np.repeat(rng.normal(size=(1, 3, 3)), 5, axis=0)
+        pos[2:, 2] += rng.normal(size=(3, 3))  # only the gripper moves after sample 2
+        pos[3, 0, 0] = -0.0 if batch else 0.0
+        quat = np.tile([0.0, 0.0, 0.0, 1.0], (5, 3, 1))
+        t = np.arange(5, dtype=np.int64) * 20_000_000 + batch * 10**9 + 7
+        got = enc.encode(t, pos, quat)
+        want = [_dumps(frame_transforms(names, int(t[k]), pos[k], quat[k])).encode() for k in range(5)]
+        assert got == want
+        assert json.loads(got[0])["transforms"][1]["child_frame_id"] == names[1]

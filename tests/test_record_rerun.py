@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 import subprocess
 import sys
 from pathlib import Path
@@ -122,3 +124,21 @@ def test_same_seed_compares_equal_unordered(tmp_path: Path) -> None:
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     c = write(tmp_path / "c.rrd", make_events(seed=9, fail_index=1), run_id="c")
     assert rerun_cli("rrd", "compare", "--unordered", str(a), str(c)).returncode != 0
+
+
+def test_resting_bodies_send_only_the_samples_where_they_moved(tmp_path: Path) -> None:
+    events = make_events(seed=1)
+    for k, e in enumerate(events):
+        if e.kind == "pose_batch":
+            pos = e.positions.copy()
+            pos[:, 0] = pos[0, 0]  # the table rests through the batch
+            events[k] = dataclasses.replace(e, positions=pos)
+    batches = [e for e in events if e.kind == "pose_batch"]
+    path = write(tmp_path / "rest.rrd", events)
+    table = [r for r in rows(path, "scene/table") if r.get("Transform3D:translation")]
+    moved = 1 + sum(
+        int((b.positions[0, 0] != a.positions[-1, 0]).any()) for a, b in itertools.pairwise(batches)
+    )
+    assert len(table) == moved < len(batches) + 1
+    knife = [r for r in rows(path, "scene/obj02_knife") if r.get("Transform3D:translation")]
+    assert len(knife) == sum(len(b.sim_ns) for b in batches)

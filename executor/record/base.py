@@ -13,6 +13,8 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any
 
+import numpy as np
+
 from executor.events import Event, EventSink, deterministic_dict
 
 
@@ -25,6 +27,24 @@ def foxglove_time(ns: int) -> dict[str, int]:
     """Integer nanoseconds as a Foxglove ``{sec, nsec}`` time."""
     sec, nsec = divmod(int(ns), 1_000_000_000)
     return {"sec": sec, "nsec": nsec}
+
+
+def pose_changes(
+    last: np.ndarray | None, positions: np.ndarray, quats_xyzw: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Which body poses of a :class:`PoseBatch` differ (bit for bit) from the sample before.
+
+    Returns ``(values, changed, last)``: ``values`` (T, N, 7) float64 translation + quaternion,
+    ``changed`` (T, N) bool — every body counts as changed in the first sample when ``last`` is
+    None — and the bits of the batch's final sample, to pass as ``last`` with the next batch.
+    Most bodies rest most of the time; the sinks format or send only what moved.
+    """
+    values = np.concatenate([positions, quats_xyzw], axis=2).astype(np.float64, copy=False)
+    bits = values.view(np.int64)
+    changed = np.empty(bits.shape[:2], dtype=bool)
+    changed[0] = True if last is None else (bits[0] != last).any(axis=1)
+    changed[1:] = (bits[1:] != bits[:-1]).any(axis=2)
+    return values, changed, bits[-1].copy()
 
 
 class Recorder:

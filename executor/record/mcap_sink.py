@@ -15,9 +15,11 @@ from __future__ import annotations
 
 import base64
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import IO, Any
 
+import numpy as np
 from mcap.writer import CompressionType, Writer
 
 from executor.events import (
@@ -35,7 +37,7 @@ from executor.events import (
     TaskTreeReady,
 )
 from executor.record import layout as L
-from executor.record.base import Recorder, foxglove_time
+from executor.record.base import Recorder, foxglove_time, pose_changes
 from executor.record.schemas import SCHEMA_ENCODING, schema_bytes
 
 LOG_LEVELS = {"debug": 1, "info": 2, "warning": 3, "error": 4, "fatal": 5}
@@ -77,6 +79,7 @@ class McapSink(Recorder):
         self._channels: dict[str, int] = {}
         self._seq: dict[int, int] = {}
         self._bodies: tuple[str, ...] = ()
+        self._tf: TfEncoder | None = None
         self._closed = False
 
     # -- low level --------------------------------------------------------------------------
@@ -95,10 +98,13 @@ class McapSink(Recorder):
 
     def write(self, topic: str, log_time: int, data: dict[str, Any]) -> None:
         """Add one JSON message on ``topic`` at simulation time ``log_time`` (ns)."""
+        self.write_encoded(topic, log_time, _dumps(data).encode())
+
+    def write_encoded(self, topic: str, log_time: int, data: bytes) -> None:
         cid = self._channel(topic)
         seq = self._seq[cid]
         self._seq[cid] = seq + 1
-        self._writer.add_message(cid, int(log_time), _dumps(data).encode(), int(log_time), seq)
+        self._writer.add_message(cid, int(log_time), data, int(log_time), seq)
 
     def end_chunk(self) -> None:
         """End the open chunk and flush it to the file (a killed run keeps everything so far)."""
@@ -164,30 +170,27 @@ class McapSink(Recorder):
         self.log_line("warning", f"replan {ev.number}: {ev.reason}", ev.sim_ns)
 
     def on_pose_batch(self, ev: PoseBatch) -> None:
-        names = self._bodies
+        """One ``foxglove.FrameTransforms`` per pose sample: every body's transform from ``world``."""
+        if len(ev.sim_ns) == 0:
+            return
         times = ev.sim_ns.tolist()
-        pos = ev.positions.tolist()
-        quat = ev.quats_xyzw.tolist()
-        for t, p_t, q_t in zip(times, pos, quat, strict=True):
-            ts = foxglove_time(t)
-            self.write(
-                L.TOPIC_TF,
-                t,
-                {
-                    "transforms": [
-                        {
-                            "timestamp": ts,
-                            "parent_frame_id": WORLD_FRAME,
-                            "child_frame_id": name,
-                            "translation": {"x": p[0], "y": p[1], "z": p[2]},
-                            "rotation": {"x": q[0], "y": q[1], "z": q[2], "w": q[3]},
-                        }
-                        for name, p, q in zip(names, p_t, q_t, strict=True)
-                    ]
-                },
-            )
-        if times:
-            self.now_ns = max(self.now_ns, times[-1])
+        if np.isfinite(ev.positions).all() and np.isfinite(ev.quats_xyzw).all():
+            for t, data in zip(
+                times, self._tf_encoder().encode(ev.sim_ns, ev.positions, ev.quats_xyzw), strict=True
+            ):
+                self.write_encoded(L.TOPIC_TF, t, data)
+        else:  # not JSON numbers: let the encoder say so (NaN), same shape
+            self._tf = None
+            for k, t in enumerate(times):
+                self.write(
+                    L.TOPIC_TF, t, frame_transforms(self._bodies, t, ev.positions[k], ev.quats_xyzw[k])
+                )
+        self.now_ns = max(self.now_ns, times[-1])
+
+    def _tf_encoder(self) -> TfEncoder:
+        if self._tf is None or self._tf.names != self._bodies:
+            self._tf = TfEncoder(self._bodies)
+        return self._tf
 
     def on_camera_frame(self, ev: CameraFrame) -> None:
         self.write(
@@ -222,6 +225,61 @@ class McapSink(Recorder):
         finally:
             if self._owns:
                 self._stream.close()
+
+
+def frame_transforms(names: Sequence[str], t_ns: int, positions: Any, quats_xyzw: Any) -> dict[str, Any]:
+    """The ``foxglove.FrameTransforms`` message of one pose sample (the reference form)."""
+    ts = foxglove_time(t_ns)
+    return {
+        "transforms": [
+            {
+                "timestamp": ts,
+                "parent_frame_id": WORLD_FRAME,
+                "child_frame_id": name,
+                "translation": {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])},
+                "rotation": {"x": float(q[0]), "y": float(q[1]), "z": float(q[2]), "w": float(q[3])},
+            }
+            for name, p, q in zip(names, positions, quats_xyzw, strict=True)
+        ]
+    }
+
+
+class TfEncoder:
+    """Encodes pose samples as :func:`frame_transforms` JSON bytes, fast.
+
+    ``/tf`` is nearly all of a recording's messages and formatting floats is nearly all of their
+    cost, while most bodies rest during most samples. So each body's JSON fragment is kept and
+    re-formatted only when its pose bits change; the rest of the message is filled from fixed
+    templates (names JSON-escaped once, floats as ``repr``, which is what :mod:`json` writes). The
+    output is byte-identical to ``_dumps(frame_transforms(...))`` (tested). Poses must be finite.
+    """
+
+    _POSE = '"translation":{"x":%r,"y":%r,"z":%r},"rotation":{"x":%r,"y":%r,"z":%r,"w":%r}}'
+
+    def __init__(self, names: Sequence[str]) -> None:
+        self.names = tuple(names)
+        self._names_json = [_dumps(n) + "," for n in self.names]
+        self._prefix = (
+            '{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":'
+            + _dumps(WORLD_FRAME).replace("%", "%%")
+            + ',"child_frame_id":'
+        )
+        self._tails: list[str] = [""] * len(self.names)
+        self._last: np.ndarray | None = None  # (N, 7) bits of the last sample
+
+    def encode(self, sim_ns: np.ndarray, positions: np.ndarray, quats_xyzw: np.ndarray) -> list[bytes]:
+        """One message per sample of a batch (``positions`` (T, N, 3), ``quats_xyzw`` (T, N, 4))."""
+        vals, changed, self._last = pose_changes(self._last, positions, quats_xyzw)
+        rows = vals.tolist()
+        tails, names_json, pose = self._tails, self._names_json, self._POSE
+        out: list[bytes] = []
+        for t, row, moved in zip(sim_ns.tolist(), rows, changed.tolist(), strict=True):
+            for i, m in enumerate(moved):
+                if m:
+                    tails[i] = names_json[i] + pose % tuple(row[i])
+            prefix = self._prefix % divmod(t, 1_000_000_000)
+            out.append(('{"transforms":[' + prefix + ("," + prefix).join(tails) + "]}").encode())
+        return out
 
 
 def run_metadata(header: dict[str, Any]) -> dict[str, str]:
@@ -303,4 +361,12 @@ def scene_update(ev: SceneBuilt, t_ns: int) -> dict[str, Any]:
     return {"deletions": [], "entities": entities}
 
 
-__all__ = ["McapSink", "run_metadata", "scene_update", "timing", "tree_attachment_name"]
+__all__ = [
+    "McapSink",
+    "TfEncoder",
+    "frame_transforms",
+    "run_metadata",
+    "scene_update",
+    "timing",
+    "tree_attachment_name",
+]

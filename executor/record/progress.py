@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from rich.console import Console
+from rich.markup import escape
 from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeElapsedColumn
 
 from executor.events import FUAttempt, FUFinished, FUStarted, Replanned, RunFinished, TaskTreeReady
@@ -45,7 +46,9 @@ class ProgressSink(Recorder):
 
     def on_fu_started(self, ev: FUStarted) -> None:
         self._start()
-        self._fu[ev.index] = self.progress.add_task(f"  FU {ev.index} {ev.motion}", total=self.max_attempts)
+        self._fu[ev.index] = self.progress.add_task(
+            f"  FU {ev.index} {escape(ev.motion)}", total=self.max_attempts
+        )
 
     def on_fu_attempt(self, ev: FUAttempt) -> None:
         t = self._fu.get(ev.index)
@@ -57,7 +60,10 @@ class ProgressSink(Recorder):
         mark = "[green]✓" if ev.outcome == "succeeded" else "[red]✗"
         if t is not None:
             self.progress.update(
-                t, total=ev.attempts, completed=ev.attempts, description=f"{mark} FU {ev.index} {ev.motion}"
+                t,
+                total=ev.attempts,
+                completed=ev.attempts,
+                description=f"{mark} FU {ev.index} {escape(ev.motion)}",
             )
         self._done += 1
         if self._plan is not None:
@@ -66,7 +72,7 @@ class ProgressSink(Recorder):
     def on_replan(self, ev: Replanned) -> None:
         verdict = f"{ev.new_length} FUs" if ev.succeeded else "no plan"
         self.progress.console.log(
-            f"replan {ev.number} after FU {ev.failed_index} {ev.failed_motion}: {verdict}"
+            escape(f"replan {ev.number} after FU {ev.failed_index} {ev.failed_motion}: {verdict}")
         )
 
     def on_run_finished(self, ev: RunFinished) -> None:

@@ -11,7 +11,8 @@ equal with ``rerun rrd compare --unordered``. Entity paths are :mod:`executor.re
 * ``state``: one TextLog line per state transition, ``state/<label>``: a state lane per object;
 * ``timing/*``: Scalars per finished FU; ``log``: LogMessage lines;
 * ``scene/<body>``: Boxes3D / Cylinders3D / Ellipsoids3D (static) moved by Transform3D columns
-  sent in one ``send_columns`` per body and pose batch; ``camera``: EncodedImage;
+  sent in one ``send_columns`` per body and pose batch, holding the samples where the body moved
+  (the viewer shows the latest transform); ``camera``: EncodedImage;
 * ``run``: run header and summary (TextDocument + AnyValues).
 """
 
@@ -41,7 +42,7 @@ from executor.events import (
     TaskTreeReady,
 )
 from executor.record import layout as L
-from executor.record.base import Recorder
+from executor.record.base import Recorder, pose_changes
 
 APP_ID = "foon"
 TIMELINE_STEP = "step"
@@ -131,6 +132,7 @@ class RerunSink(Recorder):
         self._bodies: tuple[str, ...] = ()
         self._started_step: dict[int, int] = {}
         self._attempt_steps: dict[int, int] = {}
+        self._last_pose: np.ndarray | None = None
         self._closed = False
 
     # -- helpers ----------------------------------------------------------------------------
@@ -259,23 +261,32 @@ class RerunSink(Recorder):
         )
 
     def on_pose_batch(self, ev: PoseBatch) -> None:
+        """Transform3D columns, one ``send_columns`` per body, with only the samples where it moved.
+
+        Rerun shows the latest transform at any time, so a resting body's repeated poses add
+        nothing; skipping them makes the file smaller and the sink several times faster.
+        """
         if len(ev.sim_ns) == 0:
             return
-        index = [
-            rr.TimeColumn(TIMELINE_STEP, sequence=np.asarray(ev.steps, dtype=np.int64)),
-            rr.TimeColumn(
-                TIMELINE_SIM, duration=np.asarray(ev.sim_ns, dtype=np.int64).astype("timedelta64[ns]")
-            ),
-        ]
-        pos = np.asarray(ev.positions, dtype=np.float32)
-        quat = np.asarray(ev.quats_xyzw, dtype=np.float32)
+        vals, changed, self._last_pose = pose_changes(self._last_pose, ev.positions, ev.quats_xyzw)
+        steps = np.asarray(ev.steps, dtype=np.int64)
+        sim = np.asarray(ev.sim_ns, dtype=np.int64).astype("timedelta64[ns]")
+        vals32 = vals.astype(np.float32)
         for i, name in enumerate(self._bodies):
+            rows = np.flatnonzero(changed[:, i])
+            if len(rows) == 0:
+                continue
             self.rec.send_columns(
                 self._body_path(name),
-                indexes=index,
-                columns=rr.Transform3D.columns(translation=pos[:, i], quaternion=quat[:, i]),
+                indexes=[
+                    rr.TimeColumn(TIMELINE_STEP, sequence=steps[rows]),
+                    rr.TimeColumn(TIMELINE_SIM, duration=sim[rows]),
+                ],
+                columns=rr.Transform3D.columns(
+                    translation=vals32[rows, i, :3], quaternion=vals32[rows, i, 3:]
+                ),
             )
-        self.step = max(self.step, int(ev.steps[-1]))
+        self.step = max(self.step, int(steps[-1]))
         self.now_ns = max(self.now_ns, int(ev.sim_ns[-1]))
 
     def on_camera_frame(self, ev: CameraFrame) -> None:

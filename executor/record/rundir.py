@@ -25,6 +25,12 @@ def revision_name(name: str, revision: int) -> str:
     return f"{stem}.rev{revision}{dot}{ext}" if dot else f"{name}.rev{revision}"
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 class RunDirectory:
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
@@ -46,8 +52,10 @@ class RunDirectory:
         return dst
 
     def write_text(self, name: str, text: str) -> Path:
-        atomic_write_text(self.final(name), text)
-        return self.final(name)
+        p = self.final(name)
+        atomic_write_text(p, text)
+        os.chmod(p, 0o666 & ~_umask())  # the temporary file was private; give it the usual mode
+        return p
 
     def write_json(self, name: str, data: Any) -> Path:
         return self.write_text(name, json.dumps(data, indent=2, ensure_ascii=False) + "\n")

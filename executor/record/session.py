@@ -8,6 +8,7 @@ dies before ``finish``, only ``.partial`` files are left.
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import Any
 
@@ -55,6 +56,11 @@ class RecordingSession:
     @property
     def sinks(self) -> list[EventSink]:
         return list(self.recorders.sinks)
+
+    def abandon(self) -> None:
+        """After a crash: close the sinks (errors ignored) and commit nothing."""
+        with contextlib.suppress(Exception):  # the original error is what matters
+            self.recorders.close()
 
     def finish(self, **extra: Any) -> dict[str, Any]:
         """Close the sinks, commit the files, write the task trees and ``summary.json`` (last)."""
