@@ -154,12 +154,6 @@ def versions() -> dict[str, str]:
     }
 
 
-def foon_text(units: Sequence[FunctionalUnit]) -> str:
-    from foon.writer import dumps_units
-
-    return dumps_units(units)
-
-
 class _Sampler:
     """Samples body poses every ``every`` steps into buffers; ``flush`` turns them into a PoseBatch."""
 
@@ -231,10 +225,7 @@ class _Run:
         return time.perf_counter() - self.t0
 
     def log(self, level: str, message: str) -> None:
-        self.emit(LogMessage(level, message, self.drv.sim_ns if hasattr(self, "drv") else 0, self._step()))
-
-    def _step(self) -> int:
-        return self.drv.step if hasattr(self, "drv") else 0
+        self.emit(LogMessage(level, message, self.drv.sim_ns, self.drv.step))
 
     # -- the run ---------------------------------------------------------------------------------
     def run(self) -> RunResult:
@@ -291,7 +282,7 @@ class _Run:
         world = World(self.kitchen)
         plan = self.tree
         trees = [plan]
-        self.emit(TaskTreeReady(0, plan.to_json(), foon_text(plan.units)))
+        self.emit(TaskTreeReady(0, plan.to_json(), plan.to_foon_text()))
         excluded: list[FunctionalUnit] = []
         replans = 0
         status = reason = ""
@@ -347,7 +338,7 @@ class _Run:
                     break
                 plan = new
                 trees.append(plan)
-                self.emit(TaskTreeReady(len(trees) - 1, plan.to_json(), foon_text(plan.units)))
+                self.emit(TaskTreeReady(len(trees) - 1, plan.to_json(), plan.to_foon_text()))
                 absent = [lab for lab in scene_labels(plan.units) if lab not in self.scene.objects]
                 if absent:
                     self.log(
