@@ -18,6 +18,7 @@ identity key is computed once, in ``__post_init__``, which makes hashing O(1) af
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from operator import attrgetter
@@ -332,10 +333,11 @@ class FunctionalUnit:
             return NotImplemented
         if self._hash != other._hash or self._key != other._key:
             return False
-        # hashes of objects may collide: confirm on the full keys
-        return sorted(o.key for o in self.inputs) == sorted(o.key for o in other.inputs) and sorted(
-            o.key for o in self.outputs
-        ) == sorted(o.key for o in other.outputs)
+        # hashes of objects may collide: confirm on the full keys (as multisets; keys hold None
+        # containers, so they are counted rather than sorted)
+        return Counter(o._key for o in self.inputs) == Counter(o._key for o in other.inputs) and Counter(
+            o._key for o in self.outputs
+        ) == Counter(o._key for o in other.outputs)
 
     def __hash__(self) -> int:
         return self._hash

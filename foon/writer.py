@@ -8,8 +8,8 @@
 :func:`foon.parser.parse_text` reads the result back to the same units: equal at identity
 level in every dialect, and with the same IDs, flags, markers, goal marks, times, agents and
 rates where the dialect writes them. Text that cannot be written unambiguously (a ``,`` inside
-an ingredient, brackets in a label) raises :class:`~foon.errors.FoonError` rather than writing
-a file that reads back differently.
+an ingredient, brackets in a state name, a TAB anywhere) raises :class:`~foon.errors.FoonError`
+rather than writing a file that reads back differently.
 """
 
 from __future__ import annotations
@@ -21,8 +21,9 @@ from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion, State
 
 DIALECTS = ("course", "seed", "lab")
-_NAME_BAD = set("{}[]\t\n\r")
-_ARG_BAD = set("{}[],\t\n\r")
+_TEXT_BAD = set("\t\n\r")  # labels, motion names, times, agents: one TAB field each
+_NAME_BAD = _TEXT_BAD | set("{}[]")  # state names: a bracket would start the argument
+_ARG_BAD = _NAME_BAD | {","}  # items of an ingredient list
 
 
 def _check(text: str, bad: set[str], what: str) -> str:
@@ -44,7 +45,7 @@ def _state_line(s: State, ids: bool) -> str:
 
 
 def _object_lines(o: FoonObject, dialect: str, out: list[str]) -> None:
-    label = _check(o.label, _NAME_BAD, "label")
+    label = _check(o.label, _TEXT_BAD, "label")
     if label.startswith("!") or label.endswith("!"):
         raise FoonError(f"cannot write label {label!r}: a leading or trailing '!' is the goal mark")
     if dialect == "course":
@@ -62,7 +63,7 @@ def _object_lines(o: FoonObject, dialect: str, out: list[str]) -> None:
 
 
 def _motion_line(m: Motion, dialect: str) -> str:
-    name = _check(m.name, _NAME_BAD, "motion")
+    name = _check(m.name, _TEXT_BAD, "motion")
     if dialect == "course":
         return f"M\t{name}"
     head = f"M{m.id}" if dialect == "lab" and m.id is not None else "M"
@@ -73,9 +74,12 @@ def _motion_line(m: Motion, dialect: str) -> str:
     if m.start is not None or m.end is not None or tail:
         start = m.start if m.start is not None else "Assumed"
         end = m.end if m.end is not None else "Assumed"
-        line += f"\t{_check(start, _NAME_BAD, 'time')}\t{_check(end, _NAME_BAD, 'time')}"
+        for t in (start, end):
+            if t.startswith("<") or "," in t:
+                raise FoonError(f"cannot write time {t!r} in FOON text")
+        line += f"\t{_check(start, _TEXT_BAD, 'time')}\t{_check(end, _TEXT_BAD, 'time')}"
     if tail:
-        line += f"\t{_check(str(m.agent), _NAME_BAD, 'agent')}\t{m.rate!r}"
+        line += f"\t{_check(str(m.agent), _TEXT_BAD, 'agent')}\t{m.rate!r}"
     return line
 
 

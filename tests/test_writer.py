@@ -86,7 +86,7 @@ def test_tail_without_times_writes_assumed() -> None:
         FunctionalUnit(
             (FoonObject("a"),), Motion("m"), (FoonObject("b", (State("contains", "{", ("x,y",)),)),)
         ),
-        FunctionalUnit((FoonObject("a[1]"),), Motion("m"), ()),
+        FunctionalUnit((FoonObject("a", (State("x{"),)),), Motion("m"), ()),
         FunctionalUnit((FoonObject("a!"),), Motion("m"), ()),
         FunctionalUnit((FoonObject("a"),), Motion("m", rate=0.5), ()),
         FunctionalUnit((FoonObject(""),), Motion("m"), ()),
@@ -107,7 +107,7 @@ def test_write_units_is_atomic(tmp_path: Path) -> None:
     out = tmp_path / "out.txt"
     write_units(out, units, "lab")
     assert list(parse_file(out).units) == list(units)
-    bad = FunctionalUnit((FoonObject("a{"),), Motion("m"), ())
+    bad = FunctionalUnit((FoonObject("a", (State("contains", "{", ("x,y",)),)),), Motion("m"), ())
     with pytest.raises(FoonError):
         write_units(tmp_path / "bad.txt", (*units, bad))
     assert not (tmp_path / "bad.txt").exists()
