@@ -1,0 +1,97 @@
+"""Parse + merge + index timings: the course universal FOON and synthetic FOONs of growing size.
+
+Each figure is the median (and minimum) of repeated runs of ``foon.loading.load_foon`` on a file:
+read, decode, parse, merge with duplicate removal, and build the producer/consumer indexes.
+Synthetic FOONs come from ``benchmarks/synth.py`` (generated once per size, not timed).
+
+    python benchmarks/bench_parse.py                  # course FOON + 10k, 100k, 1M units
+    python benchmarks/bench_parse.py --sizes 10000 100000 --json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from synth import generate
+
+from foon.loading import load_foon
+
+REPO = Path(__file__).resolve().parents[1]
+DATA_DIR = Path(os.environ.get("FOON_DATA_DIR", REPO.parent / "shared" / "foon-data"))
+
+
+def time_load(path: Path, repeats: int) -> dict[str, Any]:
+    times = []
+    foon = None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        foon = load_foon([path])
+        times.append(time.perf_counter() - t0)
+        if repeats > 1:
+            del foon
+            foon = None
+    if foon is None:
+        foon = load_foon([path])
+    stats = foon.stats()
+    return {
+        "units": stats["units_read"],
+        "objects": stats["objects"],
+        "repeats": repeats,
+        "median_ms": statistics.median(times) * 1e3,
+        "min_ms": min(times) * 1e3,
+        "us_per_unit": statistics.median(times) * 1e6 / max(1, stats["units_read"]),
+    }
+
+
+def default_repeats(n: int) -> int:
+    return 21 if n <= 5_000 else 7 if n <= 20_000 else 3 if n <= 200_000 else 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--sizes", type=int, nargs="*", default=[10_000, 100_000, 1_000_000])
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--repeats", type=int, default=0, help="runs per case (default: by size)")
+    p.add_argument("--json", action="store_true")
+    args = p.parse_args(argv)
+
+    rows: list[dict[str, Any]] = []
+    course = DATA_DIR / "course" / "FOON.txt"
+    if course.is_file():
+        rows.append({"case": "course FOON.txt", **time_load(course, args.repeats or 21)})
+    else:
+        print(f"(course FOON not found at {course}; set FOON_DATA_DIR)", file=sys.stderr)
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in args.sizes:
+            text, _, _ = generate(n, args.seed)
+            path = Path(tmp) / f"synth-{n}.txt"
+            path.write_text(text)
+            del text
+            rows.append({"case": f"synthetic {n:,}", **time_load(path, args.repeats or default_repeats(n))})
+            path.unlink()
+
+    if args.json:
+        print(json.dumps({"python": sys.version.split()[0], "cpus": os.cpu_count(), "rows": rows}, indent=2))
+        return 0
+    head = ("case", "units", "objects", "runs", "median ms", "min ms", "µs/unit")
+    print(f"{head[0]:<20} {head[1]:>10} {head[2]:>10} {head[3]:>5} {head[4]:>11} {head[5]:>10} {head[6]:>8}")
+    for r in rows:
+        print(
+            f"{r['case']:<20} {r['units']:>10,} {r['objects']:>10,} {r['repeats']:>5} "
+            f"{r['median_ms']:>11.1f} {r['min_ms']:>10.1f} {r['us_per_unit']:>8.2f}"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
