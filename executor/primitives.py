@@ -42,6 +42,10 @@ Every primitive takes ``aim``: the label the motion is directed at instead of th
 
 from __future__ import annotations
 
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless: must precede the first mujoco import
+
 import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
