@@ -20,6 +20,8 @@ COMMANDS: tuple[str, ...] = (
     "foon.commands.info",
     "foon.commands.retrieve",
     "foon.commands.check",
+    "executor.commands.run",
+    "executor.commands.demo",
 )
 
 

@@ -94,7 +94,9 @@ def test_every_message_validates_against_its_registered_schema(recorded) -> None
     for topic, name, sc, msg in msgs:
         assert L.SCHEMAS[topic] == name
         assert sc.encoding == "jsonschema" and sc.data == schema_bytes(name)
-        v = validators.setdefault(name, Draft202012Validator(json.loads(sc.data)))
+        if name not in validators:
+            validators[name] = Draft202012Validator(json.loads(sc.data))
+        v = validators[name]
         body = json.loads(msg.data)
         errors = [e.message for e in v.iter_errors(body)]
         assert not errors, (topic, errors)

@@ -1,0 +1,217 @@
+"""Recording benchmark: cost of both sinks over a bare run, MCAP sink vs raw ``mcap.Writer``, file sizes.
+
+    python benchmarks/bench_record.py [--goal salad] [--repeat 5] [--camera]
+
+1. The same plan and seed executed in this process with recording off (no sinks) and with the
+   Rerun + MCAP + summary sinks writing a run directory; best of ``--repeat`` each, interleaved.
+2. The events of that run replayed into :class:`McapSink` (to memory) against a raw
+   ``mcap.Writer`` given the very messages the sink wrote: (a) already-encoded bytes, (b) the
+   message dicts encoded with ``json.dumps`` on the way in.
+3. File sizes per minute of simulated time, without and (when a GL backend renders) with camera.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import io
+import json
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from mcap.writer import CompressionType, Writer
+
+from executor.events import ListSink
+from executor.record import layout as L
+from executor.record.mcap_sink import McapSink
+from executor.record.schemas import SCHEMA_ENCODING, schema_bytes
+from executor.record.session import RecordingSession
+from executor.runner import RunConfig, execute
+
+
+def load(goal_label: str):
+    from executor.commands.run import load_problem
+    from foon import examples
+    from foon.companions import load_goals
+    from foon.retrieval import retrieve
+
+    problem = load_problem([], None, kitchen=None, motions=None, utensils=None, goals=None)
+    goal = next((g for g in load_goals(examples.GOALS) if g.label == goal_label), None)
+    if goal is None:
+        sys.exit(f"no bundled goal {goal_label!r}")
+    problem = dataclasses.replace(problem, goal=goal)
+    tree = retrieve(problem.foon, goal, problem.kitchen, "h1", "strict", problem.motions, problem.utensils)
+    return problem, tree
+
+
+def run(problem, tree, config, sinks):
+    return execute(
+        tree,
+        foon=problem.foon,
+        kitchen=problem.kitchen,
+        motions=problem.motions,
+        utensils=problem.utensils,
+        config=config,
+        sinks=sinks,
+        inputs=problem.inputs,
+        run_id="bench",
+    )
+
+
+def recorded(problem, tree, config, directory: Path):
+    session = RecordingSession(directory, run_id="bench", camera=config.camera)
+    t = time.perf_counter()
+    result = run(problem, tree, config, session.sinks)
+    session.finish()
+    return time.perf_counter() - t, result
+
+
+def overhead(problem, tree, config, repeat: int) -> dict:
+    bare, rec = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        run(problem, tree, config, [])  # warm-up (imports, first compile)
+        recorded(problem, tree, config, Path(tmp) / "warm")
+        for k in range(repeat):
+            t = time.perf_counter()
+            result = run(problem, tree, config, [])
+            bare.append(time.perf_counter() - t)
+            dt, _ = recorded(problem, tree, config, Path(tmp) / f"r{k}")
+            rec.append(dt)
+    b, r = min(bare), min(rec)
+    return {
+        "fus": result.fus_executed,
+        "sim_s": result.sim_s,
+        "bare_s": b,
+        "recorded_s": r,
+        "overhead": r / b - 1,
+        "bare_median_s": statistics.median(bare),
+        "recorded_median_s": statistics.median(rec),
+    }
+
+
+class CapturingSink(McapSink):
+    """An McapSink that also keeps every (topic, log_time, bytes) it writes."""
+
+    def __init__(self) -> None:
+        super().__init__(io.BytesIO())
+        self.messages: list[tuple[str, int, bytes]] = []
+
+    def write_encoded(self, topic: str, log_time: int, data: bytes) -> None:
+        self.messages.append((topic, log_time, data))
+        super().write_encoded(topic, log_time, data)
+
+
+def raw_writer(messages, encode) -> int:
+    buf = io.BytesIO()
+    w = Writer(buf, compression=CompressionType.ZSTD, enable_crcs=True)
+    w.start(profile="", library="foon")
+    channels = {}
+    for topic, name in L.SCHEMAS.items():
+        sid = w.register_schema(name, SCHEMA_ENCODING, schema_bytes(name))
+        channels[topic] = w.register_channel(topic, "json", sid)
+    seq = dict.fromkeys(channels, 0)
+    for topic, t, data in messages:
+        w.add_message(channels[topic], t, encode(data), t, seq[topic])
+        seq[topic] += 1
+    w.finish()
+    return buf.tell()
+
+
+def mcap_rate(events, repeat: int) -> dict:
+    cap = CapturingSink()
+    for e in events:
+        cap.handle(e)
+    cap.close()
+    msgs = cap.messages
+    dicts = [(t, lt, json.loads(d)) for t, lt, d in msgs]
+    compact = json.JSONEncoder(separators=(",", ":")).encode
+
+    def best(fn) -> float:
+        times = []
+        for _ in range(repeat):
+            t = time.perf_counter()
+            fn()
+            times.append(time.perf_counter() - t)
+        return min(times)
+
+    def sink() -> None:
+        s = McapSink(io.BytesIO())
+        for e in events:
+            s.handle(e)
+        s.close()
+
+    t_sink = best(sink)
+    t_raw = best(lambda: raw_writer(msgs, lambda d: d))
+    t_json = best(lambda: raw_writer(dicts, lambda d: compact(d).encode()))
+    n = len(msgs)
+    return {
+        "messages": n,
+        "tf_messages": sum(1 for t, _, _ in msgs if t == L.TOPIC_TF),
+        "sink_msgs_per_s": n / t_sink,
+        "raw_encoded_msgs_per_s": n / t_raw,
+        "raw_json_msgs_per_s": n / t_json,
+        "ratio_vs_raw_json": t_json / t_sink,
+        "ratio_vs_raw_encoded": t_raw / t_sink,
+    }
+
+
+def sizes(problem, tree, config) -> dict:
+    with tempfile.TemporaryDirectory() as tmp:
+        _, result = recorded(problem, tree, config, Path(tmp))
+        minutes = result.sim_s / 60
+        rrd = (Path(tmp) / L.RUN_RRD).stat().st_size
+        mcap = (Path(tmp) / L.RUN_MCAP).stat().st_size
+        frames = json.loads((Path(tmp) / L.RUN_SUMMARY).read_text())
+    return {
+        "camera": config.camera,
+        "sim_min": minutes,
+        "rrd_bytes": rrd,
+        "mcap_bytes": mcap,
+        "rrd_MB_per_sim_min": rrd / 1e6 / minutes,
+        "mcap_MB_per_sim_min": mcap / 1e6 / minutes,
+        "camera_frames": frames["settings"].get("camera"),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--goal", default="salad")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--camera", action="store_true", help="also measure sizes with camera frames")
+    args = ap.parse_args()
+    problem, tree = load(args.goal)
+    config = RunConfig(seed=args.seed)
+    print(f"goal {args.goal}: {len(tree.units)} FUs planned, seed {args.seed}")
+
+    o = overhead(problem, tree, config, args.repeat)
+    print(
+        f"[overhead] {o['fus']} FUs, {o['sim_s']:.1f} s sim: bare {o['bare_s'] * 1e3:.0f} ms, "
+        f"recorded {o['recorded_s'] * 1e3:.0f} ms (best of {args.repeat}) -> +{o['overhead'] * 100:.1f}% "
+        f"(medians {o['bare_median_s'] * 1e3:.0f} / {o['recorded_median_s'] * 1e3:.0f} ms)"
+    )
+
+    ls = ListSink()
+    run(problem, tree, config, [ls])
+    m = mcap_rate(ls.events, max(args.repeat, 5))
+    print(
+        f"[mcap] {m['messages']} messages ({m['tf_messages']} /tf): sink {m['sink_msgs_per_s']:.0f} msg/s; "
+        f"raw Writer + json.dumps {m['raw_json_msgs_per_s']:.0f} msg/s (ratio {m['ratio_vs_raw_json']:.2f}); "
+        f"raw Writer on pre-encoded bytes {m['raw_encoded_msgs_per_s']:.0f} msg/s "
+        f"(ratio {m['ratio_vs_raw_encoded']:.2f})"
+    )
+
+    for cfg in [config] + ([dataclasses.replace(config, camera=True)] if args.camera else []):
+        s = sizes(problem, tree, cfg)
+        print(
+            f"[size] camera={'on' if cfg.camera else 'off'}: {s['sim_min']:.2f} sim min, "
+            f"rrd {s['rrd_bytes'] / 1e3:.0f} kB ({s['rrd_MB_per_sim_min']:.2f} MB/sim-min), "
+            f"mcap {s['mcap_bytes'] / 1e3:.0f} kB ({s['mcap_MB_per_sim_min']:.2f} MB/sim-min)"
+        )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,90 @@
+"""``foon demo``: run the bundled example end to end, record every goal, say how to open the files.
+
+Each goal of the bundled ``goals.json`` is retrieved, executed and recorded into
+``recordings/demo/<goal>/`` (or ``--out DIR``). Exit 0 when every run was recorded — a goal whose
+run fails is part of the demonstration and shows in the table — 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+from pathlib import Path
+
+DEFAULT_OUT = Path("recordings") / "demo"
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "demo",
+        help="run the bundled example end to end and record it (.rrd for Rerun, .mcap for Foxglove)",
+        description=(__doc__ or "").split("\n\n")[0],
+    )
+    from executor.commands.run import add_run_options
+
+    add_run_options(p)
+    p.add_argument("--out", "-o", default=str(DEFAULT_OUT), help="where the run directories go")
+    p.set_defaults(func=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    from rich.markup import escape
+    from rich.table import Table
+
+    from executor.commands.run import load_problem, record_run, run_config, slug
+    from foon import examples
+    from foon.commands.common import console, print_json
+    from foon.companions import load_goals
+
+    config = run_config(args)
+    base = load_problem([], None, kitchen=None, motions=args.motions, utensils=args.utensils, goals=None)
+    out = Path(args.out)
+    results = []
+    for goal in load_goals(examples.GOALS):
+        if not args.json:
+            console.rule(f"[bold]{escape(goal.describe())}")
+        rec = record_run(
+            dataclasses.replace(base, goal=goal),
+            method=args.method,
+            semantics=args.semantics,
+            config=config,
+            out=out / slug(goal.label),
+            rrd=not args.no_rrd,
+            mcap=not args.no_mcap,
+            wall_clock=args.wall_clock,
+            progress=None if args.json else console,
+        )
+        results.append((goal, rec))
+    if args.json:
+        print_json([{"goal": g.to_dict(), **r.summary} for g, r in results])
+        return 0
+    t = Table(title="foon demo: the bundled example")
+    for col in ("goal", "status", "FUs", "replans", "sim s"):
+        t.add_column(col)
+    t.add_column("directory", overflow="fold")
+    for goal, rec in results:
+        s = rec.summary
+        r = s.get("result", {})
+        color = "green" if rec.status == "succeeded" else "red"
+        t.add_row(
+            escape(goal.label),
+            f"[{color}]{rec.status}[/{color}]",
+            str(r.get("fus_executed", 0)),
+            str(r.get("replans", 0)),
+            f"{r.get('sim_ns', 0) / 1e9:.1f}",
+            escape(str(rec.directory or "-")),
+        )
+    console.print(t)
+    recorded = [rec for _, rec in results if rec.directory is not None]
+    recorded.sort(key=lambda rec: rec.status != "succeeded")  # show a run that worked, if any
+    if recorded and recorded[0].directory is not None:
+        d = recorded[0].directory
+        console.print("\nOpen a run:")
+        if not args.no_rrd:
+            console.print(f"  Rerun:    [bold]rerun {escape(str(d / 'run.rrd'))}[/bold]")
+        if not args.no_mcap:
+            mcap = escape(str(d / "run.mcap"))
+            console.print(f"  Foxglove: open [bold]{mcap}[/bold] (Open local file; 3D panel, frame world)")
+        console.print(f"  Summary:  {escape(str(d / 'summary.json'))}; the task tree: task_tree.foon / .json")
+        console.print("  Compare two runs: rerun rrd compare --unordered A/run.rrd B/run.rrd")
+    return 0

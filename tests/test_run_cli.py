@@ -1,0 +1,246 @@
+"""``foon run`` / ``foon demo`` end to end on the bundled example: real runs, real files."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import struct
+import subprocess
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import fastjsonschema
+import pytest
+from jsonschema import Draft202012Validator
+from mcap.exceptions import McapError
+from mcap.reader import NonSeekingReader, make_reader
+from rerun.chunk import RrdReader
+
+from executor.record import layout as L
+from foon.cli import main
+
+BIN = Path(sys.executable).parent
+REPO = Path(__file__).resolve().parents[1]
+
+
+def foon(*args: str) -> int:
+    return main(list(args))
+
+
+def mcap_messages(path: Path):
+    with open(path, "rb") as f:
+        reader = make_reader(f, validate_crcs=True)
+        return [(sc, ch, msg) for sc, ch, msg in reader.iter_messages(log_time_order=False)]
+
+
+def mcap_fu_sequence(path: Path) -> list[tuple[int, str, str]]:
+    out = []
+    for _, ch, msg in mcap_messages(path):
+        if ch.topic == L.TOPIC_FU:
+            d = json.loads(msg.data)
+            if d["type"] == "fu_finished":
+                out.append((d["index"], d["motion"], d["outcome"]))
+    return out
+
+
+def rrd_fu_sequence(path: Path) -> list[tuple[int, str, str]]:
+    out = []
+    for c in RrdReader(path).stream().filter(content=f"/{L.ENTITY_FU}").to_chunks():
+        d = c.to_record_batch().to_pydict()
+        out += [(i[0], m[0], o[0]) for i, m, o in zip(d["index"], d["motion"], d["outcome"], strict=True)]
+    return sorted(out)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> dict[str, Path]:
+    """Two runs of the same goal and seed (one with --camera twice is too slow: camera once)."""
+    base = tmp_path_factory.mktemp("runs")
+    out = {}
+    for name, extra in (("a", []), ("b", []), ("cam", ["--camera"])):
+        rc = foon("run", "--goal", "whipped cream", "--seed", "3", "--out", str(base / name), *extra)
+        assert rc == 0
+        out[name] = base / name
+    return out
+
+
+def test_run_directory_has_every_file_and_nothing_partial(runs) -> None:
+    d = runs["a"]
+    names = {p.name for p in d.iterdir()}
+    assert {L.RUN_RRD, L.RUN_MCAP, L.RUN_SUMMARY, L.RUN_TREE_FOON, L.RUN_TREE_JSON} <= names
+    assert not [n for n in names if n.endswith((".partial", ".tmp"))]
+    summary = json.loads((d / L.RUN_SUMMARY).read_text())
+    assert summary["status"] == "succeeded" and summary["seed"] == 3
+    assert summary["run_id"].startswith("whipped-cream-h1-s3-")
+    tree = json.loads((d / L.RUN_TREE_JSON).read_text())
+    assert tree["format"] == "foon-task-tree" and tree["goal"]["label"] == "whipped cream"
+    assert (d / L.RUN_TREE_FOON).read_text().startswith("//")
+
+
+def test_fu_sequence_is_the_same_in_rrd_mcap_and_summary(runs) -> None:
+    d = runs["a"]
+    summary = json.loads((d / L.RUN_SUMMARY).read_text())
+    seq = [(f["index"], f["motion"], f["outcome"]) for f in summary["fus"]]
+    assert seq and len(seq) == summary["result"]["fus_executed"]
+    assert mcap_fu_sequence(d / L.RUN_MCAP) == seq
+    assert rrd_fu_sequence(d / L.RUN_RRD) == seq
+
+
+def test_every_mcap_message_of_a_real_run_validates(runs) -> None:
+    """Every message against the schema registered in the file: a compiled fastjsonschema validator
+    for all, and jsonschema's draft 2020-12 validator (~8 ms a pose message) for all but the
+    thousands of ``/tf`` messages after the first 50."""
+    strict: dict[str, Draft202012Validator] = {}
+    fast: dict[str, Callable[[Any], Any]] = {}
+    counts: dict[str, int] = {}
+    for name in ("a", "cam"):
+        for sc, ch, msg in mcap_messages(runs[name] / L.RUN_MCAP):
+            if sc.name not in strict:
+                strict[sc.name] = Draft202012Validator(json.loads(sc.data))
+                fast[sc.name] = fastjsonschema.compile(json.loads(sc.data))
+            body = json.loads(msg.data)
+            fast[sc.name](body)
+            counts[ch.topic] = n = counts.get(ch.topic, 0) + 1
+            if ch.topic != L.TOPIC_TF or n <= 50:
+                errors = [e.message for e in strict[sc.name].iter_errors(body)]
+                assert not errors, (ch.topic, errors[:3])
+    assert {L.TOPIC_RUN, L.TOPIC_SCENE, L.TOPIC_TASK_TREE, L.TOPIC_FU, L.TOPIC_TF, L.TOPIC_SUMMARY} <= set(
+        counts
+    )
+    assert counts[L.TOPIC_TF] > 100
+
+
+def test_rerun_tools_accept_the_files(runs) -> None:
+    for name in ("a", "cam"):
+        d = runs[name]
+        r = subprocess.run(
+            [str(BIN / "rerun"), "rrd", "verify", str(d / L.RUN_RRD)], capture_output=True, text=True
+        )
+        assert r.returncode == 0, r.stderr
+        r = subprocess.run(
+            [str(BIN / "rerun"), "mcap", "check", str(d / L.RUN_MCAP)], capture_output=True, text=True
+        )
+        assert r.returncode == 0, r.stderr
+        rows = [ln.split() for ln in r.stdout.splitlines() if ln.startswith(("ok", "warn", "error", "fail"))]
+        assert rows and all(row[0] == "ok" for row in rows), r.stdout
+
+
+def test_two_runs_with_the_same_seed_are_identical(runs) -> None:
+    a, b = runs["a"], runs["b"]
+    assert (a / L.RUN_MCAP).read_bytes() == (b / L.RUN_MCAP).read_bytes()
+    r = subprocess.run(
+        [str(BIN / "rerun"), "rrd", "compare", "--unordered", str(a / L.RUN_RRD), str(b / L.RUN_RRD)],
+        capture_output=True,
+        text=True,
+    )
+    assert r.returncode == 0, r.stdout[-1500:] + r.stderr[-1500:]
+    sa = json.loads((a / L.RUN_SUMMARY).read_text())
+    sb = json.loads((b / L.RUN_SUMMARY).read_text())
+    for s in (sa, sb):
+        s.pop("directory")
+        s.pop("files")
+    assert sa == sb
+
+
+def test_camera_frames_reach_both_files(runs) -> None:
+    d = runs["cam"]
+    summary = json.loads((d / L.RUN_SUMMARY).read_text())
+    assert summary["settings"]["camera"] is True
+    frames = [m for _, ch, m in mcap_messages(d / L.RUN_MCAP) if ch.topic == L.TOPIC_CAMERA]
+    if not frames:
+        pytest.skip("no GL backend rendered camera frames on this machine")
+    rows = RrdReader(d / L.RUN_RRD).stream().filter(content=f"/{L.ENTITY_CAMERA}").to_chunks()
+    assert sum(c.to_record_batch().num_rows for c in rows) == len(frames)
+    assert json.loads(frames[0].data)["format"] == "jpeg"
+
+
+def test_json_output_and_no_rrd(tmp_path: Path, capsys) -> None:
+    rc = foon(
+        "run", "--goal", "whipped cream", "--seed", "3", "--no-rrd", "--json", "--out", str(tmp_path / "j")
+    )
+    assert rc == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["status"] == "succeeded" and L.RUN_RRD not in printed["files"]
+    assert not (tmp_path / "j" / L.RUN_RRD).exists() and (tmp_path / "j" / L.RUN_MCAP).exists()
+
+
+def test_default_directory_is_recordings_runs_run_id(tmp_path: Path, monkeypatch, capsys) -> None:
+    monkeypatch.chdir(tmp_path)
+    rc = foon("run", "--goal", "whipped cream", "--success", "always", "--no-rrd", "--json")
+    assert rc == 0
+    s = json.loads(capsys.readouterr().out)
+    assert Path(s["directory"]) == Path("recordings") / "runs" / s["run_id"]
+    assert (tmp_path / s["directory"] / L.RUN_SUMMARY).is_file()
+
+
+def test_exit_codes(tmp_path: Path, capsys) -> None:
+    assert foon("run", "--goal", "salad (burnt)", "--out", str(tmp_path / "u")) == 1  # unreachable
+    assert "unreachable" in capsys.readouterr().out
+    assert not (tmp_path / "u").exists()
+    assert foon("run", "--goal", "nonsense-dish", "--out", str(tmp_path / "x")) == 2
+    assert foon("run", "--kitchen", str(tmp_path / "missing.json"), "--out", str(tmp_path / "y")) == 2
+    assert foon("run", "--max-retries", "-1", "--out", str(tmp_path / "z")) == 2
+    with pytest.raises(SystemExit) as e:
+        foon("run", "--method", "bogus")
+    assert e.value.code == 2
+    with pytest.raises(SystemExit):
+        foon("run", "--no-rrd", "--no-mcap")
+
+
+def test_demo_runs_the_bundled_example_with_no_arguments(tmp_path: Path, monkeypatch, capsys) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert foon("demo") == 0
+    out = capsys.readouterr().out
+    assert "rerun recordings/demo/" in out and "run.mcap" in out
+    dirs = sorted(p.name for p in (tmp_path / "recordings" / "demo").iterdir())
+    assert dirs == ["salad", "smoothie", "whipped-cream"]
+    for d in dirs:
+        summary = json.loads((tmp_path / "recordings" / "demo" / d / L.RUN_SUMMARY).read_text())
+        assert summary["status"] in ("succeeded", "failed", "aborted")
+        assert (tmp_path / "recordings" / "demo" / d / L.RUN_RRD).is_file()
+
+
+def test_sigkill_mid_run_leaves_an_mcap_with_the_finished_fus(tmp_path: Path) -> None:
+    """Kill ``foon run`` once its partial MCAP holds a finished FU; that FU is still readable."""
+    out = tmp_path / "killed"
+    partial = out / f".{L.RUN_MCAP}.partial"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "foon", "run", "--goal", "salad", "--camera", "--out", str(out)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+    )
+    finished: list[dict] = []
+    try:
+        deadline = time.monotonic() + 120
+        while not finished and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.02)
+            if partial.exists():
+                finished, _ = recover(partial)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+    if proc.returncode != -signal.SIGKILL:
+        pytest.skip("the run finished before it could be killed")
+    assert finished, "no finished FU was readable while the run went on"
+    got, truncated = recover(partial)
+    assert truncated
+    assert len(got) >= len(finished) and got[: len(finished)] == finished
+    assert [d["index"] for d in got] == list(range(len(got)))
+    assert not (out / L.RUN_MCAP).exists() and not (out / L.RUN_SUMMARY).exists()
+
+
+def recover(path: Path) -> tuple[list[dict], bool]:
+    out: list[dict] = []
+    with open(path, "rb") as f:
+        try:
+            for _, ch, msg in NonSeekingReader(f).iter_messages(log_time_order=False):
+                if ch.topic == L.TOPIC_FU and b'"fu_finished"' in msg.data:
+                    out.append(json.loads(msg.data))
+        except (McapError, struct.error):
+            return out, True
+    return out, False
