@@ -28,6 +28,8 @@ def parse_all(paths: Sequence[str | Path] = (), strict: bool = False) -> tuple[P
 
     ``strict``: raise :class:`FoonError` on the first diagnostic (in file order, then line order).
     """
+    if isinstance(paths, (str, Path)):  # one path given bare
+        paths = (paths,)
     results = []
     for p in paths or default_paths():
         res = parse_file(p)

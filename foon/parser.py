@@ -155,6 +155,13 @@ def _parse_body(body: str, state_cache: dict[str, _StateHit]) -> _Body:
     states: list[State] = []
     level = 0
     fatal = False
+    if "\n" not in body:  # one state line: the usual case
+        hit = state_cache.get(body)
+        if hit is None:
+            hit = state_cache[body] = _parse_state(body)
+        if hit[0] is not None and not hit[1]:
+            sts = (hit[0],)
+            return sts, state_identity(sts), (), hit[2], False
     for off, line in enumerate(body.split("\n"), 1):
         hit = state_cache.get(line)
         if hit is None:
@@ -174,6 +181,7 @@ def _parse_body(body: str, state_cache: dict[str, _StateHit]) -> _Body:
 
 
 _NO_BODY: _Body = ((), state_identity(()), (), 0, False)
+_NO_PROBLEMS: list[_Problem] = []  # shared, never mutated
 
 
 def _parse_object_block(
@@ -196,17 +204,34 @@ def _parse_object_block(
     else:
         b = _NO_BODY
     states, identity, body_problems, body_level, body_fatal = b
-    problems: list[_Problem] = [(0, msg, "O" + head, sev) for msg, sev in found] if found else []
-    if body_problems:
+    if body_level > level:
+        level = body_level
+    if found or body_problems:
+        problems: list[_Problem] = [(0, msg, "O" + head, sev) for msg, sev in found]
         problems.extend(body_problems)
+    else:
+        problems = _NO_PROBLEMS
     if fatal or body_fatal:
-        return None, problems, max(level, body_level)
-    obj = FoonObject(label, states, moving, oid, marker, goal, identity)
-    return obj, problems, max(level, body_level)
+        return None, problems, level
+    return FoonObject(label, states, moving, oid, marker, goal, identity), problems, level
 
 
 def _parse_state(line: str) -> _StateHit:
     """One line of an object block → (state or None, problems, dialect level); cacheable."""
+    if line[:2] == "S\t":  # the common forms, read with the fewest steps
+        name, tab, arg = line[2:].partition("\t")
+        name = name.strip()
+        if name and _BRACKETS.isdisjoint(name) and "\t" not in arg:
+            if not tab:
+                return State(name), (), 0
+            arg = arg.strip()
+            inner = arg[1:-1]
+            if arg[:1] == "{" and arg[-1:] == "}" and _BRACKETS.isdisjoint(inner) and inner.strip():
+                items = inner.split(",")
+                if "" not in map(str.strip, items):
+                    return State(name, "{", tuple(items)), (), 0
+            elif arg[:1] == "[" and arg[-1:] == "]" and _BRACKETS.isdisjoint(inner) and inner.strip():
+                return State(name, "[", (inner,)), (), 0
     st, problems = _parse_state_line(line.strip())
     return st, problems, 2 if st is not None and st.id is not None else 0
 
@@ -455,35 +480,35 @@ class _Parser:
         unit = FunctionalUnit
         ref = SourceRef
         base = 0  # newlines of the text before the current part
-        first = True
-        for p in parts:
+        for i, p in enumerate(parts):
             n = p.count("\n")
             if (
                 n
                 and p[1:2] == "O"
-                and ((plain_tail and not first) or p.count("\nO") + p.count("\nS") + p.count("\nM") == n)
+                and ((i and plain_tail) or p.count("\nO") + p.count("\nS") + p.count("\nM") == n)
             ):
                 ins, sep, rest = p.partition("\nM")
                 mtail, _, outs = rest.partition("\n")
                 if sep and outs[:1] == "O" and "\nM" not in outs:
                     motion = motions(mtail) or good_motion(mtail)
+                    ok = motion is not None
                     in_keys = ins[2:].split("\nO")
-                    out_keys = outs[1:].split("\nO")
                     inputs = tuple(map(good, in_keys))
-                    if not all(inputs):
+                    if not all(inputs):  # first sight of a block (or a defect): parse and cache it
                         inputs = tuple(map(good_block, in_keys))
+                        ok = ok and all(inputs)
+                    out_keys = outs[1:].split("\nO")
                     outputs = tuple(map(good, out_keys))
                     if not all(outputs):
                         outputs = tuple(map(good_block, out_keys))
-                    if motion is not None and all(inputs) and all(outputs):
+                        ok = ok and all(outputs)
+                    if ok:
                         units.append(unit(inputs, motion, outputs, ref(path, base + 1)))
                         base += n + 1
-                        first = False
                         continue
             if len(p) > 1:
                 self.lines_slow(p.split("\n")[1:], base + 1)
             base += n + 1
-            first = False
 
     def lines_slow(self, lines: list[str], first: int) -> None:
         """The reference reader: ``lines`` start at line number ``first``; reports every defect."""
