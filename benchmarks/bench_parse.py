@@ -1,6 +1,7 @@
 """Parse + merge + index timings: the course universal FOON and synthetic FOONs of growing size.
 
-Each figure is the median (and minimum) of repeated runs of ``foon.loading.load_foon`` on a file:
+Each figure is the median (and minimum) of repeated runs of ``foon.loading.load_foon`` on a file
+(wall clock; "cpu" is the process CPU time, steadier when other jobs share the machine):
 read, decode, parse, merge with duplicate removal, and build the producer/consumer indexes.
 Synthetic FOONs come from ``benchmarks/synth.py`` (generated once per size, not timed).
 
@@ -32,11 +33,13 @@ DATA_DIR = Path(os.environ.get("FOON_DATA_DIR", REPO.parent / "shared" / "foon-d
 
 def time_load(path: Path, repeats: int) -> dict[str, Any]:
     times = []
+    cpu = []
     foon = None
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         foon = load_foon([path])
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
         if repeats > 1:
             del foon
             foon = None
@@ -49,6 +52,7 @@ def time_load(path: Path, repeats: int) -> dict[str, Any]:
         "repeats": repeats,
         "median_ms": statistics.median(times) * 1e3,
         "min_ms": min(times) * 1e3,
+        "cpu_median_ms": statistics.median(cpu) * 1e3,
         "us_per_unit": statistics.median(times) * 1e6 / max(1, stats["units_read"]),
     }
 
@@ -83,13 +87,17 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps({"python": sys.version.split()[0], "cpus": os.cpu_count(), "rows": rows}, indent=2))
         return 0
-    head = ("case", "units", "objects", "runs", "median ms", "min ms", "µs/unit")
-    print(f"{head[0]:<20} {head[1]:>10} {head[2]:>10} {head[3]:>5} {head[4]:>11} {head[5]:>10} {head[6]:>8}")
+    head = ("case", "units", "objects", "runs", "median ms", "min ms", "cpu ms", "µs/unit")
+    print(f"{head[0]:<20} {head[1]:>10} {head[2]:>10} {head[3]:>5} " + " ".join(f"{h:>10}" for h in head[4:]))
     for r in rows:
         print(
             f"{r['case']:<20} {r['units']:>10,} {r['objects']:>10,} {r['repeats']:>5} "
-            f"{r['median_ms']:>11.1f} {r['min_ms']:>10.1f} {r['us_per_unit']:>8.2f}"
+            + " ".join(f"{r[k]:>10.{d}f}" for k, d in (("median_ms", 1), ("min_ms", 1), ("cpu_median_ms", 1)))
+            + f" {r['us_per_unit']:>10.2f}"
         )
+    print(
+        f"load average while running: {' '.join(f'{x:.2f}' for x in os.getloadavg())} ({os.cpu_count()} CPUs)"
+    )
     return 0
 
 

@@ -184,38 +184,6 @@ _NO_BODY: _Body = ((), state_identity(()), (), 0, False)
 _NO_PROBLEMS: list[_Problem] = []  # shared, never mutated
 
 
-def _parse_object_block(
-    key: str, heads: dict[str, _Head], bodies: dict[str, _Body], state_cache: dict[str, _StateHit]
-) -> tuple[FoonObject | None, list[_Problem], int]:
-    """Parse a block: ``key`` is its text without the leading ``O`` of its ``O`` line.
-
-    Returns (object or None, problems, dialect level): 0 course, 1 flags/markers/goal marks
-    (seed), 2 IDs (lab).
-    """
-    head, nl, body = key.partition("\n")
-    h = heads.get(head)
-    if h is None:
-        h = heads[head] = _parse_head("O" + head)
-    label, moving, oid, marker, goal, found, level, fatal = h
-    if nl:
-        b = bodies.get(body)
-        if b is None:
-            b = bodies[body] = _parse_body(body, state_cache)
-    else:
-        b = _NO_BODY
-    states, identity, body_problems, body_level, body_fatal = b
-    if body_level > level:
-        level = body_level
-    if found or body_problems:
-        problems: list[_Problem] = [(0, msg, "O" + head, sev) for msg, sev in found]
-        problems.extend(body_problems)
-    else:
-        problems = _NO_PROBLEMS
-    if fatal or body_fatal:
-        return None, problems, level
-    return FoonObject(label, states, moving, oid, marker, goal, identity), problems, level
-
-
 def _parse_state(line: str) -> _StateHit:
     """One line of an object block → (state or None, problems, dialect level); cacheable."""
     if line[:2] == "S\t":  # the common forms, read with the fewest steps
@@ -391,7 +359,7 @@ class _Parser:
         self.path = path
         self.units: list[FunctionalUnit] = []
         self.diags: list[Diagnostic] = []
-        self.blocks: dict[str, tuple[FoonObject | None, list[_Problem], int]] = {}
+        self.bad: dict[str, tuple[FoonObject | None, list[_Problem]]] = {}  # blocks with problems
         self.motions: dict[str, tuple[Motion | None, list[_Problem], int]] = {}
         self.states: dict[str, _StateHit] = {}
         self.heads: dict[str, _Head] = {}
@@ -401,29 +369,52 @@ class _Parser:
         self.level = 0
 
     # -- cached pieces ------------------------------------------------------------------------
-    def block(self, key: str) -> tuple[FoonObject | None, list[_Problem], int]:
-        """``key`` is a block's text without its leading ``O``."""
-        hit = self.blocks.get(key)
-        if hit is None:
-            hit = self.blocks[key] = _parse_object_block(key, self.heads, self.bodies, self.states)
-            if hit[2] > self.level:
-                self.level = hit[2]
-        return hit
-
     def good_block(self, key: str) -> FoonObject | None:
-        """The object of a block without problems (cached in ``self.good``), else None."""
+        """The object of block ``key`` (its text without the leading ``O``) if it has no problems.
+
+        Parsed on first sight: a clean block is cached in ``self.good``, one with problems in
+        ``self.bad`` (with its object, if it has one despite warnings, and its problems).
+        """
         obj = self.good.get(key)
-        if obj is None:
-            hit = self.blocks.get(key)
-            if hit is None:
-                hit = self.blocks[key] = _parse_object_block(key, self.heads, self.bodies, self.states)
-                if hit[2] > self.level:
-                    self.level = hit[2]
-            obj = hit[0]
-            if obj is None or hit[1]:
-                return None
-            self.good[key] = obj
+        if obj is not None:
+            return obj
+        if key in self.bad:
+            return None
+        head, nl, body = key.partition("\n")
+        h = self.heads.get(head)
+        if h is None:
+            h = self.heads[head] = _parse_head("O" + head)
+        label, moving, oid, marker, goal, found, level, fatal = h
+        if nl:
+            b = self.bodies.get(body)
+            if b is None:
+                b = self.bodies[body] = _parse_body(body, self.states)
+        else:
+            b = _NO_BODY
+        states, identity, body_problems, body_level, body_fatal = b
+        if body_level > level:
+            level = body_level
+        if level > self.level:
+            self.level = level
+        if found or body_problems or fatal or body_fatal:
+            problems: list[_Problem] = [(0, msg, "O" + head, sev) for msg, sev in found]
+            problems.extend(body_problems)
+            kept = (
+                None
+                if fatal or body_fatal
+                else FoonObject(label, states, moving, oid, marker, goal, identity)
+            )
+            self.bad[key] = (kept, problems)
+            return None
+        obj = self.good[key] = FoonObject(label, states, moving, oid, marker, goal, identity)
         return obj
+
+    def block(self, key: str) -> tuple[FoonObject | None, list[_Problem]]:
+        """(object or None, problems) of block ``key``."""
+        obj = self.good_block(key)
+        if obj is not None:
+            return obj, _NO_PROBLEMS
+        return self.bad[key]
 
     def good_motion(self, tail: str) -> Motion | None:
         """The motion of ``"M" + tail`` if it has no problems, else None."""
@@ -521,7 +512,7 @@ class _Parser:
             nonlocal block_start
             if block_start < 0:
                 return
-            obj, problems, _ = self.block("\n".join(lines[block_start:end])[1:])
+            obj, problems = self.block("\n".join(lines[block_start:end])[1:])
             if problems and self.report(first + block_start, problems):
                 u.defective = True
             if obj is not None:
