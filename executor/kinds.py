@@ -279,50 +279,35 @@ TABLE: dict[str, KindSpec] = {
     "ice": _i(0.015, (0.85, 0.95, 1.0, 0.7)),
 }
 
-#: Keyword rules on any word of the label, in order (``"chocolate chips"`` → ``chip`` misses, ``sauce`` …).
-KEYWORDS: tuple[tuple[tuple[str, ...], KindSpec], ...] = (
-    (("bowl", "pot", "jar", "cup", "mug", "glass", "bottle", "jug", "pitcher", "carton", "can"), _BOWL),
-    (("pan", "skillet", "wok"), _PAN),
-    (("board", "plate", "tray", "sheet", "dish", "platter"), _FLAT),
-    (("knife", "cutter", "slicer", "peeler"), _KNIFE),
-    (("spoon", "spatula", "whisk", "fork", "ladle", "tongs"), _SPOON),
-    (
-        ("oven", "stove", "mixer", "microwave", "toaster", "cooker", "maker", "processor", "fryer"),
-        _BOX_APPLIANCE,
-    ),
-    (
-        ("oil", "juice", "sauce", "milk", "cream", "water", "broth", "stock", "vinegar", "wine", "syrup"),
-        _LIQUID,
-    ),
-    (("sugar", "salt", "flour", "powder", "spice", "seasoning", "seed", "seeds", "flakes"), _POWDER),
-    (("pepper", "cinnamon", "cumin", "paprika", "oregano", "basil", "parsley", "thyme", "herbs"), _SPICE),
-    (
+#: Keyword rules on any word of the label, in order: the first rule with a matching word wins.
+KEYWORDS: tuple[tuple[frozenset[str], KindSpec], ...] = tuple(
+    (frozenset(words.split()), spec)
+    for words, spec in (
+        ("bowl pot jar cup mug glass glas bottle jug pitcher carton can", _BOWL),
+        ("pan skillet wok", _PAN),
+        ("board plate tray sheet dish platter", _FLAT),
+        ("knife cutter slicer peeler", _KNIFE),
+        ("spoon spatula whisk fork ladle tongs", _SPOON),
+        ("oven stove mixer microwave toaster cooker maker processor fryer", _BOX_APPLIANCE),
         (
-            "berry",
-            "berries",
-            "fruit",
-            "apple",
-            "pear",
-            "peach",
-            "mango",
-            "grape",
-            "grapes",
-            "melon",
-            "cherry",
+            "oil juice sauce milk cream water broth stock vinegar wine syrup vodka rum gin tequila whiskey",
+            _LIQUID,
         ),
-        _FRUIT,
-    ),
-    (
-        ("onion", "tomato", "potato", "carrot", "lettuce", "cabbage", "celery", "olive", "olives", "bean"),
-        _VEG,
-    ),
-    (("beans", "peas", "corn", "broccoli", "spinach", "mushroom", "mushrooms", "leaves", "greens"), _VEG),
-    (
-        ("chicken", "beef", "pork", "bacon", "ham", "sausage", "meat", "steak", "fish", "shrimp", "salmon"),
-        _MEAT,
-    ),
-    (("bread", "toast", "bun", "tortilla", "dough", "pasta", "noodles", "macaroni", "spaghetti"), _BREAD),
-    (("cheese", "butter", "egg", "eggs", "chocolate", "nut", "nuts", "almond", "almonds"), _FRUIT),
+        (
+            "liqueur beer tea soda vinaigrette dressing soup cocktail smoothie batter mixture puree custard",
+            _LIQUID,
+        ),
+        ("sugar salt flour powder spice seasoning seed seeds flakes", _POWDER),
+        ("pepper cinnamon cumin paprika oregano basil parsley thyme herbs", _SPICE),
+        ("berry berries fruit apple pear peach mango grape grapes melon cherry pineapple", _FRUIT),
+        ("onion tomato potato carrot lettuce cabbage celery olive olives bean beans peas corn", _VEG),
+        ("broccoli spinach mushroom mushrooms leaves greens cilantro scallion scallions dill mint", _VEG),
+        ("rosemary chives ginger zest", _VEG),
+        ("chicken beef pork bacon ham sausage meat steak fish shrimp salmon", _MEAT),
+        ("bread toast bun tortilla dough pasta noodles macaroni spaghetti sandwich burger pizza", _BREAD),
+        ("muffin cake pancake waffle cookie pie", _BREAD),
+        ("cheese butter egg eggs chocolate nut nuts almond almonds", _FRUIT),
+    )
 )
 
 _VESSEL_WORDS = frozenset(("bowl", "pot", "jar", "cup", "glass", "bottle", "pan", "tray", "board", "plate"))

@@ -108,6 +108,7 @@ TRAVEL_Z = 0.42  # gripper height while travelling
 GRASP_TOL = 0.02  # m: the gripper must be this close to a grasp site for the weld to engage
 POUR_SHARE = 0.5
 POUR_TILT = 2.2
+POUR_LEAD = 0.3  # pivot offset per metre of vessel height (measured: compensates the stream's drift)
 POUR_ANG_SPEED = 1.0  # rad/s: a slow tilt so the particles flow out instead of being flung
 CUT_STROKES = 3
 CUT_DEPTH = 0.005
@@ -483,7 +484,7 @@ def pour(drv: Driver, roles: Roles, aim: str | None) -> Check:
     over = True
     for src, pids in plan:
         tracked.extend(pids)
-        over = _pour_one(drv, src, dest, target) and over
+        over = _pour_one(drv, src, dest, target, lead=bool(pids)) and over
     if tracked:
         landed = sum(1 for b in tracked if drv.inside(target, drv.d.xpos[b], above=0.01))
         share = landed / len(tracked)
@@ -499,7 +500,9 @@ def pour(drv: Driver, roles: Roles, aim: str | None) -> Check:
     )
 
 
-def _pour_one(drv: Driver, src: SceneObject, dest: SceneObject, target: SceneObject) -> bool:
+def _pour_one(drv: Driver, src: SceneObject, dest: SceneObject, target: SceneObject, lead: bool) -> bool:
+    """Pour from ``src`` over ``dest``; True if the mouth was over ``target`` all the time it was
+    tilted past 90°. ``lead``: offset the pivot to aim the particles' stream (else aim the mouth)."""
     if not drv.pick(src):
         return False
     c = drv.site_pos(dest)
@@ -507,23 +510,28 @@ def _pour_one(drv: Driver, src: SceneObject, dest: SceneObject, target: SceneObj
     h = 2 * src.spec.size[2]
     lip = max(src.inner) + 0.03  # the lower lip of the tilted mouth stays clear of the target's rim
     high = top + h + lip
-    drv.goto_above(c)
-    drv.move_to((c[0], c[1], high), speed=SPEED)
+    # tilting about +x points the mouth to -y: the particles roll down the vessel and leave the
+    # mouth moving towards -y, so the pivot is moved towards +y by a share of the vessel's height
+    y = c[1] + (POUR_LEAD * h if lead else 0.0)
+    drv.goto_above(np.array([c[0], y, high]))
+    drv.move_to((c[0], y, high), speed=SPEED)
     # tilt past the horizontal up high (the vessel swings aside), then lower the mouth and tilt on
     level = _qmul(_quat_about((1, 0, 0), math.pi / 2), drv.quat)
-    drv.move_to((c[0], c[1], high), level, ang_speed=POUR_ANG_SPEED)
+    drv.move_to((c[0], y, high), level, ang_speed=POUR_ANG_SPEED)
     tilted = _qmul(_quat_about((1, 0, 0), POUR_TILT - math.pi / 2), drv.quat)
-    drv.move_to((c[0], c[1], top + lip), tilted, ang_speed=POUR_ANG_SPEED)
+    drv.move_to((c[0], y, top + lip), tilted, ang_speed=POUR_ANG_SPEED)
     mouth_over: list[bool] = []
+    mouth_local = np.array([0.0, 0.0, src.spec.size[2]])
 
     def watch() -> None:
-        zaxis = drv.d.xmat[src.body].reshape(3, 3)[:, 2]
-        if zaxis[2] < 0:
-            mouth_over.append(drv.inside(target, drv.d.site_xpos[src.site], above=0.2))
+        r = drv.d.xmat[src.body].reshape(3, 3)
+        if r[2, 2] < 0:  # the vessel's z axis points down: it is pouring
+            p = drv.d.xpos[src.body] + r @ mouth_local
+            mouth_over.append(drv.inside(target, p, above=0.3))
 
     drv.dwell(0.6, monitor=watch)
-    drv.move_to((c[0], c[1], high), level)
-    drv.move_to((c[0], c[1], high), (1, 0, 0, 0))
+    drv.move_to((c[0], y, high), level)
+    drv.move_to((c[0], y, high), (1, 0, 0, 0))
     drv.put_back(src)
     return bool(mouth_over) and all(mouth_over)
 
