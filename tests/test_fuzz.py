@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from foon.errors import FoonError
 from foon.examples import FOON
-from foon.parser import ParseResult, parse_bytes, parse_text, parse_text_slow
+from foon.parser import ParseResult, _parse_state, _parse_state_line, parse_bytes, parse_text, parse_text_slow
 from foon.writer import dumps_units
 
 EXAMPLE_LINES = FOON.read_text().splitlines()
@@ -137,3 +137,29 @@ def test_random_bytes_only_foon_error(data: bytes) -> None:
         assert e.path == "fuzz.bin" and str(e).startswith("fuzz.bin")
         return
     assert result.units or result.diagnostics
+
+
+state_line = st.builds(
+    lambda head, parts: head + "\t".join(parts),
+    st.sampled_from(["S\t", "S", "S7\t", " S\t"]),
+    st.lists(
+        st.one_of(
+            st.sampled_from(
+                ["contains", "in", "on", "chopped", "{a,b}", "{a, b ,}", "[x]", "[ x ]", "{}", "[]"]
+            ),
+            st.text(alphabet="ab ,{}[]\t!", max_size=8),
+        ),
+        min_size=0,
+        max_size=3,
+    ),
+)
+
+
+@given(state_line)
+@FUZZ
+def test_state_shortcut_matches_general_reader(line: str) -> None:
+    st_fast, problems_fast, _ = _parse_state(line)
+    st_general, problems_general = _parse_state_line(line.strip())
+    assert st_fast == st_general and problems_fast == problems_general
+    if st_fast is not None and st_general is not None:
+        assert st_fast.key == st_general.key and st_fast.id == st_general.id
