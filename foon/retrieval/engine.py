@@ -13,8 +13,9 @@ and popped is explored, so queuing it again could only lead to it being skipped.
 Strict mode simulates the world while it regresses from the goal, so what it returns passes the
 check by construction:
 
-* ``achieve(o, b)`` succeeds at once when ``o`` is present *now* (in the kitchen or made earlier in
-  the plan: a sub-plan already built is shared, and the tree lists each FU once); otherwise, when
+* ``achieve(o, b)`` succeeds at once when ``o`` is present *now* at a level ≤ ``b`` (see below:
+  in the kitchen, or made earlier in the plan, so a sub-plan already built is shared, and the
+  tree lists each FU once); otherwise, when
   ``b > 0``, it tries the producers of ``o`` in ranking order, skipping FUs already in the plan,
   excluded FUs and FUs with an input the forward fixpoint proves unreachable (dead-end filter).
   A producer is taken when each of its inputs is achieved within ``b - 1`` without passing
@@ -27,10 +28,14 @@ check by construction:
   A failed producer is undone exactly (undo log), so the state is as before.
 * Failures are memoised per ``(object, bound, state)``; a failure caused by the path (a cycle
   cut) is not memoised, since it may succeed on a shorter path.
+* Depth is the plan's dependency depth: a kitchen object has level 0, an FU has level 1 + the
+  largest level of its inputs, and an object has the level of the FU that made it present (an
+  object an FU uses and hands back unchanged, like a knife, keeps its level). ``achieve(o, b)``
+  needs ``o`` present at a level ≤ ``b``: an object made earlier in the plan is shared when it
+  is shallow enough, and made again another way when it is not.
 * ``ids`` deepens ``b`` from 1 to the caller's bound and returns the first plan found at the
-  smallest bound. The depth is counted from the current state: an object made earlier in the plan
-  costs 0 when reused. With ``h1``/``h2`` the search is one greedy pass without a depth bound
-  (best producer first, first one that works).
+  smallest bound, i.e. a plan of least depth. With ``h1``/``h2`` the search is one greedy pass
+  without a depth bound (best producer first, first one that works).
 
 The strict mode is sound (its trees always pass the check); it is complete for FOONs where no FU
 consumes what another needs; with consumption it is the usual linear-regression compromise.
@@ -110,10 +115,11 @@ class StrictSearch:
 
     def _reset(self) -> None:
         self.state = bytearray(self.kitchen_mask)
+        self.level = [0] * len(self.kitchen_mask)  # depth at which each present object appeared
         self.on_path = bytearray(len(self.kitchen_mask))
         self.in_plan: set[int] = set()
         self.plan: list[int] = []
-        self.undo: list[tuple[int, int]] = []
+        self.undo: list[tuple[int, int, int]] = []  # (object, old state, old level)
         self.token = 0
         self._tokens = 0
         self.failed: set[tuple[int, int, int]] = set()
@@ -147,7 +153,7 @@ class StrictSearch:
         return None, bound, True
 
     def achieve(self, o: int, b: int) -> int:
-        if self.state[o]:
+        if self.state[o] and self.level[o] <= b:
             return OK
         if not self.reachable[o]:
             return FAIL
@@ -185,30 +191,33 @@ class StrictSearch:
 
     def _inputs(self, u: int, b: int) -> int:
         needs = self.index.needs[u]
-        state = self.state
+        state, level = self.state, self.level
         while True:
             progress = False
             for i in needs:
-                if not state[i]:
+                if not (state[i] and level[i] <= b):
                     r = self.achieve(i, b)
                     if r != OK:
                         return r
                     progress = True
-            if all(state[i] for i in needs):
+            if all(state[i] and level[i] <= b for i in needs):
                 return OK
             if not progress:
                 return FAIL
 
     def _apply(self, u: int) -> None:
-        state, undo = self.state, self.undo
+        state, level, undo = self.state, self.level, self.undo
+        here = 1 + max((level[i] for i in self.index.inputs[u]), default=0)
+        adds = self.index.adds[u]
         for i in self.index.consumed[u]:
-            if state[i]:
-                undo.append((i, 1))
+            if state[i] and i not in adds:  # an object handed back (a knife) stays present
+                undo.append((i, 1, level[i]))
                 state[i] = 0
-        for o in self.index.adds[u]:
+        for o in adds:
             if not state[o]:
-                undo.append((o, 0))
+                undo.append((o, 0, level[o]))
                 state[o] = 1
+                level[o] = here
         self.plan.append(u)
         self.in_plan.add(u)
         self._tokens += 1
@@ -216,10 +225,11 @@ class StrictSearch:
 
     def _rollback(self, mark: tuple[int, int, int]) -> None:
         n_undo, n_plan, token = mark
-        state, undo = self.state, self.undo
+        state, level, undo = self.state, self.level, self.undo
         while len(undo) > n_undo:
-            i, old = undo.pop()
+            i, old, old_level = undo.pop()
             state[i] = old
+            level[i] = old_level
         while len(self.plan) > n_plan:
             self.in_plan.discard(self.plan.pop())
         self.token = token
