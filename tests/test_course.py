@@ -1,0 +1,133 @@
+"""The course data: every goal with every method and semantics; classic equals the course code.
+
+``course_reference`` is a line-by-line transliteration of the published course search (lists,
+``pop(0)``, ``not in items_to_search``), used here as an independent oracle for the classic
+engine.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
+from foon.loading import load_foon
+from foon.model import FoonObject
+from foon.retrieval import Planner
+from foon.tasktree import check_units
+from foon.universal import Foon
+
+pytestmark = pytest.mark.dataset
+
+METHODS = ("ids", "h1", "h2", "optimal")
+
+
+@pytest.fixture(scope="module")
+def course(course_dir: Path) -> tuple[Planner, tuple[FoonObject, ...], dict[str, float], frozenset[str]]:
+    foon = load_foon([course_dir / "FOON.txt"])
+    motions = load_motion_table(course_dir / "motion.txt")
+    utensils = load_utensils(course_dir / "utensils.txt")
+    planner = Planner(foon, load_kitchen(course_dir / "kitchen.json"), motions, utensils)
+    return planner, load_goals(course_dir / "goal_nodes.json"), motions, utensils
+
+
+def course_reference(
+    foon: Foon,
+    goal: FoonObject,
+    kitchen: frozenset[FoonObject],
+    method: str,
+    rates: dict[str, float],
+    utensils: frozenset[str],
+) -> list[int]:
+    units = foon.units
+    object_to_fu: dict[FoonObject, list[int]] = {}
+    for i, u in enumerate(units):
+        for o in u.outputs:
+            if o.states and i not in object_to_fu.setdefault(o, []):
+                object_to_fu[o].append(i)
+    reference_task_tree: list[int] = []
+    items_to_search = [goal]
+    items_already_searched: list[FoonObject] = []
+    while len(items_to_search) > 0:
+        current_item = items_to_search.pop(0)
+        if current_item in items_already_searched:
+            continue
+        items_already_searched.append(current_item)
+        if current_item in kitchen:
+            continue
+        candidate_units = object_to_fu.get(current_item, [])
+        if not candidate_units:
+            continue  # the course code would stop here with a KeyError; we record it as missing
+        selected = candidate_units[0]
+        if method == "h1":
+            best = -1.0
+            for c in candidate_units:
+                r = rates.get(units[c].motion.base, 0.0)
+                if r > best:
+                    best, selected = r, c
+        elif method == "h2":
+            fewest = None
+            for c in candidate_units:
+                n = len(units[c].inputs)
+                if fewest is None or n < fewest:
+                    fewest, selected = n, c
+        if selected in reference_task_tree:
+            continue
+        reference_task_tree.append(selected)
+        for node in units[selected].inputs:
+            if node not in items_to_search:
+                flag = True
+                if node.label in utensils and len(node.ingredients) == 1:
+                    for node2 in units[selected].inputs:
+                        if node2.label == node.ingredients[0] and node2.container == node.label:
+                            flag = False
+                            break
+                if flag:
+                    items_to_search.append(node)
+    reference_task_tree.reverse()
+    return reference_task_tree
+
+
+def test_classic_equals_the_course_code(course) -> None:  # type: ignore[no-untyped-def]
+    planner, goals, motions, utensils = course
+    for goal in goals:
+        for method in ("ids", "h1", "h2"):
+            t = planner.retrieve(goal, method, "classic")
+            expected = course_reference(planner.foon, goal, planner.kitchen, method, motions, utensils)
+            assert [planner.index.unit_id[u] for u in t.units] == expected, (goal.label, method)
+
+
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize("semantics", ["classic", "strict"])
+def test_every_goal_every_method(course, method: str, semantics: str) -> None:  # type: ignore[no-untyped-def]
+    planner, goals, _, _ = course
+    assert len(goals) == 25
+    for goal in goals:
+        t = planner.retrieve(goal, method, semantics)
+        independent = check_units(t.units, planner.kitchen, goal)
+        if t.units:
+            assert t.check.ok == independent.ok, goal.label
+        if not t.check.ok:
+            assert t.check.message  # a reason, always
+            if t.units:  # a tree that fails the check names the FU and the missing input
+                assert t.check.failed_index == independent.failed_index is not None
+                assert t.check.missing_input == independent.missing_input
+        if semantics == "strict" and method != "optimal":
+            assert t.check.ok or not t.units, goal.label
+
+
+def test_classic_trees_failing_the_check_are_reported(course) -> None:  # type: ignore[no-untyped-def]
+    planner, goals, _, _ = course
+    trees = [planner.retrieve(g, "ids", "classic") for g in goals]
+    failing = [t for t in trees if not t.check.ok]
+    assert failing and len(failing) < len(trees)
+    for t in failing:
+        assert t.check.failed_index is not None or t.missing
+        assert "cannot run" in t.check.message or "not made" in t.check.message or t.missing
+
+
+def test_strict_finds_executable_trees_for_some_goals(course) -> None:  # type: ignore[no-untyped-def]
+    planner, goals, _, _ = course
+    ok = {m: sum(planner.retrieve(g, m, "strict").check.ok for g in goals) for m in ("ids", "h1", "h2")}
+    assert all(n >= 5 for n in ok.values()), ok
