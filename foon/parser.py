@@ -15,7 +15,7 @@ Defects (see the spec) become :class:`~foon.errors.Diagnostic` records:
   argument);
 * ``severity="warning"``: the unit is **kept** (no outputs, a timestamp that cannot be read
   unambiguously such as ``3:0s7`` — kept as written —, an unknown agent, an empty ``[]``
-  argument or empty list items).
+  argument or empty list items, a category marker on an input object).
 
 Unambiguous variants are normalised silently: ``assumed``/``Assume`` → ``Assumed``, flag ``00`` →
 ``0``, spaces around list items, CRLF line ends, surrounding spaces of fields.
@@ -365,6 +365,7 @@ class _Parser:
         self.heads: dict[str, _Head] = {}
         self.bodies: dict[str, _Body] = {}
         self.good: dict[str, FoonObject] = {}  # blocks without problems (the fast path's cache)
+        self.good_in: dict[str, FoonObject] = {}  # the same, without a category marker (inputs)
         self.good_motions: dict[str, Motion] = {}  # M lines without problems, by text after "M"
         self.level = 0
 
@@ -407,6 +408,16 @@ class _Parser:
             self.bad[key] = (kept, problems)
             return None
         obj = self.good[key] = FoonObject(label, states, moving, oid, marker, goal, identity)
+        return obj
+
+    def good_input(self, key: str) -> FoonObject | None:
+        """Like :meth:`good_block` for the input side, where a category marker is diagnosed."""
+        obj = self.good_in.get(key)
+        if obj is None:
+            obj = self.good_block(key)
+            if obj is None or obj.marker is not None:
+                return None
+            self.good_in[key] = obj
         return obj
 
     def block(self, key: str) -> tuple[FoonObject | None, list[_Problem]]:
@@ -464,6 +475,8 @@ class _Parser:
         )
         good = self.good.get
         good_block = self.good_block
+        good_in = self.good_in.get
+        good_input = self.good_input
         motions = self.good_motions.get
         good_motion = self.good_motion
         units = self.units
@@ -484,9 +497,9 @@ class _Parser:
                     motion = motions(mtail) or good_motion(mtail)
                     ok = motion is not None
                     in_keys = ins[2:].split("\nO")
-                    inputs = tuple(map(good, in_keys))
+                    inputs = tuple(map(good_in, in_keys))
                     if not all(inputs):  # first sight of a block (or a defect): parse and cache it
-                        inputs = tuple(map(good_block, in_keys))
+                        inputs = tuple(map(good_input, in_keys))
                         ok = ok and all(inputs)
                     out_keys = outs[1:].split("\nO")
                     outputs = tuple(map(good, out_keys))
@@ -516,7 +529,13 @@ class _Parser:
             if problems and self.report(first + block_start, problems):
                 u.defective = True
             if obj is not None:
-                (u.inputs if u.motion is None else u.outputs).append(obj)
+                if u.motion is None:
+                    if obj.marker is not None:
+                        msg = "category marker on an input object (markers belong to outputs; kept)"
+                        diags.append(Diagnostic(path, first + block_start, msg, lines[block_start], _WARNING))
+                    u.inputs.append(obj)
+                else:
+                    u.outputs.append(obj)
             block_start = -1
 
         def finish_unit() -> None:

@@ -302,6 +302,11 @@ def test_defect_drops_the_unit_with_its_line(text: str, line: int, fragment: str
             3,
             "empty item",
         ),
+        (
+            lines("//", "O\tknife\t0", "O\tonion\t1\t4", "M\tchop", "O\tonion\t0\t4", "S\tx", "//"),
+            3,
+            "marker on an input",
+        ),
     ],
 )
 def test_warnings_keep_the_unit(text: str, line: int, fragment: str) -> None:
