@@ -61,35 +61,60 @@ def run(problem, tree, config, sinks):
     )
 
 
+def timed(fn):
+    """(wall s, CPU s of this process — all its threads, Rerun's writer included, result)."""
+    w, c = time.perf_counter(), time.process_time()
+    out = fn()
+    return time.perf_counter() - w, time.process_time() - c, out
+
+
 def recorded(problem, tree, config, directory: Path):
-    session = RecordingSession(directory, run_id="bench", camera=config.camera)
-    t = time.perf_counter()
-    result = run(problem, tree, config, session.sinks)
-    session.finish()
-    return time.perf_counter() - t, result
+    def go():
+        session = RecordingSession(directory, run_id="bench", camera=config.camera)
+        result = run(problem, tree, config, session.sinks)
+        session.finish()
+        return result
+
+    return timed(go)
 
 
 def overhead(problem, tree, config, repeat: int) -> dict:
-    bare, rec = [], []
+    bare: list[tuple[float, float]] = []
+    rec: list[tuple[float, float]] = []
     with tempfile.TemporaryDirectory() as tmp:
         run(problem, tree, config, [])  # warm-up (imports, first compile)
         recorded(problem, tree, config, Path(tmp) / "warm")
+        for k in range(repeat):  # interleaved, so load changes hit both alike
+            w, c, result = timed(lambda: run(problem, tree, config, []))
+            bare.append((w, c))
+            w, c, _ = recorded(problem, tree, config, Path(tmp) / f"r{k}")
+            rec.append((w, c))
+    out = {"fus": result.fus_executed, "sim_s": result.sim_s}
+    for i, clock in enumerate(("wall", "cpu")):
+        b = min(x[i] for x in bare)
+        r = min(x[i] for x in rec)
+        out[clock] = {
+            "bare_s": b,
+            "recorded_s": r,
+            "overhead": r / b - 1,
+            "bare_median_s": statistics.median(x[i] for x in bare),
+            "recorded_median_s": statistics.median(x[i] for x in rec),
+        }
+    return out
+
+
+def sinks_only(events, repeat: int) -> dict:
+    """CPU of the recording session alone (create, feed the run's events, finish), best of ``repeat``."""
+    best = float("inf")
+    with tempfile.TemporaryDirectory() as tmp:
         for k in range(repeat):
-            t = time.perf_counter()
-            result = run(problem, tree, config, [])
-            bare.append(time.perf_counter() - t)
-            dt, _ = recorded(problem, tree, config, Path(tmp) / f"r{k}")
-            rec.append(dt)
-    b, r = min(bare), min(rec)
-    return {
-        "fus": result.fus_executed,
-        "sim_s": result.sim_s,
-        "bare_s": b,
-        "recorded_s": r,
-        "overhead": r / b - 1,
-        "bare_median_s": statistics.median(bare),
-        "recorded_median_s": statistics.median(rec),
-    }
+            t = time.process_time()
+            session = RecordingSession(Path(tmp) / f"s{k}", run_id="bench")
+            for e in events:
+                session.recorders.handle(e)
+            session.finish()
+            best = min(best, time.process_time() - t)
+    return {"cpu_s": best}
 
 
 class CapturingSink(McapSink):
@@ -129,12 +154,12 @@ def mcap_rate(events, repeat: int) -> dict:
     dicts = [(t, lt, json.loads(d)) for t, lt, d in msgs]
     compact = json.JSONEncoder(separators=(",", ":")).encode
 
-    def best(fn) -> float:
+    def best(fn) -> float:  # CPU time, best of ``repeat``
         times = []
         for _ in range(repeat):
-            t = time.perf_counter()
+            t = time.process_time()
             fn()
-            times.append(time.perf_counter() - t)
+            times.append(time.process_time() - t)
         return min(times)
 
     def sink() -> None:
@@ -160,19 +185,19 @@ def mcap_rate(events, repeat: int) -> dict:
 
 def sizes(problem, tree, config) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
-        _, result = recorded(problem, tree, config, Path(tmp))
+        _, _, result = recorded(problem, tree, config, Path(tmp))
         minutes = result.sim_s / 60
         rrd = (Path(tmp) / L.RUN_RRD).stat().st_size
         mcap = (Path(tmp) / L.RUN_MCAP).stat().st_size
-        frames = json.loads((Path(tmp) / L.RUN_SUMMARY).read_text())
+        frames = sum(1 for e in json.loads((Path(tmp) / L.RUN_SUMMARY).read_text())["fus"])
     return {
+        "fus": frames,
         "camera": config.camera,
         "sim_min": minutes,
         "rrd_bytes": rrd,
         "mcap_bytes": mcap,
         "rrd_MB_per_sim_min": rrd / 1e6 / minutes,
         "mcap_MB_per_sim_min": mcap / 1e6 / minutes,
-        "camera_frames": frames["settings"].get("camera"),
     }
 
 
@@ -188,14 +213,22 @@ def main() -> None:
     print(f"goal {args.goal}: {len(tree.units)} FUs planned, seed {args.seed}")
 
     o = overhead(problem, tree, config, args.repeat)
-    print(
-        f"[overhead] {o['fus']} FUs, {o['sim_s']:.1f} s sim: bare {o['bare_s'] * 1e3:.0f} ms, "
-        f"recorded {o['recorded_s'] * 1e3:.0f} ms (best of {args.repeat}) -> +{o['overhead'] * 100:.1f}% "
-        f"(medians {o['bare_median_s'] * 1e3:.0f} / {o['recorded_median_s'] * 1e3:.0f} ms)"
-    )
+    for clock in ("wall", "cpu"):
+        c = o[clock]
+        print(
+            f"[overhead {clock}] {o['fus']} FUs, {o['sim_s']:.1f} s sim: bare {c['bare_s'] * 1e3:.0f} ms, "
+            f"recorded {c['recorded_s'] * 1e3:.0f} ms (best of {args.repeat}) -> {c['overhead'] * 100:+.1f}% "
+            f"(medians {c['bare_median_s'] * 1e3:.0f} / {c['recorded_median_s'] * 1e3:.0f} ms)"
+        )
 
     ls = ListSink()
     run(problem, tree, config, [ls])
+    so = sinks_only(ls.events, args.repeat)
+    bare_cpu = o["cpu"]["bare_s"]
+    print(
+        f"[sinks only] the run's {len(ls.events)} events into rrd + mcap + summary: "
+        f"{so['cpu_s'] * 1e3:.0f} ms CPU = {so['cpu_s'] / bare_cpu * 100:.1f}% of the bare run's CPU"
+    )
     m = mcap_rate(ls.events, max(args.repeat, 5))
     print(
         f"[mcap] {m['messages']} messages ({m['tf_messages']} /tf): sink {m['sink_msgs_per_s']:.0f} msg/s; "

@@ -270,14 +270,18 @@ class TfEncoder:
     def encode(self, sim_ns: np.ndarray, positions: np.ndarray, quats_xyzw: np.ndarray) -> list[bytes]:
         """One message per sample of a batch (``positions`` (T, N, 3), ``quats_xyzw`` (T, N, 4))."""
         vals, changed, self._last = pose_changes(self._last, positions, quats_xyzw)
-        rows = vals.tolist()
-        tails, names_json, pose = self._tails, self._names_json, self._POSE
+        ks_arr, bodies_arr = np.nonzero(changed)  # (sample, body) pairs that moved, sample-major
+        fresh = vals[ks_arr, bodies_arr].tolist()  # only those become Python floats
+        ks, bodies = ks_arr.tolist(), bodies_arr.tolist()
+        tails, names_json, pose, head = self._tails, self._names_json, self._POSE, self._prefix
         out: list[bytes] = []
-        for t, row, moved in zip(sim_ns.tolist(), rows, changed.tolist(), strict=True):
-            for i, m in enumerate(moved):
-                if m:
-                    tails[i] = names_json[i] + pose % tuple(row[i])
-            prefix = self._prefix % divmod(t, 1_000_000_000)
+        j, m = 0, len(ks)
+        for k, t in enumerate(sim_ns.tolist()):
+            while j < m and ks[j] == k:
+                i = bodies[j]
+                tails[i] = names_json[i] + pose % tuple(fresh[j])
+                j += 1
+            prefix = head % divmod(t, 1_000_000_000)
             out.append(('{"transforms":[' + prefix + ("," + prefix).join(tails) + "]}").encode())
         return out
 

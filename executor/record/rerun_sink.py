@@ -95,9 +95,8 @@ def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
 def deterministic_batcher() -> rr.ChunkBatcherConfig:
     """Chunks cut by size and row count only (no time tick), so the same calls give the same chunks.
 
-    The sink also flushes at every FU boundary; with the default 200 ms tick, how rows were grouped
-    into chunks depended on timing and ``rerun rrd compare --unordered`` could fail on two
-    identical runs.
+    With the default 200 ms tick, how rows were grouped into chunks depended on timing and
+    ``rerun rrd compare --unordered`` could fail on two identical runs.
     """
     return rr.ChunkBatcherConfig(
         flush_tick=timedelta(days=365), flush_num_bytes=1 << 20, flush_num_rows=1 << 16
@@ -162,21 +161,19 @@ class RerunSink(Recorder):
         )
 
     def on_scene_built(self, ev: SceneBuilt) -> None:
+        """Each body's shape, static, labelled with its FOON label (kind for table and gripper)."""
         self._bodies = tuple(b.name for b in ev.bodies)
         for b in ev.bodies:
-            color = [round(c * 255) for c in b.rgba]
+            style: dict[str, Any] = {"colors": [[round(c * 255) for c in b.rgba]], "fill_mode": "solid"}
+            style["labels"] = [b.label or b.kind]
             if b.shape == "box":
-                shape: Any = rr.Boxes3D(half_sizes=[b.size], colors=[color], fill_mode="solid")
+                shape: Any = rr.Boxes3D(half_sizes=[b.size], **style)
             elif b.shape == "cylinder":
-                shape = rr.Cylinders3D(
-                    lengths=[2 * b.size[1]], radii=[b.size[0]], colors=[color], fill_mode="solid"
-                )
+                shape = rr.Cylinders3D(lengths=[2 * b.size[1]], radii=[b.size[0]], **style)
             else:
                 r = b.size[0]
-                shape = rr.Ellipsoids3D(half_sizes=[[r, r, r]], colors=[color], fill_mode="solid")
-            # no empty strings: an AnyValues "" is dropped, and the column then differs between runs
-            tags = rr.AnyValues(label=b.label or b.name, kind=b.kind)
-            self.rec.log(self._body_path(b.name), shape, tags, static=True)
+                shape = rr.Ellipsoids3D(half_sizes=[[r, r, r]], **style)
+            self.rec.log(self._body_path(b.name), shape, static=True)
         self.rec.log(L.ENTITY_SCENE, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
 
     def _body_path(self, name: str) -> str:
@@ -237,7 +234,6 @@ class RerunSink(Recorder):
         self.rec.log(f"{L.ENTITY_TIMING}/attempts", rr.Scalars(ev.attempts))
         if self.wall_clock:
             self.rec.log(f"{L.ENTITY_TIMING}/wall_s", rr.Scalars(ev.wall_s))
-        self.rec.flush()
 
     def on_state_transition(self, ev: StateTransition) -> None:
         self.at(ev.sim_ns, ev.step)
