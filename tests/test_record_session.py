@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
 from mcap.reader import make_reader
 from record_events import finished_motions, make_events
 from rerun.chunk import RrdReader
@@ -12,6 +13,7 @@ from rerun.chunk import RrdReader
 from executor.record import layout as L
 from executor.record.rundir import revision_name
 from executor.record.session import RecordingSession
+from foon.errors import FoonError
 
 
 def mcap_fus(path: Path) -> list[tuple[int, str, str]]:
@@ -82,3 +84,26 @@ def test_no_rrd_no_mcap_switches(tmp_path: Path) -> None:
     summary = s.finish()
     assert L.RUN_MCAP not in summary["files"] and L.RUN_RRD in summary["files"]
     assert summary["fus"][0]["wall_s"] == 0.5 and "wall_time_start" in summary
+
+
+def test_a_new_run_clears_what_an_old_run_left_in_the_directory(tmp_path: Path) -> None:
+    d = tmp_path / "run"
+    s = RecordingSession(d, run_id="old")
+    for e in make_events(seed=1, fail_index=1):
+        s.recorders.handle(e)
+    s.finish()
+    (d / "notes.txt").write_text("mine")
+    assert (d / revision_name(L.RUN_TREE_JSON, 1)).exists()
+    s = RecordingSession(d, run_id="new", rrd=False)
+    assert sorted(p.name for p in d.iterdir()) == [f".{L.RUN_MCAP}.partial", "notes.txt"]
+    for e in make_events(seed=2):
+        s.recorders.handle(e)
+    s.finish()
+    names = sorted(p.name for p in d.iterdir())
+    assert names == sorted([L.RUN_MCAP, L.RUN_SUMMARY, L.RUN_TREE_FOON, L.RUN_TREE_JSON, "notes.txt"])
+
+
+def test_run_directory_must_be_a_directory(tmp_path: Path) -> None:
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(FoonError, match="not a directory"):
+        RecordingSession(tmp_path / "f", run_id="x")

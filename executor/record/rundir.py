@@ -14,7 +14,9 @@ import os
 from pathlib import Path
 from typing import Any
 
+from executor.record import layout as L
 from foon.commands.common import atomic_write_text
+from foon.errors import FoonError
 
 
 def revision_name(name: str, revision: int) -> str:
@@ -23,6 +25,15 @@ def revision_name(name: str, revision: int) -> str:
         return name
     stem, dot, ext = name.rpartition(".")
     return f"{stem}.rev{revision}{dot}{ext}" if dot else f"{name}.rev{revision}"
+
+
+def _is_run_file(name: str) -> bool:
+    if name in (L.RUN_RRD, L.RUN_MCAP, L.RUN_SUMMARY):
+        return True
+    return any(
+        name.startswith(stem + ".") and name.endswith("." + ext)
+        for stem, _, ext in (b.rpartition(".") for b in (L.RUN_TREE_FOON, L.RUN_TREE_JSON))
+    )
 
 
 def _umask() -> int:
@@ -34,7 +45,23 @@ def _umask() -> int:
 class RunDirectory:
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
+        if self.path.exists() and not self.path.is_dir():
+            raise FoonError("run directory path exists and is not a directory", str(self.path))
         self.path.mkdir(parents=True, exist_ok=True)
+
+    def clear(self) -> list[str]:
+        """Remove the files a previous run left here (the layout's names only), before a new run.
+
+        Otherwise a rerun into the same directory could leave, say, an old ``run.rrd`` beside a
+        new ``--no-rrd`` run, or an old replan's tree, or an old ``summary.json`` while the new
+        run is still going.
+        """
+        removed = []
+        for p in self.path.iterdir():
+            if p.is_file() and _is_run_file(p.name):
+                p.unlink()
+                removed.append(p.name)
+        return sorted(removed)
 
     def final(self, name: str) -> Path:
         return self.path / name

@@ -31,6 +31,7 @@ class RecordingSession:
         wall_clock: bool = False,
     ) -> None:
         self.dir = RunDirectory(directory)
+        self.dir.clear()
         self.run_id = run_id
         self.summary_sink = SummarySink(wall_clock=wall_clock)
         self.files: list[str] = []
