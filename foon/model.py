@@ -21,6 +21,7 @@ from __future__ import annotations
 from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from operator import attrgetter
 from typing import Any
 
@@ -28,6 +29,7 @@ CONTAINS = "contains"
 IN = "in"
 
 
+@lru_cache(maxsize=1 << 16)  # the same few thousand names recur across a whole FOON
 def norm(text: str) -> str:
     """Identity form of a label, state or motion name: trimmed, inner spaces folded, lower-cased."""
     return " ".join(text.split()).lower()
