@@ -1,12 +1,16 @@
 """Parse FOON text (course, seed and lab dialects) into functional units with diagnostics.
 
-The format is fixed by ``shared/docs/foon-format.md``. The parser is one pass over the lines of
-the whole text (split once). A unit is the text between two ``//`` separators: object blocks (an
-``O`` line and its ``S`` lines) as inputs, one ``M`` line, object blocks as outputs.
+The format is fixed by ``shared/docs/foon-format.md``. A unit is the text between two ``//``
+separator lines: object blocks (an ``O`` line and its ``S`` lines) as inputs, one ``M`` line,
+object blocks as outputs.
 
-Speed comes from caching: an object block is parsed once per distinct raw text (the block's lines
-as a tuple) and an ``M`` line once per distinct line, so the course universal FOON, where most
-blocks repeat, is parsed with few object constructions.
+Reading: the whole text is split once at the separator lines. A unit made only of plain
+``O``/``S``/``M`` lines is read with C-level splits and cache lookups: an object block is parsed
+once per distinct text, an ``S`` line and an ``M`` line once per distinct line, so the course
+universal FOON, where blocks repeat, needs few object constructions. Any other unit (comments,
+blank lines, leading spaces, a defect) goes to the line-by-line reader, the reference
+(:func:`parse_text_slow` runs it alone), which reports every diagnostic with its line. Both share
+the parsers and caches of blocks and lines; the tests check they give the same result.
 
 Defects (see the spec) become :class:`~foon.errors.Diagnostic` records:
 
@@ -25,7 +29,7 @@ from __future__ import annotations
 
 import gc
 import re
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -181,7 +185,7 @@ def _parse_body(body: str, state_cache: dict[str, _StateHit]) -> _Body:
 
 
 _NO_BODY: _Body = ((), state_identity(()), (), 0, False)
-_NO_PROBLEMS: list[_Problem] = []  # shared, never mutated
+_NO_PROBLEMS: tuple[_Problem, ...] = ()
 
 
 def _parse_state(line: str) -> _StateHit:
@@ -414,13 +418,13 @@ class _Parser:
         """Like :meth:`good_block` for the input side, where a category marker is diagnosed."""
         obj = self.good_in.get(key)
         if obj is None:
-            obj = self.good_block(key)
+            obj = self.good.get(key) or self.good_block(key)  # often already seen as an output
             if obj is None or obj.marker is not None:
                 return None
             self.good_in[key] = obj
         return obj
 
-    def block(self, key: str) -> tuple[FoonObject | None, list[_Problem]]:
+    def block(self, key: str) -> tuple[FoonObject | None, Sequence[_Problem]]:
         """(object or None, problems) of block ``key``."""
         obj = self.good_block(key)
         if obj is not None:
@@ -445,7 +449,7 @@ class _Parser:
                 self.level = hit[2]
         return hit
 
-    def report(self, lineno: int, problems: list[_Problem]) -> bool:
+    def report(self, lineno: int, problems: Sequence[_Problem]) -> bool:
         """Emit problems at ``lineno`` + offset; True if one is an error (the unit is dropped)."""
         bad = False
         for off, msg, txt, sev in problems:
