@@ -244,3 +244,36 @@ def recover(path: Path) -> tuple[list[dict], bool]:
         except (McapError, struct.error):
             return out, True
     return out, False
+
+
+@pytest.mark.dataset
+def test_a_course_goal_runs_and_records(course_dir: Path, tmp_path: Path) -> None:
+    """The course universal FOON (2,376 FUs): a strict tree for a course goal, executed and recorded."""
+    out = tmp_path / "course"
+    rc = foon(
+        "run",
+        str(course_dir / "FOON.txt"),
+        "--kitchen",
+        str(course_dir / "kitchen.json"),
+        "--motions",
+        str(course_dir / "motion.txt"),
+        "--utensils",
+        str(course_dir / "utensils.txt"),
+        "--goals",
+        str(course_dir / "goal_nodes.json"),
+        "--goal",
+        "sweet potato",
+        "--out",
+        str(out),
+    )
+    summary = json.loads((out / L.RUN_SUMMARY).read_text())
+    assert rc == (0 if summary["status"] == "succeeded" else 1)
+    assert summary["goal"]["label"] == "sweet potato" and summary["fus"]
+    assert [r["role"] for r in summary["inputs"]] == ["foon", "kitchen", "motions", "utensils", "goals"]
+    seq = [(f["index"], f["motion"], f["outcome"]) for f in summary["fus"]]
+    assert mcap_fu_sequence(out / L.RUN_MCAP) == seq == rrd_fu_sequence(out / L.RUN_RRD)
+    fast: dict[str, Callable[[Any], Any]] = {}
+    for sc, _, msg in mcap_messages(out / L.RUN_MCAP):
+        if sc.name not in fast:
+            fast[sc.name] = fastjsonschema.compile(json.loads(sc.data))
+        fast[sc.name](json.loads(msg.data))
