@@ -650,7 +650,7 @@ def parse_text_slow(text: str, path: str = "<string>") -> ParseResult:
 
 def decode_text(data: bytes, name: str) -> str:
     """Bytes of a text file → str; ``FoonError`` naming the file and line for empty or binary data."""
-    if not data.strip():
+    if not data or data.isspace():
         raise FoonError("empty file", name)
     if b"\x00" in data:
         line = data[: data.index(b"\x00")].count(b"\n") + 1
