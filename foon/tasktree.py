@@ -85,32 +85,35 @@ def walk(
 ) -> Walk[N]:
     """The check, for any node type: ``steps`` are ``(inputs, consumed inputs, outputs)`` per FU.
 
-    The kitchen is not copied: the walk keeps what was added and removed on top of it, so
-    checking a short tree against a large kitchen costs only the tree. After the first FU that
-    cannot run the walk goes on (treating its missing inputs as borrowed) only to list every
-    kitchen item the tree uses.
+    The kitchen is not copied: ``state`` records only what the tree touches (True present,
+    False used up; absent means "as in the kitchen"), so checking a short tree against a large
+    kitchen costs only the tree. After the first FU that cannot run the walk goes on (treating
+    its missing inputs as borrowed) only to list every kitchen item the tree uses.
     """
-    added: set[N] = set()
-    removed: set[N] = set()
-    leaves: dict[N, None] = {}
+    state: dict[N, bool] = {}
+    leaves: list[N] = []
     failed: int | None = None
     missing: N | None = None
     for i, (ins, consumed, outs) in enumerate(steps):
         for o in ins:
-            if o in added:
-                continue
-            if o in kitchen and o not in removed:
-                if o not in leaves:
-                    leaves[o] = None
-            elif failed is None:
+            s = state.get(o)
+            if s is None:
+                if o in kitchen:
+                    state[o] = True
+                    leaves.append(o)
+                elif failed is None:
+                    failed, missing = i, o
+            elif not s and failed is None:
                 failed, missing = i, o
-        if consumed:
-            added.difference_update(consumed)
-            removed.update(consumed)
-        added.update(outs)
-        if removed:
-            removed.difference_update(outs)
-    ok = failed is None and (goal is None or goal in added or (goal in kitchen and goal not in removed))
+        for o in consumed:
+            state[o] = False
+        for o in outs:
+            state[o] = True
+    if goal is None or failed is not None:
+        ok = failed is None
+    else:
+        g = state.get(goal)
+        ok = g if g is not None else goal in kitchen
     return Walk(failed, missing, tuple(leaves), ok)
 
 

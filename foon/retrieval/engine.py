@@ -114,12 +114,14 @@ class StrictSearch:
         self._reset()
 
     def _reset(self) -> None:
-        self.state = bytearray(self.kitchen_mask)
-        self.level = [0] * len(self.kitchen_mask)  # depth at which each present object appeared
-        self.on_path = bytearray(len(self.kitchen_mask))
+        # The world, sparse on top of the kitchen (nothing per run is as large as the FOON):
+        # cur[o] is the level at which o became present, or -1 when it is used up; an object
+        # not in cur is as in the kitchen (present at level 0, or absent).
+        self.cur: dict[int, int] = {}
+        self.on_path: set[int] = set()
         self.in_plan: set[int] = set()
         self.plan: list[int] = []
-        self.undo: list[tuple[int, int, int]] = []  # (object, old state, old level)
+        self.undo: list[tuple[int, int | None]] = []  # (object, its old entry in cur)
         self.token = 0
         self._tokens = 0
         self.failed: set[tuple[int, int, int]] = set()
@@ -152,21 +154,28 @@ class StrictSearch:
                 return None, d, False
         return None, bound, True
 
+    def level(self, o: int) -> int:
+        """Level at which ``o`` is present now, -1 if it is not."""
+        lv = self.cur.get(o)
+        if lv is None:
+            return 0 if self.kitchen_mask[o] else -1
+        return lv
+
     def achieve(self, o: int, b: int) -> int:
-        if self.state[o] and self.level[o] <= b:
+        if 0 <= self.level(o) <= b:
             return OK
         if not self.reachable[o]:
             return FAIL
         if b <= 0:
             self.cut = True
             return FAIL
-        if self.on_path[o]:
+        if o in self.on_path:
             return FAIL_PATH
         key = (o, b, self.token)
         if key in self.failed:
             return FAIL
         self.expanded.add(o)
-        self.on_path[o] = 1
+        self.on_path.add(o)
         result = FAIL
         reachable = self.reachable
         inputs = self.index.inputs
@@ -179,45 +188,44 @@ class StrictSearch:
             r = self._inputs(u, b - 1)
             if r == OK:
                 self._apply(u)
-                self.on_path[o] = 0
+                self.on_path.discard(o)
                 return OK
             self._rollback(mark)
             if r == FAIL_PATH:
                 result = FAIL_PATH
-        self.on_path[o] = 0
+        self.on_path.discard(o)
         if result == FAIL:
             self.failed.add(key)
         return result
 
     def _inputs(self, u: int, b: int) -> int:
         needs = self.index.needs[u]
-        state, level = self.state, self.level
+        level = self.level
         while True:
             progress = False
             for i in needs:
-                if not (state[i] and level[i] <= b):
+                if not 0 <= level(i) <= b:
                     r = self.achieve(i, b)
                     if r != OK:
                         return r
                     progress = True
-            if all(state[i] and level[i] <= b for i in needs):
+            if all(0 <= level(i) <= b for i in needs):
                 return OK
             if not progress:
                 return FAIL
 
     def _apply(self, u: int) -> None:
-        state, level, undo = self.state, self.level, self.undo
-        here = 1 + max((level[i] for i in self.index.inputs[u]), default=0)
+        cur, level, undo = self.cur, self.level, self.undo
+        here = 1 + max((level(i) for i in self.index.inputs[u]), default=0)
         adds = self.index.adds[u]
         for i in self.index.consumed[u]:
-            if state[i] and i not in adds:  # an object handed back (a knife) stays present
-                undo.append((i, 1, level[i]))
-                state[i] = 0
+            if level(i) >= 0 and i not in adds:  # an object handed back (a knife) stays present
+                undo.append((i, cur.get(i)))
+                cur[i] = -1
         for o in adds:
-            if not state[o]:
-                undo.append((o, 0, level[o]))
-                state[o] = 1
-                level[o] = here
+            if level(o) < 0:
+                undo.append((o, cur.get(o)))
+                cur[o] = here
         self.plan.append(u)
         self.in_plan.add(u)
         self._tokens += 1
@@ -225,11 +233,13 @@ class StrictSearch:
 
     def _rollback(self, mark: tuple[int, int, int]) -> None:
         n_undo, n_plan, token = mark
-        state, level, undo = self.state, self.level, self.undo
+        cur, undo = self.cur, self.undo
         while len(undo) > n_undo:
-            i, old, old_level = undo.pop()
-            state[i] = old
-            level[i] = old_level
+            i, old = undo.pop()
+            if old is None:
+                del cur[i]
+            else:
+                cur[i] = old
         while len(self.plan) > n_plan:
             self.in_plan.discard(self.plan.pop())
         self.token = token

@@ -26,7 +26,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from foon.model import FoonObject, FunctionalUnit
-from foon.tasktree import consumed_inputs
 from foon.universal import Foon
 
 
@@ -36,7 +35,6 @@ class SearchIndex:
     utensils: frozenset[str]
     objects: tuple[FoonObject, ...]
     obj_id: dict[FoonObject, int]
-    unit_id: dict[FunctionalUnit, int]
     inputs: tuple[tuple[int, ...], ...]
     explored: tuple[tuple[int, ...], ...]
     needs: tuple[tuple[int, ...], ...]
@@ -48,7 +46,15 @@ class SearchIndex:
     steps: tuple[tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...]], ...]  # (inputs, consumed, adds)
     motion: tuple[str, ...]  # motion_base per FU
     n_inputs: tuple[int, ...]  # len(unit.inputs) as written (h2 counts input objects)
+    _unit_id: dict[FunctionalUnit, int] = field(default_factory=dict, repr=False)
     _rates: dict[tuple[tuple[str, float], ...] | None, RateTable] = field(default_factory=dict, repr=False)
+
+    @property
+    def unit_id(self) -> dict[FunctionalUnit, int]:
+        """FU → index (built on first use: only ``exclude`` and displays need it)."""
+        if not self._unit_id:
+            self._unit_id.update((u, i) for i, u in enumerate(self.foon.units))
+        return self._unit_id
 
     @property
     def n_units(self) -> int:
@@ -100,17 +106,25 @@ def search_index(foon: Foon, utensils: frozenset[str] = frozenset()) -> SearchIn
     return idx
 
 
+def _dedup(ids: list[int]) -> tuple[int, ...]:
+    return tuple(ids) if len(set(ids)) == len(ids) else tuple(dict.fromkeys(ids))
+
+
 def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
+    """One pass over the units; every object is hashed once per occurrence, the rest is ints."""
     obj_id: dict[FoonObject, int] = {}
     objects: list[FoonObject] = []
+    get = obj_id.get
 
-    def oid(o: FoonObject) -> int:
-        i = obj_id.get(o)
-        if i is None:
-            i = len(objects)
-            obj_id[o] = i
-            objects.append(o)
-        return i
+    def ids_of(objs: tuple[FoonObject, ...]) -> list[int]:
+        out = []
+        for o in objs:
+            i = get(o)
+            if i is None:
+                i = obj_id[o] = len(objects)
+                objects.append(o)
+            out.append(i)
+        return out
 
     inputs: list[tuple[int, ...]] = []
     explored: list[tuple[int, ...]] = []
@@ -118,38 +132,52 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
     outputs: list[tuple[int, ...]] = []
     adds: list[tuple[int, ...]] = []
     consumed: list[tuple[int, ...]] = []
-    for u in foon.units:
-        ins = tuple(dict.fromkeys(oid(o) for o in u.inputs))
-        skip = {oid(o) for o in u.inputs if _utensil_skipped(o, u.inputs, utensils)}
+    prod: dict[int, list[int]] = {}
+    users: dict[int, list[int]] = {}
+    for ui, u in enumerate(foon.units):
+        ins_o, outs_o = u.inputs, u.outputs
+        in_ids = ids_of(ins_o)
+        out_ids = ids_of(outs_o)
+        ins = _dedup(in_ids)
         inputs.append(ins)
-        explored.append(tuple(i for i in ins if i not in skip))
-        needs.append(explored[-1] + tuple(i for i in ins if i in skip))
-        outputs.append(tuple(dict.fromkeys(oid(o) for o in u.outputs if not o.is_bare)))
-        adds.append(tuple(dict.fromkeys(oid(o) for o in u.outputs)))
-        consumed.append(tuple(dict.fromkeys(oid(o) for o in consumed_inputs(u))))
-    n = len(objects)
-    prod: list[list[int]] = [[] for _ in range(n)]
-    users: list[list[int]] = [[] for _ in range(n)]
-    for ui, outs in enumerate(outputs):
-        for o in outs:
-            prod[o].append(ui)
-    for ui, ins in enumerate(inputs):
+        if utensils and any(o.label in utensils for o in ins_o):
+            skip = {i for i, o in zip(in_ids, ins_o, strict=True) if _utensil_skipped(o, ins_o, utensils)}
+            ex = tuple(i for i in ins if i not in skip)
+            explored.append(ex)
+            needs.append(ex + tuple(i for i in ins if i in skip))
+        else:
+            explored.append(ins)
+            needs.append(ins)
+        made = _dedup([i for i, o in zip(out_ids, outs_o, strict=True) if o.states])  # bare: nothing
+        outputs.append(made)
+        adds.append(_dedup(out_ids))
+        out_labels = {o.label for o in outs_o}
+        consumed.append(_dedup([i for i, o in zip(in_ids, ins_o, strict=True) if o.label in out_labels]))
+        for o in made:
+            prod.setdefault(o, []).append(ui)
         for o in ins:
-            users[o].append(ui)
+            users.setdefault(o, []).append(ui)
+    n = len(objects)
+    empty: tuple[int, ...] = ()
+    producers = [empty] * n
+    for o, us in prod.items():
+        producers[o] = tuple(us)
+    used_by = [empty] * n
+    for o, us in users.items():
+        used_by[o] = tuple(us)
     return SearchIndex(
         foon=foon,
         utensils=utensils,
         objects=tuple(objects),
         obj_id=obj_id,
-        unit_id={u: i for i, u in enumerate(foon.units)},
         inputs=tuple(inputs),
         explored=tuple(explored),
         needs=tuple(needs),
         outputs=tuple(outputs),
         adds=tuple(adds),
         consumed=tuple(consumed),
-        producers=tuple(tuple(p) for p in prod),
-        users=tuple(tuple(c) for c in users),
+        producers=tuple(producers),
+        users=tuple(used_by),
         steps=tuple(zip(inputs, consumed, adds, strict=True)),
         motion=tuple(u.motion.base for u in foon.units),
         n_inputs=tuple(len(u.inputs) for u in foon.units),

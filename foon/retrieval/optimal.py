@@ -34,57 +34,91 @@ def unit_weights(index: SearchIndex, rates: RateTable, objective: str) -> tuple[
     return rates.neg_log
 
 
+def cone(index: SearchIndex, goal: int, kitchen: Collection[int], excluded: Collection[int]) -> set[int]:
+    """FUs that can matter for ``goal``: its producers, their inputs' producers, … (kitchen items stop)."""
+    units: set[int] = set()
+    seen = {goal}
+    stack = [goal]
+    producers, needs = index.producers, index.needs
+    while stack:
+        o = stack.pop()
+        if o in kitchen:
+            continue
+        for u in producers[o]:
+            if u in units or u in excluded:
+                continue
+            units.add(u)
+            for i in needs[u]:
+                if i not in seen:
+                    seen.add(i)
+                    stack.append(i)
+    return units
+
+
 def knuth(
     index: SearchIndex,
     weights: tuple[Cost, ...],
     goal: int,
     kitchen: Collection[int],
     excluded: Collection[int],
-) -> tuple[list[Cost], list[int]]:
-    """Least costs and best producer per object (``-1``: kitchen or unreachable); stops at ``goal``."""
-    n = len(index.objects)
-    cost: list[Cost] = [INF] * n
-    best = [-1] * n
-    done = bytearray(n)
+) -> tuple[dict[int, Cost], dict[int, int]]:
+    """Least costs and best producers (absent: kitchen or unreachable), over the goal's cone only.
+
+    Restricting the search to :func:`cone` changes nothing (no other FU can make an object the
+    goal needs) and keeps a retrieval from a huge FOON proportional to the goal's part of it.
+    """
+    relevant = cone(index, goal, kitchen, excluded)
+    cost: dict[int, Cost] = {}
+    best: dict[int, int] = {}
+    done: set[int] = set()
+    waiting: dict[int, int] = {}
+    acc: dict[int, Cost] = {}
     heap: list[tuple[Cost, int]] = []
-    for o in kitchen:
-        cost[o] = (0, 0.0)
-        heap.append(((0, 0.0), o))
-    heapq.heapify(heap)
-    outputs, users = index.outputs, index.users
-    waiting = [len(ins) for ins in index.inputs]
-    acc: list[Cost] = [(0, 0.0)] * index.n_units
+    inputs, outputs, users = index.inputs, index.outputs, index.users
+    zero: Cost = (0, 0.0)
 
     def fire(u: int) -> None:
         w = weights[u]
-        a = acc[u]
+        a = acc.get(u, zero)
         cu = (w[0] + a[0], w[1] + a[1])
         for out in outputs[u]:
-            if not done[out] and cu < cost[out]:
+            if out not in done and cu < cost.get(out, INF):
                 cost[out] = cu
                 best[out] = u
                 heapq.heappush(heap, (cu, out))
 
-    for u, k in enumerate(waiting):
-        if k == 0 and u not in excluded:
+    for u in relevant:
+        waiting[u] = len(inputs[u])
+    seeds = {i for u in relevant for i in inputs[u] if i in kitchen}
+    if goal in kitchen:
+        seeds.add(goal)
+    for o in seeds:
+        cost[o] = zero
+        heap.append((zero, o))
+    heapq.heapify(heap)
+    for u in sorted(relevant):
+        if waiting[u] == 0:
             fire(u)
     while heap:
         c, o = heapq.heappop(heap)
-        if done[o] or c > cost[o]:
+        if o in done or c > cost[o]:
             continue
-        done[o] = 1
+        done.add(o)
         if o == goal:
             break
         for u in users[o]:
-            waiting[u] -= 1
-            a = acc[u]
+            k = waiting.get(u)
+            if k is None:  # outside the cone
+                continue
+            waiting[u] = k - 1
+            a = acc.get(u, zero)
             acc[u] = (a[0] + c[0], a[1] + c[1])
-            if waiting[u] == 0 and u not in excluded:
+            if k == 1:
                 fire(u)
     return cost, best
 
 
-def extract_tree(index: SearchIndex, best: list[int], goal: int) -> list[int]:
+def extract_tree(index: SearchIndex, best: dict[int, int], goal: int) -> list[int]:
     """The best producers below ``goal`` in execution order (post-order), each FU once."""
     order: list[int] = []
     placed: set[int] = set()
@@ -93,7 +127,7 @@ def extract_tree(index: SearchIndex, best: list[int], goal: int) -> list[int]:
     stack: list[tuple[int, int]] = [(goal, 0)]
     while stack:
         o, k = stack[-1]
-        u = best[o]
+        u = best.get(o, -1)
         if u < 0:
             stack.pop()
             continue

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, motion_base, norm
@@ -34,13 +34,14 @@ from foon.tasktree import CheckResult, InputDigest, TaskTree, Walk, check_result
 from foon.universal import Foon
 
 METHODS = ("ids", "h1", "h2", "optimal")
+_NONE: frozenset[int] = frozenset()
+_EXECUTABLE = CheckResult(True)
 SEMANTICS = ("strict", "classic")
 OBJECTIVES = ("rate", "steps")
 
 
-@dataclass(frozen=True)
-class Outcome:
-    """What a search found, before it becomes a :class:`TaskTree`."""
+class Outcome(NamedTuple):
+    """What a search found, before it becomes a :class:`TaskTree` (immutable)."""
 
     units: tuple[int, ...]
     missing: tuple[FoonObject, ...] = ()
@@ -77,7 +78,7 @@ class Planner:
         self.rates: RateTable = self.index.rates(table)
         self.inputs = tuple(inputs)
         self._rankings: dict[str, Ranking] = {}
-        self._rounds: dict[frozenset[int], list[int]] = {}
+        self._rounds: dict[frozenset[int], tuple[list[int], bytearray]] = {}
 
     # -- helpers ------------------------------------------------------------------------------
     def ranking(self, method: str) -> Ranking:
@@ -88,9 +89,17 @@ class Planner:
         return r
 
     def rounds(self, excluded: frozenset[int]) -> list[int]:
+        """The forward fixpoint's rounds without the excluded FUs (cached per exclusion set)."""
+        return self._fixpoint(excluded)[0]
+
+    def reachable(self, excluded: frozenset[int]) -> bytearray:
+        return self._fixpoint(excluded)[1]
+
+    def _fixpoint(self, excluded: frozenset[int]) -> tuple[list[int], bytearray]:
         r = self._rounds.get(excluded)
         if r is None:
-            r = analysis.forward_rounds(self.index, self.kitchen_ids, excluded)
+            rounds = analysis.forward_rounds(self.index, self.kitchen_ids, excluded)
+            r = (rounds, bytearray(x != analysis.UNREACHED for x in rounds))
             if len(self._rounds) > 16:
                 self._rounds.clear()
             self._rounds[excluded] = r
@@ -116,9 +125,9 @@ class Planner:
             raise FoonError(f"unknown semantics {semantics!r} (choose from {', '.join(SEMANTICS)})")
         if objective not in OBJECTIVES:
             raise FoonError(f"unknown objective {objective!r} (choose from {', '.join(OBJECTIVES)})")
-        excluded = self._excluded(exclude)
+        excluded = self._excluded(exclude) if exclude else _NONE
         g = self.index.obj_id.get(goal)
-        if goal in self.kitchen:
+        if (g is not None and self.kitchen_mask[g]) or (g is None and goal in self.kitchen):
             out = Outcome(())
         elif g is None:
             out = self._unknown_goal(goal)
@@ -143,8 +152,9 @@ class Planner:
         rounds = self.rounds(excluded)
         if rounds[g] == analysis.UNREACHED:
             return self._unreachable(g, excluded, rounds)
-        reachable = bytearray(r != analysis.UNREACHED for r in rounds)
-        search = StrictSearch(self.index, self.ranking(method), self.kitchen_mask, reachable, excluded)
+        search = StrictSearch(
+            self.index, self.ranking(method), self.kitchen_mask, self.reachable(excluded), excluded
+        )
         bound = self.index.n_units if max_depth is None else max_depth
         notes: list[str] = []
         if policy.deepening:
@@ -165,7 +175,7 @@ class Planner:
     def _optimal(self, g: int, objective: str, excluded: frozenset[int]) -> Outcome:
         weights = unit_weights(self.index, self.rates, objective)
         cost, best = knuth(self.index, weights, g, self.kitchen_ids, excluded)
-        if cost[g] == INF:
+        if cost.get(g, INF) == INF:
             return self._unreachable(g, excluded, self.rounds(excluded))
         tree = extract_tree(self.index, best, g)
         if objective == "steps":
@@ -257,26 +267,25 @@ class Planner:
     ) -> TaskTree:
         index = self.index
         units = index.foon.units
-        tree_units = tuple(units[u] for u in out.units)
+        tree_units = tuple(map(units.__getitem__, out.units))
         g = index.obj_id.get(goal, -1)
         w = walk(map(index.steps.__getitem__, out.units), self.kitchen_ids, g)
         objs = index.objects
         if out.failure is not None:
             check = CheckResult(False, None, goal, False, out.failure)
+        elif w.goal_present:
+            check = _EXECUTABLE
         else:
-            mapped = Walk(
-                w.failed_index,
-                None if w.missing_input is None else objs[w.missing_input],
-                (),
-                w.goal_present or goal in self.kitchen,
+            missing = None if w.missing_input is None else objs[w.missing_input]
+            check = check_result(
+                tree_units, Walk(w.failed_index, missing, (), g < 0 and goal in self.kitchen), goal
             )
-            check = check_result(tree_units, mapped, goal)
         return TaskTree(
             goal=goal,
             units=tree_units,
             method=method,
             semantics=semantics,
-            leaves=tuple(objs[i] for i in w.leaves),
+            leaves=tuple(map(objs.__getitem__, w.leaves)),
             missing=out.missing,
             objective=objective,
             check=check,
