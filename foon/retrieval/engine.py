@@ -5,19 +5,21 @@ Both modes work on :class:`~foon.retrieval.index.SearchIndex` ids and ask a
 method it runs.
 
 Classic mode (``retrieval.md``, *Classic semantics*) is the published course algorithm, step by
-step: FIFO queue from the goal, an explored set, the ranking's first producer, the utensil rule
-(through ``SearchIndex.explored``), the tree reversed at the end. "Enqueue each input that is not
-already queued" is implemented with a set of every object ever queued: an object that was queued
-and popped is explored, so queuing it again could only lead to it being skipped.
+step: FIFO queue from the goal, the ranking's first producer, the utensil rule (through
+``SearchIndex.explored``), the tree reversed at the end. "Enqueue each input that is not already
+queued" is implemented with a set of every object ever queued: an object that was queued and
+popped is explored, so queuing it again could only lead to it being skipped; for the same reason
+the explored set is implicit. ``tests/test_course.py`` compares it with a line-by-line
+transliteration of the course code on all 25 course goals.
 
 Strict mode simulates the world while it regresses from the goal, so what it returns passes the
 check by construction:
 
 * ``achieve(o, b)`` succeeds at once when ``o`` is present *now* at a level ≤ ``b`` (see below:
   in the kitchen, or made earlier in the plan, so a sub-plan already built is shared, and the
-  tree lists each FU once); otherwise, when
-  ``b > 0``, it tries the producers of ``o`` in ranking order, skipping FUs already in the plan,
-  excluded FUs and FUs with an input the forward fixpoint proves unreachable (dead-end filter).
+  tree lists each FU once); otherwise, when ``b > 0``, it tries the producers of ``o`` in
+  ranking order, skipping FUs already in the plan, excluded FUs and FUs with an input the
+  forward fixpoint proves unreachable (dead-end filter).
   A producer is taken when each of its inputs is achieved within ``b - 1`` without passing
   through an object already on the current path, so that *all* its inputs are present together
   (an input can be consumed by a sibling's sub-plan: the inputs are revisited until nothing
@@ -34,11 +36,14 @@ check by construction:
   needs ``o`` present at a level ≤ ``b``: an object made earlier in the plan is shared when it
   is shallow enough, and made again another way when it is not.
 * ``ids`` deepens ``b`` from 1 to the caller's bound and returns the first plan found at the
-  smallest bound, i.e. a plan of least depth. With ``h1``/``h2`` the search is one greedy pass
-  without a depth bound (best producer first, first one that works).
+  smallest bound, i.e. a plan of least depth. When a bound fails without the bound cutting any
+  branch, deeper bounds cannot help and it stops. With ``h1``/``h2`` the search is one greedy
+  pass without a depth bound (best producer first, first one that works).
 
-The strict mode is sound (its trees always pass the check); it is complete for FOONs where no FU
-consumes what another needs; with consumption it is the usual linear-regression compromise.
+The strict mode is sound (its trees always pass the check) and, on FOONs where no FU uses up
+what another needs, complete (``tests/test_properties.py`` checks both against a brute force).
+With consumption it is the usual linear-regression compromise: it may miss plans that need the
+sub-plans of one FU's inputs interleaved.
 """
 
 from __future__ import annotations
