@@ -24,6 +24,7 @@ import math
 import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 from foon.model import FoonObject, FunctionalUnit
 from foon.universal import Foon
@@ -79,6 +80,7 @@ class RateTable:
     rate: tuple[float, ...]
     absent: frozenset[str]  # motion bases of the FOON missing from the table
     neg_log: tuple[tuple[int, float], ...]  # (zero-rate count, -log rate) per FU, for ``optimal``
+    rankings: dict[str, Any] = field(default_factory=dict, repr=False)  # per method, kitchen-free
 
     @classmethod
     def build(cls, index: SearchIndex, motions: Mapping[str, float] | None) -> RateTable:

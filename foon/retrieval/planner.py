@@ -77,15 +77,15 @@ class Planner:
         table = None if motions is None else {motion_base(k): float(v) for k, v in motions.items()}
         self.rates: RateTable = self.index.rates(table)
         self.inputs = tuple(inputs)
-        self._rankings: dict[str, Ranking] = {}
         self._rounds: dict[frozenset[int], tuple[list[int], bytearray]] = {}
 
     # -- helpers ------------------------------------------------------------------------------
     def ranking(self, method: str) -> Ranking:
-        r = self._rankings.get(method)
+        """The method's producer ranking; it depends on the FOON and rates only, so planners for
+        other kitchens (replanning from the current world) share it."""
+        r = self.rates.rankings.get(method)
         if r is None:
-            r = POLICIES[method].rank(self.index, self.rates)
-            self._rankings[method] = r
+            r = self.rates.rankings[method] = POLICIES[method].rank(self.index, self.rates)
         return r
 
     def rounds(self, excluded: frozenset[int]) -> list[int]:
