@@ -17,7 +17,8 @@ Every aligned pair (equal, reordered, changed) then compares, when both sides ha
 outcome, the number of attempts and the simulated duration (a difference within the
 :class:`Tolerance` is not reported). ``meta`` keys present on both sides are compared last
 (``summary`` changes); keys known to one side only (a tree has no seed, a run no ``leaves``) are
-not differences.
+not differences. When one side does not know the FUs' objects (a ``.rrd`` keeps motions, not
+inputs and outputs), FUs are compared on their motions only.
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ class Side:
     kind: str  # "tree" | "recording"
     steps: tuple[Step, ...]
     meta: dict[str, Any] = field(default_factory=dict)
+    objects: bool = True  # False when the FUs' objects are not known (a .rrd keeps motions only)
 
 
 @dataclass(frozen=True)
@@ -156,6 +158,8 @@ class DiffResult:
 # -- the engine ---------------------------------------------------------------------------------
 def diff_sides(a: Side, b: Side, tolerance: Tolerance | None = None) -> DiffResult:
     tol = tolerance or Tolerance()
+    if not (a.objects and b.objects):  # compare on what both sides know: the motions
+        a, b = _motions_only(a), _motions_only(b)
     ua = [s.unit for s in a.steps]
     ub = [s.unit for s in b.steps]
     pairs: dict[int, tuple[int, str]] = {}  # a index -> (b index, tag)
@@ -211,6 +215,14 @@ def diff_sides(a: Side, b: Side, tolerance: Tolerance | None = None) -> DiffResu
             changes.extend(_pair_changes(r, a.steps[r.a_index], b.steps[r.b_index], tol))
     changes.extend(_meta_changes(a.meta, b.meta))
     return DiffResult(a, b, tuple(rows), tuple(changes), tol)
+
+
+def _motions_only(side: Side) -> Side:
+    steps = tuple(
+        Step(FunctionalUnit((), s.unit.motion, ()), s.outcome, s.why, s.attempts, s.sim_duration_ns, s.steps)
+        for s in side.steps
+    )
+    return Side(side.name, side.kind, steps, side.meta, objects=False)
 
 
 def _similarity(x: FunctionalUnit, y: FunctionalUnit) -> float:
@@ -401,11 +413,15 @@ def unit_from_event(ev: dict[str, Any]) -> FunctionalUnit:
 def side_from_recording(rec: Any, name: str) -> Side:
     """A :class:`executor.record.read.Recording` as a side: the executed FUs with their outcomes."""
     steps = []
+    objects = rec.format != "rrd"
     for fu in rec.fus():
         fin = fu.finished or {}
+        unit = (
+            unit_from_event(fu.started) if objects else FunctionalUnit((), Motion(fu.started["motion"]), ())
+        )
         steps.append(
             Step(
-                unit_from_event(fu.started),
+                unit,
                 outcome=fin.get("outcome"),
                 why=fin.get("why"),
                 attempts=fin.get("attempts", len(fu.attempts)),
@@ -413,7 +429,7 @@ def side_from_recording(rec: Any, name: str) -> Side:
                 steps=fin.get("steps"),
             )
         )
-    return Side(name, "recording", tuple(steps), rec.comparable_meta())
+    return Side(name, "recording", tuple(steps), rec.comparable_meta(), objects=objects)
 
 
 def load_side(path: str | Path) -> Side:

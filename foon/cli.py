@@ -17,6 +17,7 @@ from foon.errors import FoonError
 
 COMMANDS: tuple[str, ...] = (
     "executor.commands.diff",
+    "executor.commands.audit",
     "foon.commands.info",
     "foon.commands.retrieve",
     "foon.commands.check",

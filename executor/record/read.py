@@ -16,19 +16,25 @@ for, so a timeline replay does not pay for them.
 from __future__ import annotations
 
 import base64
+import io
 import json
+import re
 import struct
+import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import orjson
 
 from executor import events as E
 from executor.record import layout as L
 from foon.errors import FoonError
 from foon.model import FoonObject
+
+_loads = orjson.loads  # the same values as json.loads (floats round-trip exactly), 2-4x faster
 
 EVENT_TOPICS = frozenset(
     {
@@ -40,6 +46,17 @@ EVENT_TOPICS = frozenset(
         L.TOPIC_REPLAN,
         L.TOPIC_SUMMARY,
     }
+)
+SUMMARY_KEYS = (
+    "status",
+    "reason",
+    "fus_executed",
+    "fus_succeeded",
+    "attempts",
+    "replans",
+    "sim_ns",
+    "steps",
+    "goal_made",
 )
 LEVEL_NAMES = {1: "debug", 2: "info", 3: "warning", 4: "error", 5: "fatal"}
 
@@ -101,6 +118,7 @@ class Recording:
     complete: bool = True  # the file ended properly (MCAP footer / .rrd footer)
     error: str | None = None  # what stopped the read, when it stopped early
     statistics: dict[str, Any] | None = None  # MCAP summary statistics, when present
+    integrity: tuple[str, ...] = ()  # integrity problems found while reading (``validate_crcs``)
 
     # -- typed views ------------------------------------------------------------------------
     @property
@@ -166,31 +184,26 @@ class Recording:
         return f"{what}, {self.messages} recovered ({self.error})"
 
     def comparable_meta(self) -> dict[str, Any]:
-        """Fields ``foon diff`` compares between runs (no ids, paths or wall-clock)."""
+        """Fields ``foon diff`` compares between runs (no ids, paths or wall-clock); only the fields
+        this recording has (a ``.rrd`` keeps fewer than an MCAP)."""
         out: dict[str, Any] = {}
         h = self.header
         if h is not None:
-            out["method"] = h.get("method")
-            out["semantics"] = h.get("semantics")
-            out["goal"] = FoonObject.from_dict(h["goal"]).describe() if h.get("goal") else None
-            out["seed"] = h.get("seed")
-            out["settings"] = h.get("settings")
-            out["inputs"] = sorted(f"{i['role']} {i['sha256']}" for i in h.get("inputs", ()))
+            for k in ("method", "semantics", "seed", "settings"):
+                if k in h:
+                    out[k] = h[k]
+            g = h.get("goal")
+            if g:
+                out["goal"] = g if isinstance(g, str) else FoonObject.from_dict(g).describe()
+            if "inputs" in h:
+                out["inputs"] = sorted(f"{i['role']} {i['sha256']}" for i in h["inputs"])
         s = self.summary
         if s is not None:
-            for k in (
-                "status",
-                "reason",
-                "fus_executed",
-                "fus_succeeded",
-                "attempts",
-                "replans",
-                "sim_ns",
-                "steps",
-                "goal_made",
-            ):
-                out[k] = s.get(k)
-            out["final_state"] = sorted(FoonObject.from_dict(o).describe() for o in s.get("final_state", ()))
+            for k in SUMMARY_KEYS:
+                if k in s:
+                    out[k] = s[k]
+            if "final_state" in s:
+                out["final_state"] = sorted(FoonObject.from_dict(o).describe() for o in s["final_state"])
         out["truncated"] = self.truncated
         return out
 
@@ -203,7 +216,7 @@ class Recording:
         pos: list[list[tuple[float, float, float]]] = []
         quat: list[list[tuple[float, float, float, float]]] = []
         for k, m in enumerate(self.tf):
-            tfs = json.loads(m.data)["transforms"]
+            tfs = _loads(m.data)["transforms"]
             if names is None:
                 names = tuple(t["child_frame_id"] for t in tfs)
             times[k] = m.log_time
@@ -223,13 +236,13 @@ class Recording:
 def read_mcap(path: str | Path, *, validate_crcs: bool = False, keep_raw: bool = False) -> Recording:
     """Read an MCAP recording in one non-seeking pass; damage ends the read, it does not raise.
 
-    ``keep_raw`` also keeps every message in file order (``Recording.order``), for the audit.
-    Raises :class:`FoonError` only when the file is not an MCAP at all.
+    With ``validate_crcs`` every integrity record is checked: chunk CRCs and the data-section CRC
+    (by ``mcap``), and here each chunk's message index against the chunk's messages, every
+    attachment's CRC and the summary-section CRC of the footer; problems go to
+    ``Recording.integrity``. ``keep_raw`` also keeps every message in file order
+    (``Recording.order``), for the audit. Raises :class:`FoonError` only when the file is not an
+    MCAP at all.
     """
-    from mcap.exceptions import InvalidMagic
-    from mcap.records import Attachment, Channel, Footer, Message, Metadata, Schema, Statistics
-    from mcap.stream_reader import StreamReader
-
     p = Path(path)
     name = str(path)
     if p.is_dir():
@@ -238,94 +251,234 @@ def read_mcap(path: str | Path, *, validate_crcs: bool = False, keep_raw: bool =
         f = p.open("rb")
     except FileNotFoundError:
         raise FoonError("no such file", name) from None
-    events: list[dict[str, Any]] = []
-    times: list[int] = []
-    positions: list[int] = []
-    topics: list[str] = []
-    logs: list[RawMessage] = []
-    tf: list[RawMessage] = []
-    camera: list[RawMessage] = []
-    timings: list[dict[str, Any]] = []
-    order: list[RawMessage] = []
-    metadata: dict[str, dict[str, str]] = {}
-    attachments: dict[str, bytes] = {}
-    schema_names: dict[int, str] = {}
-    schema_data: dict[str, bytes] = {}
-    channels: dict[int, tuple[str, str]] = {}
-    stats: dict[str, Any] | None = None
-    complete = False
-    error: str | None = None
-    count = 0
-    loads = json.loads
     with f:
-        reader = StreamReader(f, validate_crcs=validate_crcs)
+        rp = _McapPass(keep_raw, validate_crcs)
+        rp.run(f, name)
+        if validate_crcs and rp.complete and rp.error is None:
+            rp.check_tail(f)
+    return rp.recording(name)
+
+
+class _McapPass:
+    """The state of one sequential read (see :func:`read_mcap`)."""
+
+    def __init__(self, keep_raw: bool, verify: bool) -> None:
+        self.keep_raw = keep_raw
+        self.verify = verify
+        self.events: list[dict[str, Any]] = []
+        self.times: list[int] = []
+        self.positions: list[int] = []
+        self.topics: list[str] = []
+        self.logs: list[RawMessage] = []
+        self.tf: list[RawMessage] = []
+        self.camera: list[RawMessage] = []
+        self.timings: list[dict[str, Any]] = []
+        self.order: list[RawMessage] = []
+        self.metadata: dict[str, dict[str, str]] = {}
+        self.attachments: dict[str, bytes] = {}
+        self.attachment_index: list[tuple[int, int, str]] = []
+        self.schema_names: dict[int, str] = {}
+        self.schema_data: dict[str, bytes] = {}
+        self.channels: dict[int, tuple[str, str]] = {}
+        self.stats: dict[str, Any] | None = None
+        self.footer: Any = None
+        self.complete = False
+        self.error: str | None = None
+        self.integrity: list[str] = []
+        self.count = 0
+        self.chunk_index: dict[int, list[tuple[int, int]]] = {}
+        self.chunk_no = 0
+
+    def run(self, f: Any, name: str) -> None:
+        from mcap.exceptions import InvalidMagic
+        from mcap.records import (
+            Attachment,
+            AttachmentIndex,
+            Channel,
+            Chunk,
+            Footer,
+            Message,
+            MessageIndex,
+            Metadata,
+            Schema,
+            Statistics,
+        )
+        from mcap.stream_reader import StreamReader
+
+        reader = StreamReader(f, emit_chunks=True, validate_crcs=self.verify)
         try:
             for rec in reader.records:
-                if type(rec) is Message:
-                    topic, sname = channels[rec.channel_id]
-                    pos = count
-                    count += 1
-                    topics.append(topic)
-                    raw = None
-                    if keep_raw:
-                        raw = RawMessage(topic, sname, rec.log_time, rec.sequence, rec.data, pos)
-                        order.append(raw)
-                    if topic in EVENT_TOPICS:
-                        events.append(loads(rec.data))
-                        times.append(rec.log_time)
-                        positions.append(pos)
-                    elif topic == L.TOPIC_TIMING:
-                        timings.append(loads(rec.data))
-                    else:
-                        raw = raw or RawMessage(topic, sname, rec.log_time, rec.sequence, rec.data, pos)
-                        if topic == L.TOPIC_TF:
-                            tf.append(raw)
-                        elif topic == L.TOPIC_LOG:
-                            logs.append(raw)
-                        elif topic == L.TOPIC_CAMERA:
-                            camera.append(raw)
-                elif isinstance(rec, Channel):
-                    channels[rec.id] = (rec.topic, schema_names.get(rec.schema_id, ""))
-                elif isinstance(rec, Schema):
-                    schema_names[rec.id] = rec.name
-                    schema_data.setdefault(rec.name, rec.data)
-                elif isinstance(rec, Metadata):
-                    metadata[rec.name] = dict(rec.metadata)
-                elif isinstance(rec, Attachment):
-                    attachments[rec.name] = rec.data
-                elif isinstance(rec, Statistics):
-                    stats = {
+                t = type(rec)
+                if t is Chunk:
+                    self.chunk(rec)
+                elif t is MessageIndex:
+                    if self.verify:
+                        self.check_index(rec)
+                elif t is Message:
+                    self.message(rec.channel_id, rec.sequence, rec.log_time, rec.data)
+                elif t is Channel:
+                    self.channels[rec.id] = (rec.topic, self.schema_names.get(rec.schema_id, ""))
+                elif t is Schema:
+                    self.schema_names[rec.id] = rec.name
+                    self.schema_data.setdefault(rec.name, rec.data)
+                elif t is Metadata:
+                    self.metadata[rec.name] = dict(rec.metadata)
+                elif t is Attachment:
+                    self.attachments[rec.name] = rec.data
+                elif t is AttachmentIndex:
+                    self.attachment_index.append((rec.offset, rec.length, rec.name))
+                elif t is Statistics:
+                    self.stats = {
                         "message_count": rec.message_count,
                         "channel_message_counts": dict(rec.channel_message_counts),
                     }
-                elif isinstance(rec, Footer):
-                    complete = True
+                elif t is Footer:
+                    self.footer = rec
+                    self.complete = True
         except InvalidMagic as e:
-            if count == 0 and not channels:
+            if self.count == 0 and not self.channels:
                 raise FoonError(f"not an MCAP file ({e})", name) from None
-            error = f"bad magic: {e}"
+            self.error = f"bad magic: {e}"
+            self.complete = False
         except Exception as e:  # any decoding failure of a damaged file ends the read
-            error = _describe_error(e)
-    return Recording(
-        path=name,
-        format="mcap",
-        events=tuple(events),
-        event_times=tuple(times),
-        event_pos=tuple(positions),
-        topics=tuple(topics),
-        logs=tuple(logs),
-        tf=tuple(tf),
-        camera=tuple(camera),
-        timings=tuple(timings),
-        metadata=metadata,
-        attachments=attachments,
-        schemas=schema_data,
-        order=tuple(order),
-        messages=count,
-        complete=complete and error is None,
-        error=error,
-        statistics=stats,
-    )
+            self.error = _describe_error(e)
+            self.complete = False
+
+    def message(self, cid: int, seq: int, log_time: int, data: bytes) -> None:
+        topic, sname = self.channels[cid]
+        pos = self.count
+        self.count += 1
+        self.topics.append(topic)
+        raw = None
+        if self.keep_raw:
+            raw = RawMessage(topic, sname, log_time, seq, data, pos)
+            self.order.append(raw)
+        if topic in EVENT_TOPICS:
+            self.events.append(_loads(data))
+            self.times.append(log_time)
+            self.positions.append(pos)
+        elif topic == L.TOPIC_TIMING:
+            self.timings.append(_loads(data))
+        else:
+            raw = raw or RawMessage(topic, sname, log_time, seq, data, pos)
+            if topic == L.TOPIC_TF:
+                self.tf.append(raw)
+            elif topic == L.TOPIC_LOG:
+                self.logs.append(raw)
+            elif topic == L.TOPIC_CAMERA:
+                self.camera.append(raw)
+
+    def chunk(self, chunk: Any) -> None:
+        """Decompress one chunk (CRC checked when verifying) and take its records in order."""
+        from mcap.data_stream import ReadDataStream
+        from mcap.opcode import Opcode
+        from mcap.records import Channel, Schema
+        from mcap.stream_reader import get_chunk_data_stream
+
+        stream, size = get_chunk_data_stream(chunk, validate_crc=self.verify)
+        data: bytes = stream.read(size)
+        self.chunk_no += 1
+        index: dict[int, list[tuple[int, int]]] = {}
+        off = 0
+        unpack = _MSG_HEAD.unpack_from
+        while off < size:
+            op = data[off]
+            (length,) = _U64.unpack_from(data, off + 1)
+            body = off + 9
+            end = body + length
+            if end > size:
+                raise ValueError(f"record overruns chunk {self.chunk_no}")
+            if op == Opcode.MESSAGE:
+                cid, seq, log_time, _publish = unpack(data, body)
+                self.message(cid, seq, log_time, data[body + _MSG_HEAD.size : end])
+                if self.verify:
+                    index.setdefault(cid, []).append((log_time, off))
+            elif op == Opcode.CHANNEL:
+                ch = Channel.read(ReadDataStream(io.BytesIO(data[body:end])))
+                self.channels[ch.id] = (ch.topic, self.schema_names.get(ch.schema_id, ""))
+            elif op == Opcode.SCHEMA:
+                sc = Schema.read(ReadDataStream(io.BytesIO(data[body:end])))
+                self.schema_names[sc.id] = sc.name
+                self.schema_data.setdefault(sc.name, sc.data)
+            off = end
+        if self.verify:
+            if size != chunk.uncompressed_size:
+                self.integrity.append(
+                    f"chunk {self.chunk_no}: size {size}, header says {chunk.uncompressed_size}"
+                )
+            times = [t for entries in index.values() for t, _ in entries]
+            if times and (min(times), max(times)) != (chunk.message_start_time, chunk.message_end_time):
+                self.integrity.append(f"chunk {self.chunk_no}: message time range differs from its header")
+            for cid, entries in self.chunk_index.items():
+                if entries:
+                    self.integrity.append(f"chunk {self.chunk_no - 1}: no message index for channel {cid}")
+            self.chunk_index = index
+
+    def check_index(self, rec: Any) -> None:
+        want = self.chunk_index.get(rec.channel_id)
+        if want is None:
+            self.integrity.append(
+                f"chunk {self.chunk_no}: message index for channel {rec.channel_id} not in it"
+            )
+        elif sorted(rec.records) != sorted(want):
+            self.integrity.append(
+                f"chunk {self.chunk_no}: message index of channel {rec.channel_id} "
+                "does not match its messages"
+            )
+        self.chunk_index[rec.channel_id] = []
+
+    def check_tail(self, f: Any) -> None:
+        """Summary-section CRC (footer) and attachment CRCs, read back from the file."""
+        foot = self.footer
+        size = f.seek(0, io.SEEK_END)
+        footer_pos = size - len(_MAGIC) - _FOOTER_LEN
+        if foot.summary_crc and foot.summary_start:
+            f.seek(foot.summary_start)
+            covered = f.read(footer_pos + 1 + 8 + 8 + 8 - foot.summary_start)
+            if zlib.crc32(covered) != foot.summary_crc:
+                self.integrity.append("summary section CRC mismatch")
+        for offset, length, aname in self.attachment_index:
+            if not 0 <= offset <= size - length:
+                self.integrity.append(f"attachment {aname!r}: index points past the file")
+                continue
+            f.seek(offset)
+            raw = f.read(length)
+            if len(raw) != length or len(raw) < 13:
+                self.integrity.append(f"attachment {aname!r}: index points past the file")
+                continue
+            (crc,) = _U32.unpack_from(raw, length - 4)
+            if crc and zlib.crc32(raw[9:-4]) != crc:
+                self.integrity.append(f"attachment {aname!r}: CRC mismatch")
+
+    def recording(self, name: str) -> Recording:
+        return Recording(
+            path=name,
+            format="mcap",
+            events=tuple(self.events),
+            event_times=tuple(self.times),
+            event_pos=tuple(self.positions),
+            topics=tuple(self.topics),
+            logs=tuple(self.logs),
+            tf=tuple(self.tf),
+            camera=tuple(self.camera),
+            timings=tuple(self.timings),
+            metadata=self.metadata,
+            attachments=self.attachments,
+            schemas=self.schema_data,
+            order=tuple(self.order),
+            messages=self.count,
+            complete=self.complete and self.error is None,
+            error=self.error,
+            statistics=self.stats,
+            integrity=tuple(self.integrity),
+        )
+
+
+_MAGIC = b"\x89MCAP0\r\n"
+_FOOTER_LEN = 1 + 8 + 8 + 8 + 4  # opcode, length, summary_start, summary_offset_start, summary_crc
+_U64 = struct.Struct("<Q")
+_U32 = struct.Struct("<I")
+_MSG_HEAD = struct.Struct("<HIQQ")  # channel id, sequence, log time, publish time
 
 
 def _describe_error(e: BaseException) -> str:
@@ -335,6 +488,230 @@ def _describe_error(e: BaseException) -> str:
         return "unexpected end of file"
     text = str(e) or type(e).__name__
     return f"{type(e).__name__}: {text}"
+
+
+# -- Rerun ----------------------------------------------------------------------------------------
+RRD_FILE_HEADER = 12  # "RRF2", version, options
+_RRD_FRAME = struct.Struct("<QQ")  # message kind, payload length
+RRD_KIND_END = 0  # the footer (manifest) frame
+_FU_TEXT = re.compile(r"^FU (\d+) (.*): (\w+) after (\d+) attempts? \((.*)\)$", re.S)
+_ATTEMPT_TEXT = re.compile(r"^FU (\d+) (.*) attempt (\d+): (\w+) \((.*)\)$", re.S)
+_STATE_TEXT = re.compile(r"^\[FU (\d+)\] (.*?): (.*) → (.*)$", re.S)
+RRD_ENTITIES = {f"/{L.ENTITY_RUN}", f"/{L.ENTITY_FU}", f"/{L.ENTITY_FU_ATTEMPTS}", f"/{L.ENTITY_STATE}"}
+
+
+@dataclass(frozen=True)
+class RrdFrames:
+    """The framing of an .rrd file: complete messages, and whether the footer is there."""
+
+    messages: int
+    end: int  # bytes up to the end of the last complete non-footer message
+    footer: bool
+    size: int
+
+
+def rrd_frames(path: Path) -> RrdFrames:
+    data = path.read_bytes()
+    size = len(data)
+    if size < RRD_FILE_HEADER or data[:4] not in (b"RRF2", b"RRF1", b"RRIS"):
+        raise FoonError("not a Rerun .rrd file", str(path))
+    off = RRD_FILE_HEADER
+    n = 0
+    while off + _RRD_FRAME.size <= size:
+        kind, length = _RRD_FRAME.unpack_from(data, off)
+        nxt = off + _RRD_FRAME.size + length
+        if nxt > size:
+            break
+        if kind == RRD_KIND_END:  # the manifest; a fixed-size stream footer follows it
+            return RrdFrames(n, off, True, size)
+        n += 1
+        off = nxt
+    return RrdFrames(n, off, False, size)
+
+
+def read_rrd(path: str | Path) -> Recording:
+    """Read a ``.rrd`` written by the Rerun sink: FU rows, attempts, state lines, run header/summary.
+
+    A file without footer (a killed run) is cut after its last complete message and read with
+    ``RrdReader(...).stream()``, which needs no footer. The result is *partial* compared with an MCAP:
+    FU rows carry index, motion, outcome, attempts, why and timing, not the FU's objects.
+    """
+    import shutil
+    import tempfile
+    import warnings
+
+    from rerun.chunk import RrdReader
+
+    p = Path(path)
+    name = str(path)
+    if not p.is_file():
+        raise FoonError("no such file" if not p.exists() else "not a file", name)
+    frames = rrd_frames(p)
+    rows: list[tuple[bytes, str, dict[str, Any]]] = []
+    chunks = 0
+    error = None if frames.footer else f"no footer; {frames.size - frames.end} bytes after the last message"
+    with tempfile.TemporaryDirectory() as tmp:
+        src = p
+        if not frames.footer:
+            src = Path(tmp) / "prefix.rrd"
+            with p.open("rb") as f, src.open("wb") as out:
+                shutil.copyfileobj(_Limited(f, frames.end), out)
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                reader = RrdReader(src)
+            for chunk in reader.stream().to_chunks():
+                chunks += 1
+                ent = chunk.entity_path
+                if ent not in RRD_ENTITIES or chunk.is_static:
+                    continue
+                for r in chunk.to_record_batch().to_pylist():
+                    rows.append((r.pop("rerun.controls.RowId"), ent, r))
+        except (RuntimeError, OSError, ValueError) as e:
+            error = f"{type(e).__name__}: {e}"
+    rows.sort(key=lambda x: x[0])
+    events, times = _rrd_events(rows)
+    return Recording(
+        path=name,
+        format="rrd",
+        events=tuple(events),
+        event_times=tuple(times),
+        event_pos=tuple(range(len(events))),
+        messages=chunks,
+        complete=frames.footer and error is None,
+        error=error,
+    )
+
+
+class _Limited:
+    """A read-only view of the first ``n`` bytes of a binary file."""
+
+    def __init__(self, f: Any, n: int) -> None:
+        self.f, self.left = f, n
+
+    def read(self, size: int = -1) -> bytes:
+        if self.left <= 0:
+            return b""
+        want = self.left if size < 0 else min(size, self.left)
+        data = self.f.read(want)
+        self.left -= len(data)
+        return data
+
+
+def _one(v: Any) -> Any:
+    return v[0] if isinstance(v, list) and v else v
+
+
+def _ns(v: Any) -> int:
+    if v is None:
+        return 0
+    if hasattr(v, "total_seconds"):
+        return (v.days * 86_400 + v.seconds) * 1_000_000_000 + v.microseconds * 1_000
+    return int(v)
+
+
+def _rrd_events(rows: list[tuple[bytes, str, dict[str, Any]]]) -> tuple[list[dict[str, Any]], list[int]]:
+    """Event dicts (the recoverable fields of each ``Event.to_dict()``) from the sink's rows."""
+    header: dict[str, Any] | None = None
+    summary: dict[str, Any] | None = None
+    per_fu: dict[int, dict[str, Any]] = {}
+    order: list[int] = []
+
+    def fu(i: int) -> dict[str, Any]:
+        if i not in per_fu:
+            per_fu[i] = {"attempts": [], "transitions": [], "finished": None}
+            order.append(i)
+        return per_fu[i]
+
+    for _, ent, r in rows:
+        t_ns, step = _ns(r.get("sim_time")), int(r.get("step") or 0)
+        text = str(_one(r.get("TextLog:text")) or "")
+        if ent == f"/{L.ENTITY_RUN}":
+            if r.get("run_id") is not None:
+                header = {
+                    "type": "run_started",
+                    "run_id": _one(r["run_id"]),
+                    "goal": _one(r.get("goal")),
+                    "method": _one(r.get("method")),
+                    "semantics": _one(r.get("semantics")),
+                    "seed": _one(r.get("seed")),
+                }
+            elif r.get("status") is not None:
+                summary = {
+                    "type": "run_finished",
+                    "status": _one(r["status"]),
+                    "fus_executed": _one(r.get("fus_executed")),
+                    "goal_made": _one(r.get("goal_made")),
+                    "sim_ns": t_ns,
+                    "steps": step,
+                }
+        elif ent == f"/{L.ENTITY_FU}":
+            m = _FU_TEXT.match(text)
+            idx = int(_one(r.get("index")))
+            fu(idx)["finished"] = {
+                "type": "fu_finished",
+                "index": idx,
+                "motion": _one(r.get("motion")),
+                "outcome": _one(r.get("outcome")),
+                "attempts": int(_one(r.get("attempts"))),
+                "why": m.group(5) if m else "",
+                "sim_ns": t_ns,
+                "sim_duration_ns": int(_one(r.get("sim_duration_ns"))),
+                "steps": int(_one(r.get("steps"))),
+            }
+        elif ent == f"/{L.ENTITY_FU_ATTEMPTS}":
+            m = _ATTEMPT_TEXT.match(text)
+            if m:
+                idx = int(m.group(1))
+                fu(idx)["attempts"].append(
+                    {
+                        "type": "fu_attempt",
+                        "index": idx,
+                        "attempt": int(m.group(3)) - 1,
+                        "motion": m.group(2),
+                        "outcome": m.group(4),
+                        "why": m.group(5),
+                        "sim_ns_end": t_ns,
+                    }
+                )
+        elif ent == f"/{L.ENTITY_STATE}":
+            m = _STATE_TEXT.match(text)
+            if m:
+                idx = int(m.group(1))
+                fu(idx)["transitions"].append(
+                    {
+                        "type": "state_transition",
+                        "index": idx,
+                        "label": m.group(2),
+                        "before_text": m.group(3),
+                        "after_text": m.group(4),
+                        "sim_ns": t_ns,
+                        "step": step,
+                    }
+                )
+    events: list[dict[str, Any]] = []
+    times: list[int] = []
+    if header is not None:
+        events.append(header)
+        times.append(0)
+    for i in order:
+        part = per_fu[i]
+        fin = part["finished"]
+        first = part["attempts"][0] if part["attempts"] else None
+        motion = fin["motion"] if fin else first["motion"] if first else ""
+        t0 = fin["sim_ns"] - fin["sim_duration_ns"] if fin else 0
+        events.append({"type": "fu_started", "index": i, "motion": motion, "sim_ns": t0})
+        times.append(t0)
+        for e in part["attempts"] + part["transitions"]:
+            events.append(e)
+            times.append(e.get("sim_ns", e.get("sim_ns_end", t0)))
+        if fin:
+            events.append(fin)
+            times.append(fin["sim_ns"])
+    if summary is not None:
+        events.append(summary)
+        times.append(summary["sim_ns"])
+    return events, times
 
 
 # -- any recording ------------------------------------------------------------------------------
@@ -350,8 +727,6 @@ def read_recording(path: str | Path, **kw: Any) -> Recording:
     if suffix == ".mcap":
         return read_mcap(p, **kw)
     if suffix == ".rrd":
-        from executor.record.read_rrd import read_rrd
-
         return read_rrd(p)
     raise FoonError("not a recording (expected .mcap or .rrd)", str(p))
 
@@ -446,8 +821,6 @@ def _camera(m: RawMessage, step: int) -> E.CameraFrame:
     jpeg = base64.b64decode(d["data"])
     width = height = 0
     try:
-        import io
-
         from PIL import Image
 
         with Image.open(io.BytesIO(jpeg)) as im:
