@@ -111,7 +111,7 @@ POUR_TILT = 2.2
 POUR_LEAD = 0.3  # pivot offset per metre of vessel height (measured: compensates the stream's drift)
 POUR_ANG_SPEED = 1.0  # rad/s: a slow tilt so the particles flow out instead of being flung
 CUT_STROKES = 3
-CUT_DEPTH = 0.005
+CUT_DEPTH = 0.008
 CUT_HIT = 0.002
 MIX_TURNS = 2
 MIX_INSIDE = 0.9
@@ -183,6 +183,9 @@ def resolve_roles(unit: FunctionalUnit, scene: Scene, family: str | None = None)
 
     if fam == CARRY:
         if subject is not None and kinds.get(subject) == PARTICLE and target is not None:
+            held_in = {o.container for o in unit.inputs if o.label == subject}
+            if target in held_in:  # e.g. "remove" the cover of a bottle of oil: nothing moves in
+                return generic(f"carry: {subject!r} is already in {target!r}")
             return Roles(POUR, subject, target, None, (subject,), f"carry of {subject!r} executed as a pour")
         if subject is None or not objs[subject].free:
             return generic("carry: nothing graspable to move")
@@ -217,18 +220,23 @@ def resolve_roles(unit: FunctionalUnit, scene: Scene, family: str | None = None)
 
 
 def _target(unit: FunctionalUnit, scene: Scene) -> str | None:
+    """The body things go into or onto (never a liquid/powder or a tool)."""
     objs = scene.objects
+
+    def ok(label: str | None) -> bool:
+        return label is not None and label in objs and objs[label].kind not in (PARTICLE, UTENSIL)
+
     out_by_label: dict[str, int] = {}
     for o in unit.outputs:
         out_by_label[o.label] = max(out_by_label.get(o.label, 0), len(o.ingredients))
     for o in unit.inputs:
-        if o.label in objs and o.label in out_by_label and out_by_label[o.label] > len(o.ingredients):
+        if ok(o.label) and o.label in out_by_label and out_by_label[o.label] > len(o.ingredients):
             return o.label
     for o in unit.outputs:
-        if o.container and o.container in objs and o.container != o.label:
+        if ok(o.container) and o.container != o.label:
             return o.container
     for o in unit.inputs:
-        if o.label in objs and objs[o.label].kind in (CONTAINER, APPLIANCE):
+        if ok(o.label) and objs[o.label].kind in (CONTAINER, APPLIANCE):
             return o.label
     return None
 
@@ -433,8 +441,7 @@ def carry(drv: Driver, roles: Roles, aim: str | None) -> Check:
         return Check(False, f"could not grasp {subj.label!r} (gripper not at its grasp point)")
     hz = subj.spec.size[2]
     if dest_obj is not None:
-        c = drv.site_pos(dest_obj)
-        drop = (c[0], c[1], drv.top_z(dest_obj) + 2 * hz + 0.012)
+        drop = _drop_point(drv, dest_obj, subj)
     else:
         sx, sy = sc.staging[subj.label]
         drop = (sx, sy, 2 * hz + 0.006)
@@ -457,6 +464,34 @@ def carry(drv: Driver, roles: Roles, aim: str | None) -> Check:
     ok = ins and v < SETTLE_SPEED
     where = "inside" if ins else "outside"
     return Check(ok, f"{subj.label} rests {where} {target.label} (speed {v:.3f} m/s)", float(ins), 1.0)
+
+
+def _drop_point(drv: Driver, vessel: SceneObject, subj: SceneObject) -> tuple[float, float, float]:
+    """Where to release ``subj`` over ``vessel``: of the centre and four points halfway to the walls,
+    the one farthest from what already lies in it (first on ties), above its rim and its contents."""
+    r = drv.d.xmat[vessel.body].reshape(3, 3)
+    centre = drv.d.xpos[vessel.body]
+    ix, iy = vessel.inner
+    hx, hy, hz = subj.spec.size
+    ax, ay = max(0.0, ix - hx) / 2, max(0.0, iy - hy) / 2
+    offsets = [(0.0, 0.0), (ax, 0.0), (-ax, 0.0), (0.0, ay), (0.0, -ay)]
+    inside = [
+        drv.d.xpos[so.body]
+        for so in drv.scene.objects.values()
+        if so.body >= 0
+        and so.free
+        and so.label not in (vessel.label, subj.label)
+        and drv.inside(vessel, drv.d.xpos[so.body], above=0.05)
+    ]
+    best, best_d = offsets[0], -1.0
+    for off in offsets:
+        p = centre + r @ np.array([off[0], off[1], 0.0])
+        dist = min((math.hypot(p[0] - q[0], p[1] - q[1]) for q in inside), default=math.inf)
+        if dist > best_d + 1e-9:
+            best, best_d = off, dist
+    p = centre + r @ np.array([best[0], best[1], 0.0])
+    top = max(drv.top_z(vessel), _contents_top(drv, vessel))
+    return (float(p[0]), float(p[1]), top + 2 * hz + 0.012)
 
 
 def pour(drv: Driver, roles: Roles, aim: str | None) -> Check:

@@ -359,8 +359,16 @@ def model_digest(model: mujoco.MjModel) -> str:
 def _first_objects(
     names: Sequence[str], kitchen: Sequence[FoonObject], units: Sequence[FunctionalUnit]
 ) -> Mapping[str, FoonObject]:
-    """The object each label starts as: its kitchen entry, else its first appearance as an input."""
+    """The object each label starts as: the kitchen object the tree first uses (a label whose first
+    appearance in the tree is as an input), else the label's first kitchen entry, else its first input."""
+    in_kitchen = set(kitchen)
     first: dict[str, FoonObject] = {}
+    made: set[str] = set()
+    for u in units:
+        for o in u.inputs:
+            if o.label not in made and o in in_kitchen:
+                first.setdefault(o.label, o)
+        made.update(o.label for o in u.outputs)
     for o in kitchen:
         first.setdefault(o.label, o)
     for u in units:
