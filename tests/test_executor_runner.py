@@ -259,3 +259,36 @@ def test_camera_frames_when_gl_is_available() -> None:
     assert (frames[0].width, frames[0].height) == (160, 120)
     steps = [f.step for f in frames]
     assert Counter(np.diff(steps)) == Counter({250: len(steps) - 1})  # 2 Hz at 2 ms
+
+
+@pytest.mark.dataset
+@pytest.mark.slow
+def test_course_goals_execute_to_a_clear_end(course_dir) -> None:
+    from foon.retrieval import Planner
+
+    foon = load_foon([course_dir / "FOON.txt"])
+    kitchen = load_kitchen(course_dir / "kitchen.json")
+    motions = load_motion_table(course_dir / "motion.txt")
+    utensils = load_utensils(course_dir / "utensils.txt")
+    planner = Planner(foon, kitchen, motions, utensils)
+    ran = 0
+    for goal in load_goals(course_dir / "goal_nodes.json"):
+        tree = planner.retrieve(goal, "h1", "strict")
+        if not tree.units:
+            continue
+        sink = ListSink()
+        res = execute(
+            tree,
+            foon=foon,
+            kitchen=kitchen,
+            motions=motions,
+            utensils=utensils,
+            config=RunConfig(success="always", max_retries=1, max_replans=1),
+            sinks=[sink],
+        )
+        ran += 1
+        assert res.status in runner_mod.STATUSES and res.reason
+        assert isinstance(sink.events[-1], RunFinished)
+        if res.status == "succeeded":
+            assert goal in res.final_state
+    assert ran >= 5
