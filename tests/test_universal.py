@@ -14,7 +14,7 @@ from foon.examples import FOON
 from foon.graph import OBJECT, UNIT, to_networkx, unit_node
 from foon.loading import file_digest, load_foon
 from foon.model import FoonObject, FunctionalUnit, Motion, State
-from foon.parser import parse_file
+from foon.parser import parse_file, parse_text
 from foon.universal import Foon
 
 A = "//\nO\tbowl\nS\tempty\nO\tegg\nS\twhole\nM\tcrack\nO\tbowl\nS\tcontains\t{egg}\n//\n"
@@ -174,3 +174,27 @@ def test_official_merge(official_dir: Path) -> None:
     foon = load_foon(files)
     assert foon.units_read == 2337
     assert len(foon.units) + foon.duplicates_removed == 2337 and foon.duplicates_removed > 0
+
+
+def test_synthetic_generator() -> None:
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "synth", Path(__file__).parents[1] / "benchmarks" / "synth.py"
+    )
+    assert spec is not None and spec.loader is not None
+    synth = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(synth)
+    text, kitchen, goals = synth.generate(1500, seed=7)
+    assert synth.generate(1500, seed=7) == (text, kitchen, goals) and synth.generate(1500, seed=8)[0] != text
+    r = parse_text(text, "synth")
+    assert len(r.units) == 1500 and r.diagnostics == ()
+    foon = Foon.from_units(r.units)
+    assert foon.duplicates_removed == 0
+    kitchen_objs = [FoonObject.from_dict(d) for d in kitchen]
+    goal_objs = [FoonObject.from_dict(d) for d in goals]
+    assert goal_objs and all(g in foon.producers for g in goal_objs)
+    assert not any(k in foon.producers for k in kitchen_objs)  # the kitchen holds only raw items and tools
+    # alternative producers exist, so retrieval has choices to make
+    assert sum(len(p) > 1 for p in foon.producers.values()) > 50
+    assert set(foon.motions()) <= set(synth.motion_rates())
