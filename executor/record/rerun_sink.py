@@ -11,9 +11,14 @@ equal with ``rerun rrd compare --unordered``. Entity paths are :mod:`executor.re
 * ``state``: one TextLog line per state transition, ``state/<label>``: a state lane per object;
 * ``timing/*``: Scalars per finished FU; ``log``: LogMessage lines;
 * ``scene/<body>``: Boxes3D / Cylinders3D / Ellipsoids3D (static) moved by Transform3D columns
-  sent in one ``send_columns`` per body and pose batch, holding the samples where the body moved
-  (the viewer shows the latest transform); ``camera``: EncodedImage;
+  holding the samples where the body moved (the viewer shows the latest transform);
+  ``camera``: EncodedImage;
 * ``run``: run header and summary (TextDocument + AnyValues).
+
+Poses, attempts, state lines and lanes, and timings are buffered and sent on
+:meth:`RerunSink.close`, one ``send_columns`` per entity (a ``log`` call costs ~0.2 ms); the FU
+rows, the current FU, the task tree, log lines and the run header/summary are logged as they
+happen.
 """
 
 from __future__ import annotations
@@ -132,6 +137,8 @@ class RerunSink(Recorder):
         self._started_step: dict[int, int] = {}
         self._attempt_steps: dict[int, int] = {}
         self._last_pose: np.ndarray | None = None
+        self._poses: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+        self._later: dict[str, tuple[Any, list[tuple[int, int, dict[str, Any]]]]] = {}
         self._closed = False
 
     # -- helpers ----------------------------------------------------------------------------
@@ -197,13 +204,14 @@ class RerunSink(Recorder):
     def on_fu_attempt(self, ev: FUAttempt) -> None:
         self.now_ns = max(self.now_ns, ev.sim_ns_end)
         self._attempt_steps[ev.index] = self._attempt_steps.get(ev.index, 0) + ev.steps
-        self.at(ev.sim_ns_end, self._started_step.get(ev.index, self.step) + self._attempt_steps[ev.index])
-        self.rec.log(
+        step = self._started_step.get(ev.index, self.step) + self._attempt_steps[ev.index]
+        self.later(
             L.ENTITY_FU_ATTEMPTS,
-            rr.TextLog(
-                f"FU {ev.index} {ev.motion} attempt {ev.attempt + 1}: {ev.outcome} ({ev.why})",
-                level="INFO" if ev.outcome == "succeeded" else "WARN",
-            ),
+            rr.TextLog,
+            step,
+            ev.sim_ns_end,
+            text=f"FU {ev.index} {ev.motion} attempt {ev.attempt + 1}: {ev.outcome} ({ev.why})",
+            level="INFO" if ev.outcome == "succeeded" else "WARN",
         )
 
     def on_fu_finished(self, ev: FUFinished) -> None:
@@ -229,21 +237,21 @@ class RerunSink(Recorder):
             rr.AnyValues(**values),
         )
         self.rec.log(L.ENTITY_FU_CURRENT, rr.StateChange(state=[None]))
-        self.rec.log(f"{L.ENTITY_TIMING}/sim_duration_s", rr.Scalars(ev.sim_duration_ns / 1e9))
-        self.rec.log(f"{L.ENTITY_TIMING}/steps", rr.Scalars(ev.steps))
-        self.rec.log(f"{L.ENTITY_TIMING}/attempts", rr.Scalars(ev.attempts))
+        timing = {"sim_duration_s": ev.sim_duration_ns / 1e9, "steps": ev.steps, "attempts": ev.attempts}
         if self.wall_clock:
-            self.rec.log(f"{L.ENTITY_TIMING}/wall_s", rr.Scalars(ev.wall_s))
+            timing["wall_s"] = ev.wall_s
+        for key, value in timing.items():
+            self.later(f"{L.ENTITY_TIMING}/{key}", rr.Scalars, step, ev.sim_ns, scalars=float(value))
 
     def on_state_transition(self, ev: StateTransition) -> None:
-        self.at(ev.sim_ns, ev.step)
+        self.step = max(self.step, ev.step)
         before = _describe(ev.before) if ev.before else "∅"
         after = _describe(ev.after) if ev.after else "consumed"
-        self.rec.log(
-            L.ENTITY_STATE, rr.TextLog(f"[FU {ev.index}] {ev.label}: {before} → {after}", level="INFO")
-        )
+        line = f"[FU {ev.index}] {ev.label}: {before} → {after}"
+        self.later(L.ENTITY_STATE, rr.TextLog, ev.step, ev.sim_ns, text=line, level="INFO")
         lane = f"{L.ENTITY_STATE}/{entity_part(ev.label)}"
-        self.rec.log(lane, rr.StateChange(state=[_state_text(ev.after) if ev.after else None]))
+        state = _state_text(ev.after) if ev.after else "consumed"
+        self.later(lane, rr.StateChange, ev.step, ev.sim_ns, state=state)
 
     def on_replan(self, ev: Replanned) -> None:
         self.at(ev.sim_ns)
@@ -257,33 +265,45 @@ class RerunSink(Recorder):
         )
 
     def on_pose_batch(self, ev: PoseBatch) -> None:
-        """Transform3D columns, one ``send_columns`` per body, with only the samples where it moved.
+        """Buffer, per body, the samples where it moved; :meth:`close` sends them as columns.
 
         Rerun shows the latest transform at any time, so a resting body's repeated poses add
-        nothing; skipping them makes the file smaller and the sink several times faster.
+        nothing. One ``send_columns`` per body for the whole run (instead of one per body and
+        batch, or a ``log`` per sample) keeps the sink's cost small next to the simulation.
         """
         if len(ev.sim_ns) == 0:
             return
         vals, changed, self._last_pose = pose_changes(self._last_pose, ev.positions, ev.quats_xyzw)
         steps = np.asarray(ev.steps, dtype=np.int64)
-        sim = np.asarray(ev.sim_ns, dtype=np.int64).astype("timedelta64[ns]")
-        vals32 = vals.astype(np.float32)
-        for i, name in enumerate(self._bodies):
+        sim = np.asarray(ev.sim_ns, dtype=np.int64)
+        for i in np.flatnonzero(changed.any(axis=0)).tolist():
             rows = np.flatnonzero(changed[:, i])
-            if len(rows) == 0:
-                continue
-            self.rec.send_columns(
-                self._body_path(name),
-                indexes=[
-                    rr.TimeColumn(TIMELINE_STEP, sequence=steps[rows]),
-                    rr.TimeColumn(TIMELINE_SIM, duration=sim[rows]),
-                ],
-                columns=rr.Transform3D.columns(
-                    translation=vals32[rows, i, :3], quaternion=vals32[rows, i, 3:]
-                ),
-            )
+            self._poses.setdefault(i, []).append((steps[rows], sim[rows], vals[rows, i].astype(np.float32)))
         self.step = max(self.step, int(steps[-1]))
-        self.now_ns = max(self.now_ns, int(ev.sim_ns[-1]))
+        self.now_ns = max(self.now_ns, int(sim[-1]))
+
+    def later(self, entity: str, archetype: Any, step: int, sim_ns: int, **fields: Any) -> None:
+        """Buffer one row of ``archetype`` at ``entity``, to be sent with the others on close."""
+        self._later.setdefault(entity, (archetype, []))[1].append((int(step), int(sim_ns), fields))
+
+    def _send_buffered(self) -> None:
+        """The buffered rows, one ``send_columns`` per entity."""
+        for i, parts in sorted(self._poses.items()):
+            steps, sim, vals = (np.concatenate(x) for x in zip(*parts, strict=True))
+            self.rec.send_columns(
+                self._body_path(self._bodies[i]),
+                indexes=_time_columns(steps, sim),
+                columns=rr.Transform3D.columns(translation=vals[:, :3], quaternion=vals[:, 3:]),
+            )
+        self._poses.clear()
+        for entity, (archetype, rows) in self._later.items():
+            steps = np.array([r[0] for r in rows], dtype=np.int64)
+            sim = np.array([r[1] for r in rows], dtype=np.int64)
+            fields = {k: [r[2][k] for r in rows] for k in rows[0][2]}
+            self.rec.send_columns(
+                entity, indexes=_time_columns(steps, sim), columns=archetype.columns(**fields)
+            )
+        self._later.clear()
 
     def on_camera_frame(self, ev: CameraFrame) -> None:
         self.at(ev.sim_ns, ev.step)
@@ -320,12 +340,21 @@ class RerunSink(Recorder):
         )
 
     def close(self) -> None:
-        """Flush and disconnect: writes the footer, after which ``rerun rrd verify`` accepts the file."""
+        """Send the buffered columns, flush and disconnect: writes the footer, after which
+        ``rerun rrd verify`` accepts the file."""
         if self._closed:
             return
         self._closed = True
+        self._send_buffered()
         self.rec.flush()
         self.rec.disconnect()
+
+
+def _time_columns(steps: np.ndarray, sim_ns: np.ndarray) -> list[rr.TimeColumn]:
+    return [
+        rr.TimeColumn(TIMELINE_STEP, sequence=steps),
+        rr.TimeColumn(TIMELINE_SIM, duration=sim_ns.astype("timedelta64[ns]")),
+    ]
 
 
 def _describe(o: dict[str, Any]) -> str:
