@@ -18,6 +18,7 @@ from foon.errors import FoonError
 COMMANDS: tuple[str, ...] = (
     "executor.commands.diff",
     "executor.commands.audit",
+    "executor.commands.replay",
     "foon.commands.info",
     "foon.commands.retrieve",
     "foon.commands.check",

@@ -770,10 +770,16 @@ def events_from_recording(rec: Recording) -> Iterator[E.Event]:
     """The run's events in recorded (file) order: consecutive pose samples regrouped into one
     :class:`PoseBatch`, camera frames and executor log lines where they were recorded.
 
-    What MCAP does not keep is filled in: a pose batch's ``steps`` and a log line's or frame's
-    ``step`` are the step of the latest event before them.
+    MCAP keeps no step for a pose sample, a frame or a log line; it is recomputed from the sim
+    time (the executor's clock is ``step × timestep``, the timestep being the scene's).
     """
     poses = rec.poses()
+    scene = rec.scene
+    dt_ns = round(scene["timestep"] * 1e9) if scene and scene.get("timestep") else 0
+
+    def step_at(t_ns: int, fallback: int) -> int:
+        return t_ns // dt_ns if dt_ns else fallback
+
     tf_index = {m.pos: k for k, m in enumerate(rec.tf)}
     items: list[tuple[int, str, Any]] = [(p, "ev", d) for p, d in zip(rec.event_pos, rec.events, strict=True)]
     items += [(m.pos, "tf", m) for m in rec.tf]
@@ -786,9 +792,10 @@ def events_from_recording(rec: Recording) -> Iterator[E.Event]:
     def flush() -> Iterator[E.Event]:
         if pending and poses is not None:
             sl = np.asarray(pending)
+            t = poses.sim_ns[sl]
             yield E.PoseBatch(
-                sim_ns=poses.sim_ns[sl],
-                steps=np.full(len(sl), step, dtype=np.int64),
+                sim_ns=t,
+                steps=t // dt_ns if dt_ns else np.full(len(sl), step, dtype=np.int64),
                 positions=poses.positions[sl],
                 quats_xyzw=poses.quats_xyzw[sl],
             )
@@ -804,14 +811,14 @@ def events_from_recording(rec: Recording) -> Iterator[E.Event]:
             step = getattr(ev, "step", step)
             yield ev
         elif what == "cam":
-            yield _camera(x, step)
+            yield _camera(x, step_at(x.log_time, step))
         else:
-            d = json.loads(x.data)
+            d = _loads(x.data)
             yield E.LogMessage(
                 level=LEVEL_NAMES.get(d.get("level", 0), "info"),
                 message=d.get("message", ""),
                 sim_ns=x.log_time,
-                step=step,
+                step=step_at(x.log_time, step),
             )
     yield from flush()
 
