@@ -19,6 +19,7 @@ COMMANDS: tuple[str, ...] = (
     "executor.commands.diff",
     "executor.commands.audit",
     "executor.commands.replay",
+    "executor.commands.regress",
     "foon.commands.info",
     "foon.commands.retrieve",
     "foon.commands.check",

@@ -1,0 +1,122 @@
+"""``foon regress``: retrieve every goal × method × semantics and compare with the baseline trees.
+
+Exit 0: every case equals its baseline (or ``--update`` rewrote them); 1: a case differs, has no
+baseline, or a baseline is stale; 2: bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "regress",
+        help="compare every goal x method x semantics with baseline task trees (CI)",
+        description="Retrieval regression against baseline task trees. Exit 0 same, 1 different, 2 error.",
+    )
+    p.add_argument("files", nargs="*", metavar="FILE", help="FOON files (default: the bundled example)")
+    p.add_argument("--goals", help="goals JSON (default: the bundled example's)")
+    p.add_argument("--kitchen", "-k", help="kitchen JSON (required with FILES)")
+    p.add_argument("--motions", help="motion success-rate table")
+    p.add_argument("--utensils", help="utensil list")
+    p.add_argument("--baseline", help="baseline directory (default: recordings/baselines)")
+    p.add_argument("--methods", default="ids,h1,h2,optimal", help="comma-separated (default: all four)")
+    p.add_argument("--semantics", default="strict,classic", help="comma-separated (default: both)")
+    p.add_argument("--update", action="store_true", help="rewrite the baselines from the current retrieval")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from executor.regress import DEFAULT_BASELINES, regress
+    from foon.commands.retrieve import resolve_inputs
+    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
+    from foon.errors import FoonError
+    from foon.loading import load_foon
+    from foon.retrieval import METHODS, SEMANTICS, Planner
+
+    methods = _choices(args.methods, METHODS, "--methods")
+    semantics = _choices(args.semantics, SEMANTICS, "--semantics")
+    if args.files and not args.goals:
+        raise FoonError("give --goals FILE when FOON files are given")
+    inp = resolve_inputs(
+        argparse.Namespace(
+            files=args.files,
+            kitchen=args.kitchen,
+            motions=args.motions,
+            utensils=args.utensils,
+            goals=args.goals,
+            goal=None,
+        )
+    )
+    assert inp.goals is not None
+    goals = load_goals(inp.goals)
+    if not goals:
+        raise FoonError("no goals in the goals file", str(inp.goals))
+    planner = Planner(
+        load_foon([str(f) for f in inp.files]),
+        load_kitchen(inp.kitchen),
+        load_motion_table(inp.motions) if inp.motions else None,
+        load_utensils(inp.utensils) if inp.utensils else frozenset(),
+        inp.digests(),
+    )
+    rep = regress(
+        planner,
+        goals,
+        args.baseline or DEFAULT_BASELINES,
+        methods=methods,
+        semantics=semantics,
+        update=args.update,
+    )
+    if args.json:
+        from foon.commands.common import print_json
+
+        print_json(rep.to_dict())
+    else:
+        render(rep)
+    return 0 if rep.ok else 1
+
+
+def _choices(text: str, allowed: tuple[str, ...], flag: str) -> list[str]:
+    from foon.errors import FoonError
+
+    items = [x.strip() for x in text.split(",") if x.strip()]
+    bad = [x for x in items if x not in allowed]
+    if bad or not items:
+        raise FoonError(
+            f"{flag}: unknown {bad[0] if bad else 'empty list'!r} (choose from {', '.join(allowed)})"
+        )
+    return items
+
+
+def render(rep: Any) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+    from rich.text import Text
+
+    from foon.commands.common import console
+
+    style = {"same": "green", "unchanged": "green", "updated": "cyan", "new": "yellow", "different": "red"}
+    t = Table(title=Text(f"regression against {rep.baseline_dir}"))
+    for col in ("goal", "method", "semantics", "status", "differences"):
+        t.add_column(col, overflow="fold")
+    for r in rep.results:
+        diffs = "; ".join(c.detail for c in r.diff.changes[:3]) if r.diff else ""
+        if r.diff and len(r.diff.changes) > 3:
+            diffs += f" (+{len(r.diff.changes) - 3} more)"
+        t.add_row(
+            Text(r.case.goal.label),
+            r.case.method,
+            r.case.semantics,
+            Text(r.status, style=style.get(r.status, "")),
+            Text(diffs),
+        )
+    console.print(t)
+    for name in rep.stale:
+        what = "deleted" if rep.updated else "no case produces it"
+        console.print(f"[yellow]stale baseline[/yellow] {escape(name)}: {what}")
+    counts = ", ".join(f"{n} {k}" for k, n in sorted(rep.counts().items()))
+    verdict = "[green]ok[/green]" if rep.ok else "[red]regression[/red]"
+    console.print(f"{verdict}: {counts}")

@@ -1,0 +1,185 @@
+"""Retrieval regression: every goal × method × semantics against stored baseline task trees.
+
+One **case** per goal of the goals file, method (``ids``, ``h1``, ``h2``, ``optimal``) and semantics
+(``strict``, ``classic``). Its baseline is the task-tree JSON ``<goal>.<method>.<semantics>.json``
+under the baseline directory (``recordings/baselines/`` by default); ``<goal>`` is the goal's label
+as a slug, with a short digest of the whole goal when two goals share a label. A case passes when
+:func:`executor.diff.diff_sides` finds no semantic difference between the baseline and the tree
+retrieved now (FUs, their order and objects, method, goal, executability, leaves, missing objects).
+
+Baselines are machine-independent: input files (and FU sources) are recorded by file name, not by
+path.
+``update`` rewrites every baseline (each atomically: temporary file, then rename) and deletes the
+ones of the selected methods and semantics that no case produces any more (stale).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from executor.diff import DiffResult, diff_sides, side_from_tree
+from foon.errors import FoonError
+from foon.model import FoonObject
+from foon.tasktree import TaskTree
+
+DEFAULT_BASELINES = Path("recordings") / "baselines"
+SUFFIX = ".json"
+
+
+@dataclass(frozen=True)
+class Case:
+    goal: FoonObject
+    method: str
+    semantics: str
+    name: str  # baseline file name
+
+
+@dataclass(frozen=True)
+class CaseResult:
+    case: Case
+    status: str  # same | different | new (no baseline) | updated | unchanged
+    diff: DiffResult | None
+    executable: bool
+
+    @property
+    def ok(self) -> bool:
+        return self.status in ("same", "updated", "unchanged")
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "goal": self.case.goal.describe(),
+            "method": self.case.method,
+            "semantics": self.case.semantics,
+            "baseline": self.case.name,
+            "status": self.status,
+            "executable": self.executable,
+            "changes": [c.to_dict() for c in self.diff.changes] if self.diff else [],
+        }
+
+
+@dataclass(frozen=True)
+class RegressReport:
+    baseline_dir: str
+    results: tuple[CaseResult, ...]
+    stale: tuple[str, ...]  # baseline files no case produces (deleted when updating)
+    updated: bool
+
+    @property
+    def ok(self) -> bool:
+        return all(r.ok for r in self.results) and (self.updated or not self.stale)
+
+    def counts(self) -> dict[str, int]:
+        return dict(Counter(r.status for r in self.results))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "baseline_dir": self.baseline_dir,
+            "ok": self.ok,
+            "counts": self.counts(),
+            "stale": list(self.stale),
+            "cases": [r.to_dict() for r in self.results],
+        }
+
+
+def slug(text: str) -> str:
+    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "goal"
+
+
+def cases(goals: Sequence[FoonObject], methods: Sequence[str], semantics: Sequence[str]) -> list[Case]:
+    labels = Counter(g.label for g in goals)
+    out = []
+    for g in goals:
+        stem = slug(g.label)
+        if labels[g.label] > 1:
+            stem += "-" + hashlib.sha256(g.describe().encode()).hexdigest()[:8]
+        for m in methods:
+            for s in semantics:
+                out.append(Case(g, m, s, f"{stem}.{m}.{s}{SUFFIX}"))
+    names = Counter(c.name for c in out)
+    dup = [n for n, k in names.items() if k > 1]
+    if dup:
+        raise FoonError(f"the goals file lists the same goal twice ({dup[0]})")
+    return out
+
+
+def portable(tree: TaskTree) -> dict[str, Any]:
+    """The tree's JSON with each input file (and each FU's source) named by its file name, not its
+    path: the same baseline on every machine."""
+    d = tree.to_json()
+    d["inputs"] = [{**i, "path": Path(i["path"]).name} for i in d["inputs"]]
+    for u in d["units"]:
+        if "source" in u:
+            path, _, line = u["source"].rpartition(":")
+            u["source"] = f"{Path(path).name}:{line}"
+    return d
+
+
+def baseline_text(tree: TaskTree) -> str:
+    return json.dumps(portable(tree), indent=2) + "\n"
+
+
+def load_baseline(path: Path) -> TaskTree:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise FoonError(f"baseline is not JSON: {e}", str(path), getattr(e, "lineno", 0)) from None
+    return TaskTree.from_json(data, str(path))
+
+
+def _selected(name: str, methods: Sequence[str], semantics: Sequence[str]) -> bool:
+    """A baseline file of a method and semantics this run covers (others are left alone)."""
+    parts = name[: -len(SUFFIX)].split(".")
+    return len(parts) >= 3 and parts[-2] in methods and parts[-1] in semantics
+
+
+def regress(
+    planner: Any,
+    goals: Sequence[FoonObject],
+    baseline_dir: str | Path,
+    *,
+    methods: Sequence[str],
+    semantics: Sequence[str],
+    update: bool = False,
+) -> RegressReport:
+    """Retrieve every case with ``planner`` (a :class:`foon.retrieval.Planner`) and compare or update."""
+    from foon.commands.common import atomic_write_text
+
+    root = Path(baseline_dir)
+    if root.exists() and not root.is_dir():
+        raise FoonError("the baseline must be a directory", str(root))
+    results: list[CaseResult] = []
+    trees: list[tuple[Case, TaskTree]] = []
+    for c in cases(goals, methods, semantics):
+        tree = planner.retrieve(c.goal, c.method, c.semantics)
+        trees.append((c, tree))
+    for c, tree in trees:
+        path = root / c.name
+        if update:
+            text = baseline_text(tree)
+            old = path.read_text(encoding="utf-8") if path.is_file() else None
+            if old != text:
+                atomic_write_text(path, text)
+            results.append(CaseResult(c, "unchanged" if old == text else "updated", None, tree.executable))
+            continue
+        if not path.is_file():
+            results.append(CaseResult(c, "new", None, tree.executable))
+            continue
+        d = diff_sides(side_from_tree(load_baseline(path), str(path)), side_from_tree(tree, "now"))
+        results.append(CaseResult(c, "same" if d.same else "different", d, tree.executable))
+    wanted = {c.name for c, _ in trees}
+    stale = sorted(
+        p.name
+        for p in (root.glob(f"*{SUFFIX}") if root.is_dir() else ())
+        if p.name not in wanted and _selected(p.name, methods, semantics)
+    )
+    if update:
+        for name in stale:
+            (root / name).unlink()
+    return RegressReport(str(root), tuple(results), tuple(stale), update)

@@ -1,0 +1,74 @@
+"""``foon regress``: the committed baselines of the bundled example hold; edits and gaps are caught."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from foon.cli import main
+
+BASELINES = Path(__file__).resolve().parents[1] / "recordings" / "baselines"
+
+
+def run_json(args: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, dict]:
+    code = main(["regress", *args, "--json"])
+    return code, json.loads(capsys.readouterr().out)
+
+
+def test_committed_baselines_match_the_bundled_example(capsys: pytest.CaptureFixture[str]) -> None:
+    code, rep = run_json(["--baseline", str(BASELINES)], capsys)
+    assert code == 0, [c for c in rep["cases"] if c["status"] != "same"]
+    assert rep["counts"] == {"same": 3 * 4 * 2}  # 3 goals x 4 methods x 2 semantics
+
+
+@pytest.fixture()
+def copy(tmp_path: Path) -> Path:
+    dst = tmp_path / "baselines"
+    shutil.copytree(BASELINES, dst)
+    return dst
+
+
+def test_an_edited_baseline_is_a_regression(copy: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    p = copy / "salad.h1.strict.json"
+    tree = json.loads(p.read_text())
+    assert len(tree["units"]) >= 2
+    tree["units"][0], tree["units"][1] = tree["units"][1], tree["units"][0]
+    tree["units"][-1]["motion"] = "stir vigorously"
+    p.write_text(json.dumps(tree))
+    code, rep = run_json(["--baseline", str(copy)], capsys)
+    assert code == 1
+    bad = [c for c in rep["cases"] if c["status"] != "same"]
+    assert [c["baseline"] for c in bad] == ["salad.h1.strict.json"]
+    assert {ch["kind"] for ch in bad[0]["changes"]} >= {"reordered", "changed"}
+
+
+def test_missing_and_stale_baselines_then_update(copy: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (copy / "smoothie.ids.classic.json").unlink()
+    (copy / "pancake.h1.strict.json").write_text("{}")
+    code, rep = run_json(["--baseline", str(copy)], capsys)
+    assert code == 1
+    assert rep["counts"]["new"] == 1 and rep["stale"] == ["pancake.h1.strict.json"]
+    code, rep = run_json(["--baseline", str(copy), "--update"], capsys)
+    assert code == 0 and rep["counts"] == {"unchanged": 23, "updated": 1}
+    assert not (copy / "pancake.h1.strict.json").exists()
+    assert sorted(p.name for p in copy.iterdir()) == sorted(p.name for p in BASELINES.iterdir())
+    assert (copy / "smoothie.ids.classic.json").read_text() == (
+        BASELINES / "smoothie.ids.classic.json"
+    ).read_text()
+    assert run_json(["--baseline", str(copy)], capsys)[0] == 0
+
+
+def test_selected_methods_and_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, rep = run_json(["--baseline", str(BASELINES), "--methods", "h2", "--semantics", "classic"], capsys)
+    assert code == 0  # baselines of other methods are not stale for this selection
+    assert rep["counts"] == {"same": 3} and rep["stale"] == []
+    assert main(["regress", "--methods", "best"]) == 2
+    (tmp_path / "file").write_text("x")
+    assert main(["regress", "--baseline", str(tmp_path / "file")]) == 2
+    bad = tmp_path / "b"
+    bad.mkdir()
+    (bad / "salad.h1.strict.json").write_text("{not json")
+    assert main(["regress", "--baseline", str(bad)]) == 2
