@@ -108,8 +108,9 @@ def test_state_lines_lanes_timing_and_run_summary(recorded) -> None:
     assert [r["Scalars:scalars"][0] for r in timing] == pytest.approx([e.sim_duration_ns / 1e9 for e in fins])
     run = rows(path, L.ENTITY_RUN)
     assert run[-1]["status"] == ["succeeded"] and "# Run succeeded" in run[-1]["TextDocument:text"][0]
-    current = rows(path, L.ENTITY_FU_CURRENT)
-    assert len(current) == 2 * len(fins)
+    current = [r["StateChange:state"][0] for r in rows(path, L.ENTITY_FU_CURRENT)]
+    starts = [e for e in events if e.kind == "fu_started"]
+    assert current == [x for e in starts for x in (f"{e.index}: {e.motion}", "")]  # "" resets the lane
 
 
 def test_blueprint_is_stored(recorded) -> None:

@@ -7,7 +7,7 @@ equal with ``rerun rrd compare --unordered``. Entity paths are :mod:`executor.re
 * ``task_tree/graph`` (GraphNodes + GraphEdges: objects and FUs) and ``task_tree/markdown``,
   re-logged for each replan;
 * ``fu``: one row per executed FU (TextLog + AnyValues) at its FUFinished; ``fu_current``: a state
-  lane with the FU running; ``fu_attempts``: one TextLog line per attempt;
+  lane with the FU running (``""`` between FUs); ``fu_attempts``: one TextLog line per attempt;
 * ``state``: one TextLog line per state transition, ``state/<label>``: a state lane per object;
 * ``timing/*``: Scalars per finished FU; ``log``: LogMessage lines;
 * ``scene/<body>``: Boxes3D / Cylinders3D / Ellipsoids3D (static) moved by Transform3D columns
@@ -15,10 +15,10 @@ equal with ``rerun rrd compare --unordered``. Entity paths are :mod:`executor.re
   ``camera``: EncodedImage;
 * ``run``: run header and summary (TextDocument + AnyValues).
 
-Poses, attempts, state lines and lanes, and timings are buffered and sent on
-:meth:`RerunSink.close`, one ``send_columns`` per entity (a ``log`` call costs ~0.2 ms); the FU
-rows, the current FU, the task tree, log lines and the run header/summary are logged as they
-happen.
+The per-FU rows (FU rows, current FU, attempts, state lines and lanes, timings) and the poses
+are buffered and sent on :meth:`RerunSink.close`, one ``send_columns`` per entity (a ``log``
+call costs ~0.2 ms, several per FU); the scene, the task tree, log lines, camera frames and the
+run header/summary are logged as they happen.
 """
 
 from __future__ import annotations
@@ -138,7 +138,7 @@ class RerunSink(Recorder):
         self._attempt_steps: dict[int, int] = {}
         self._last_pose: np.ndarray | None = None
         self._poses: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
-        self._later: dict[str, tuple[Any, list[tuple[int, int, dict[str, Any]]]]] = {}
+        self._later: dict[str, list[tuple[int, int, tuple[tuple[Any, dict[str, Any]], ...]]]] = {}
         self._closed = False
 
     # -- helpers ----------------------------------------------------------------------------
@@ -198,25 +198,22 @@ class RerunSink(Recorder):
 
     def on_fu_started(self, ev: FUStarted) -> None:
         self._started_step[ev.index] = ev.step
-        self.at(ev.sim_ns, ev.step)
-        self.rec.log(L.ENTITY_FU_CURRENT, rr.StateChange(state=f"{ev.index}: {ev.motion}"))
+        self.step = max(self.step, ev.step)
+        self.later(
+            L.ENTITY_FU_CURRENT, ev.step, ev.sim_ns, (rr.StateChange, {"state": f"{ev.index}: {ev.motion}"})
+        )
 
     def on_fu_attempt(self, ev: FUAttempt) -> None:
         self.now_ns = max(self.now_ns, ev.sim_ns_end)
         self._attempt_steps[ev.index] = self._attempt_steps.get(ev.index, 0) + ev.steps
         step = self._started_step.get(ev.index, self.step) + self._attempt_steps[ev.index]
-        self.later(
-            L.ENTITY_FU_ATTEMPTS,
-            rr.TextLog,
-            step,
-            ev.sim_ns_end,
-            text=f"FU {ev.index} {ev.motion} attempt {ev.attempt + 1}: {ev.outcome} ({ev.why})",
-            level="INFO" if ev.outcome == "succeeded" else "WARN",
-        )
+        text = f"FU {ev.index} {ev.motion} attempt {ev.attempt + 1}: {ev.outcome} ({ev.why})"
+        level = "INFO" if ev.outcome == "succeeded" else "WARN"
+        self.later(L.ENTITY_FU_ATTEMPTS, step, ev.sim_ns_end, (rr.TextLog, {"text": text, "level": level}))
 
     def on_fu_finished(self, ev: FUFinished) -> None:
         step = self._started_step.get(ev.index, self.step) + ev.steps
-        self.at(ev.sim_ns, step)
+        self.step = max(self.step, step)
         tries = "attempt" if ev.attempts == 1 else "attempts"
         values: dict[str, Any] = {
             "index": ev.index,
@@ -228,30 +225,27 @@ class RerunSink(Recorder):
         }
         if self.wall_clock:
             values["wall_s"] = ev.wall_s
-        self.rec.log(
-            L.ENTITY_FU,
-            rr.TextLog(
-                f"FU {ev.index} {ev.motion}: {ev.outcome} after {ev.attempts} {tries} ({ev.why})",
-                level="INFO" if ev.outcome == "succeeded" else "WARN",
-            ),
-            rr.AnyValues(**values),
-        )
-        self.rec.log(L.ENTITY_FU_CURRENT, rr.StateChange(state=[None]))
+        line = {
+            "text": f"FU {ev.index} {ev.motion}: {ev.outcome} after {ev.attempts} {tries} ({ev.why})",
+            "level": "INFO" if ev.outcome == "succeeded" else "WARN",
+        }
+        self.later(L.ENTITY_FU, step, ev.sim_ns, (rr.TextLog, line), (rr.AnyValues, values))
+        self.later(L.ENTITY_FU_CURRENT, step, ev.sim_ns, (rr.StateChange, {"state": ""}))  # "" = no FU
         timing = {"sim_duration_s": ev.sim_duration_ns / 1e9, "steps": ev.steps, "attempts": ev.attempts}
         if self.wall_clock:
             timing["wall_s"] = ev.wall_s
         for key, value in timing.items():
-            self.later(f"{L.ENTITY_TIMING}/{key}", rr.Scalars, step, ev.sim_ns, scalars=float(value))
+            self.later(f"{L.ENTITY_TIMING}/{key}", step, ev.sim_ns, (rr.Scalars, {"scalars": float(value)}))
 
     def on_state_transition(self, ev: StateTransition) -> None:
         self.step = max(self.step, ev.step)
         before = _describe(ev.before) if ev.before else "∅"
         after = _describe(ev.after) if ev.after else "consumed"
         line = f"[FU {ev.index}] {ev.label}: {before} → {after}"
-        self.later(L.ENTITY_STATE, rr.TextLog, ev.step, ev.sim_ns, text=line, level="INFO")
+        self.later(L.ENTITY_STATE, ev.step, ev.sim_ns, (rr.TextLog, {"text": line, "level": "INFO"}))
         lane = f"{L.ENTITY_STATE}/{entity_part(ev.label)}"
         state = _state_text(ev.after) if ev.after else "consumed"
-        self.later(lane, rr.StateChange, ev.step, ev.sim_ns, state=state)
+        self.later(lane, ev.step, ev.sim_ns, (rr.StateChange, {"state": state}))
 
     def on_replan(self, ev: Replanned) -> None:
         self.at(ev.sim_ns)
@@ -282,9 +276,10 @@ class RerunSink(Recorder):
         self.step = max(self.step, int(steps[-1]))
         self.now_ns = max(self.now_ns, int(sim[-1]))
 
-    def later(self, entity: str, archetype: Any, step: int, sim_ns: int, **fields: Any) -> None:
-        """Buffer one row of ``archetype`` at ``entity``, to be sent with the others on close."""
-        self._later.setdefault(entity, (archetype, []))[1].append((int(step), int(sim_ns), fields))
+    def later(self, entity: str, step: int, sim_ns: int, *parts: tuple[Any, dict[str, Any]]) -> None:
+        """Buffer one row at ``entity`` — ``(archetype, fields)`` parts, the same archetypes for
+        every row of an entity — to be sent with the others on close."""
+        self._later.setdefault(entity, []).append((int(step), int(sim_ns), parts))
 
     def _send_buffered(self) -> None:
         """The buffered rows, one ``send_columns`` per entity."""
@@ -296,13 +291,14 @@ class RerunSink(Recorder):
                 columns=rr.Transform3D.columns(translation=vals[:, :3], quaternion=vals[:, 3:]),
             )
         self._poses.clear()
-        for entity, (archetype, rows) in self._later.items():
+        for entity, rows in self._later.items():
             steps = np.array([r[0] for r in rows], dtype=np.int64)
             sim = np.array([r[1] for r in rows], dtype=np.int64)
-            fields = {k: [r[2][k] for r in rows] for k in rows[0][2]}
-            self.rec.send_columns(
-                entity, indexes=_time_columns(steps, sim), columns=archetype.columns(**fields)
-            )
+            columns: list[Any] = []
+            for k, (archetype, fields) in enumerate(rows[0][2]):
+                values = {f: [r[2][k][1][f] for r in rows] for f in fields}
+                columns.extend(archetype.columns(**values))
+            self.rec.send_columns(entity, indexes=_time_columns(steps, sim), columns=columns)
         self._later.clear()
 
     def on_camera_frame(self, ev: CameraFrame) -> None:
