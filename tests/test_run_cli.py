@@ -277,3 +277,29 @@ def test_a_course_goal_runs_and_records(course_dir: Path, tmp_path: Path) -> Non
         if sc.name not in fast:
             fast[sc.name] = fastjsonschema.compile(json.loads(sc.data))
         fast[sc.name](json.loads(msg.data))
+
+
+def test_wall_clock_fields_only_when_asked(tmp_path: Path) -> None:
+    out = tmp_path / "w"
+    assert (
+        foon(
+            "run",
+            "--goal",
+            "whipped cream",
+            "--success",
+            "always",
+            "--wall-clock",
+            "--no-rrd",
+            "--out",
+            str(out),
+        )
+        == 0
+    )
+    summary = json.loads((out / L.RUN_SUMMARY).read_text())
+    assert summary["wall_time_start"] > 1e9 and all(f["wall_s"] > 0 for f in summary["fus"])
+    fins = [
+        json.loads(m.data)
+        for _, ch, m in mcap_messages(out / L.RUN_MCAP)
+        if ch.topic == L.TOPIC_FU and b'"fu_finished"' in m.data
+    ]
+    assert fins and all(f["wall_s"] > 0 for f in fins)
