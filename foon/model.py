@@ -295,10 +295,6 @@ class SourceRef:
 _hash_of = attrgetter("_hash")
 
 
-def _multiset_key(objs: Sequence[FoonObject]) -> tuple[int, ...]:
-    return tuple(sorted(map(_hash_of, objs)))
-
-
 @dataclass(frozen=True, slots=True, eq=False)
 class FunctionalUnit:
     """Input objects → one motion → output objects."""
@@ -321,7 +317,15 @@ class FunctionalUnit:
             inputs = tuple(inputs)
         if type(outputs) is not tuple:
             outputs = tuple(outputs)
-        key = (motion._base, tuple(sorted(map(_hash_of, inputs))), tuple(sorted(map(_hash_of, outputs))))
+        # a multiset signature of each side (size and sum of object hashes): equal multisets give
+        # equal keys; the rare equal key of different multisets is settled in __eq__
+        key = (
+            motion._base,
+            len(inputs),
+            sum(map(_hash_of, inputs)),
+            len(outputs),
+            sum(map(_hash_of, outputs)),
+        )
         _set = object.__setattr__
         _set(self, "inputs", inputs)
         _set(self, "motion", motion)
