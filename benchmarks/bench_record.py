@@ -5,8 +5,9 @@
 1. The same plan and seed executed in this process with recording off (no sinks) and with the
    Rerun + MCAP + summary sinks writing a run directory; best of ``--repeat`` each, interleaved.
 2. The events of that run replayed into :class:`McapSink` (to memory) against a raw
-   ``mcap.Writer`` given the very messages the sink wrote: (a) already-encoded bytes, (b) the
-   message dicts encoded with ``json.dumps`` on the way in.
+   ``mcap.Writer`` given the very messages the sink wrote: (a) the message dicts encoded with
+   ``json.dumps`` on the way in, (b) already-encoded bytes; and the sink's own write path
+   (``write_encoded`` + its chunk ends) on those bytes against (b). All CPU time.
 3. File sizes per minute of simulated time, without and (when a GL backend renders) with camera.
 """
 
@@ -123,10 +124,16 @@ class CapturingSink(McapSink):
     def __init__(self) -> None:
         super().__init__(io.BytesIO())
         self.messages: list[tuple[str, int, bytes]] = []
+        self.ops: list[tuple[str, int, bytes] | None] = []  # messages and chunk ends, in order
 
     def write_encoded(self, topic: str, log_time: int, data: bytes) -> None:
         self.messages.append((topic, log_time, data))
+        self.ops.append((topic, log_time, data))
         super().write_encoded(topic, log_time, data)
+
+    def end_chunk(self) -> None:
+        self.ops.append(None)
+        super().end_chunk()
 
 
 def raw_writer(messages, encode) -> int:
@@ -168,7 +175,17 @@ def mcap_rate(events, repeat: int) -> dict:
             s.handle(e)
         s.close()
 
+    def sink_writing() -> None:  # the sink's write path alone: same bytes, same chunk ends
+        s = McapSink(io.BytesIO())
+        for op in cap.ops:
+            if op is None:
+                s.end_chunk()
+            else:
+                s.write_encoded(*op)
+        s.close()
+
     t_sink = best(sink)
+    t_write = best(sink_writing)
     t_raw = best(lambda: raw_writer(msgs, lambda d: d))
     t_json = best(lambda: raw_writer(dicts, lambda d: compact(d).encode()))
     n = len(msgs)
@@ -176,6 +193,8 @@ def mcap_rate(events, repeat: int) -> dict:
         "messages": n,
         "tf_messages": sum(1 for t, _, _ in msgs if t == L.TOPIC_TF),
         "sink_msgs_per_s": n / t_sink,
+        "sink_write_path_msgs_per_s": n / t_write,
+        "ratio_write_path_vs_raw_encoded": t_raw / t_write,
         "raw_encoded_msgs_per_s": n / t_raw,
         "raw_json_msgs_per_s": n / t_json,
         "ratio_vs_raw_json": t_json / t_sink,
@@ -234,7 +253,8 @@ def main() -> None:
         f"[mcap] {m['messages']} messages ({m['tf_messages']} /tf): sink {m['sink_msgs_per_s']:.0f} msg/s; "
         f"raw Writer + json.dumps {m['raw_json_msgs_per_s']:.0f} msg/s (ratio {m['ratio_vs_raw_json']:.2f}); "
         f"raw Writer on pre-encoded bytes {m['raw_encoded_msgs_per_s']:.0f} msg/s "
-        f"(ratio {m['ratio_vs_raw_encoded']:.2f})"
+        f"(ratio {m['ratio_vs_raw_encoded']:.2f}); the sink's write path on those bytes "
+        f"{m['sink_write_path_msgs_per_s']:.0f} msg/s (ratio {m['ratio_write_path_vs_raw_encoded']:.2f})"
     )
 
     for cfg in [config] + ([dataclasses.replace(config, camera=True)] if args.camera else []):
