@@ -1,4 +1,4 @@
-"""Cheap whole-graph facts: the forward fixpoint, why a goal is unreachable, nearest known objects."""
+"""Cheap graph facts: a goal's cone, the forward fixpoint, why a goal is unreachable, nearest objects."""
 
 from __future__ import annotations
 
@@ -9,48 +9,74 @@ from dataclasses import dataclass
 from foon.model import FoonObject
 from foon.retrieval.index import SearchIndex
 
-UNREACHED = -1
+
+def cone(index: SearchIndex, goal: int, kitchen: Collection[int], excluded: Collection[int]) -> set[int]:
+    """The FUs that can matter for ``goal``: its producers, their inputs' producers, and so on.
+    Every producer of an object of the cone is in it, so a search restricted to the cone sees
+    exactly what it would see on the whole FOON. With ``kitchen`` given, kitchen objects stop
+    the walk (right when a kitchen object costs nothing and is never used up, as in ``optimal``;
+    the strict search passes an empty kitchen, since it may have to make a used-up object again).
+    """
+    units: set[int] = set()
+    seen = {goal}
+    stack = [goal]
+    producers, inputs = index.producers, index.inputs
+    while stack:
+        o = stack.pop()
+        if o in kitchen:
+            continue
+        for u in producers[o]:
+            if u in units or u in excluded:
+                continue
+            units.add(u)
+            for i in inputs[u]:
+                if i not in seen:
+                    seen.add(i)
+                    stack.append(i)
+    return units
 
 
-def forward_rounds(index: SearchIndex, kitchen: Iterable[int], excluded: Collection[int]) -> list[int]:
-    """Round in which each object first becomes present, ignoring consumption; -1 = never.
+def forward_rounds(index: SearchIndex, kitchen: Collection[int], units: set[int]) -> dict[int, int]:
+    """Round in which each object first becomes present, ignoring consumption, using ``units``
+    only (a :func:`cone`); an object never made is absent.
 
     Round 0 is the kitchen; an FU fires in round ``r + 1`` once all its inputs (explored or not:
     the check needs them all) are present by round ``r``, and makes its non-bare outputs. Without
-    consumption this over-approximates what the strict search can make, so an object with round
-    -1 is a dead end.
+    consumption this over-approximates what the strict search can make, so an absent object is a
+    dead end.
     """
-    rounds = [UNREACHED] * len(index.objects)
-    waiting = [len(ins) for ins in index.inputs]
-    frontier: list[int] = []
-    for o in kitchen:
-        if rounds[o] == UNREACHED:
-            rounds[o] = 0
-            frontier.append(o)
-    for u, n in enumerate(waiting):  # FUs without inputs fire in round 1
-        if n == 0 and u not in excluded:
-            frontier.extend(_fire(index, u, rounds, 1))
-    consumers = index.users
+    inputs, outputs, users = index.inputs, index.outputs, index.users
+    rounds: dict[int, int] = {}
+    waiting = {u: len(inputs[u]) for u in units}
+    frontier = []
+    for u in units:
+        for o in inputs[u]:
+            if o in kitchen and o not in rounds:
+                rounds[o] = 0
+                frontier.append(o)
+
+    def fire(u: int, r: int, into: list[int]) -> None:
+        for o in outputs[u]:  # a bare output produces nothing (it is at most handed back)
+            if o not in rounds:
+                rounds[o] = r
+                into.append(o)
+
+    for u in sorted(u for u, n in waiting.items() if n == 0):  # FUs without inputs: round 1
+        fire(u, 1, frontier)
     r = 0
     while frontier:
         r += 1
         nxt: list[int] = []
         for o in frontier:
-            for u in consumers[o]:
-                waiting[u] -= 1
-                if waiting[u] == 0 and u not in excluded:
-                    nxt.extend(_fire(index, u, rounds, r + 1))
+            for u in users[o]:
+                k = waiting.get(u)
+                if k is None:  # outside the cone
+                    continue
+                waiting[u] = k - 1
+                if k == 1:
+                    fire(u, r + 1, nxt)
         frontier = nxt
     return rounds
-
-
-def _fire(index: SearchIndex, u: int, rounds: list[int], r: int) -> list[int]:
-    made = []
-    for o in index.outputs[u]:  # a bare output produces nothing (it is at most handed back)
-        if rounds[o] == UNREACHED:
-            rounds[o] = r
-            made.append(o)
-    return made
 
 
 @dataclass(frozen=True)
@@ -62,7 +88,7 @@ class Blockage:
 
 
 def blockage(
-    index: SearchIndex, goal: int, kitchen: Collection[int], rounds: list[int], excluded: Collection[int]
+    index: SearchIndex, goal: int, kitchen: Collection[int], rounds: dict[int, int], excluded: Collection[int]
 ) -> Blockage:
     """Walk back from the goal through the producers of every unreachable object (breadth first,
     FU order); collect the dead leaves, and the cycles (strongly connected groups, a self-loop
@@ -82,7 +108,7 @@ def blockage(
         graph.add_node(o)
         for u in prods:
             for i in index.inputs[u]:
-                if rounds[i] == UNREACHED:
+                if i not in rounds:
                     graph.add_edge(o, i)
                     if i not in seen:
                         seen.add(i)

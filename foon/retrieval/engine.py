@@ -107,7 +107,7 @@ class StrictSearch:
         index: SearchIndex,
         ranking: Ranking,
         kitchen_mask: bytearray,
-        reachable: bytearray,
+        reachable: Collection[int],
         excluded: Collection[int],
     ) -> None:
         self.index = index
@@ -169,7 +169,7 @@ class StrictSearch:
     def achieve(self, o: int, b: int) -> int:
         if 0 <= self.level(o) <= b:
             return OK
-        if not self.reachable[o]:
+        if o not in self.reachable:
             return FAIL
         if b <= 0:
             self.cut = True
@@ -187,7 +187,7 @@ class StrictSearch:
         for u in self.ranking.ordered(o):
             if u in self.in_plan or u in self.excluded:
                 continue
-            if not all(reachable[i] for i in inputs[u]):
+            if not all(i in reachable for i in inputs[u]):
                 continue
             mark = (len(self.undo), len(self.plan), self.token)
             r = self._inputs(u, b - 1)

@@ -117,14 +117,21 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
     obj_id: dict[FoonObject, int] = {}
     objects: list[FoonObject] = []
     get = obj_id.get
+    # The parser shares one instance per distinct object, so most lookups go by identity (an
+    # int) and only the first sighting of each instance pays for the object's own hash.
+    by_identity: dict[int, int] = {}
+    seen_instance = by_identity.get
 
     def ids_of(objs: tuple[FoonObject, ...]) -> list[int]:
         out = []
         for o in objs:
-            i = get(o)
+            i = seen_instance(id(o))
             if i is None:
-                i = obj_id[o] = len(objects)
-                objects.append(o)
+                i = get(o)
+                if i is None:
+                    i = obj_id[o] = len(objects)
+                    objects.append(o)
+                by_identity[id(o)] = i
             out.append(i)
         return out
 

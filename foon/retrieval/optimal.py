@@ -22,6 +22,7 @@ from __future__ import annotations
 import heapq
 from collections.abc import Collection
 
+from foon.retrieval.analysis import cone
 from foon.retrieval.index import RateTable, SearchIndex
 
 Cost = tuple[int, float]
@@ -32,27 +33,6 @@ def unit_weights(index: SearchIndex, rates: RateTable, objective: str) -> tuple[
     if objective == "steps":
         return ((0, 1.0),) * index.n_units
     return rates.neg_log
-
-
-def cone(index: SearchIndex, goal: int, kitchen: Collection[int], excluded: Collection[int]) -> set[int]:
-    """FUs that can matter for ``goal``: its producers, their inputs' producers, … (kitchen items stop)."""
-    units: set[int] = set()
-    seen = {goal}
-    stack = [goal]
-    producers, needs = index.producers, index.needs
-    while stack:
-        o = stack.pop()
-        if o in kitchen:
-            continue
-        for u in producers[o]:
-            if u in units or u in excluded:
-                continue
-            units.add(u)
-            for i in needs[u]:
-                if i not in seen:
-                    seen.add(i)
-                    stack.append(i)
-    return units
 
 
 def knuth(

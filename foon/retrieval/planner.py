@@ -77,7 +77,7 @@ class Planner:
         table = None if motions is None else {motion_base(k): float(v) for k, v in motions.items()}
         self.rates: RateTable = self.index.rates(table)
         self.inputs = tuple(inputs)
-        self._rounds: dict[frozenset[int], tuple[list[int], bytearray]] = {}
+        self._rounds: dict[tuple[int, frozenset[int]], dict[int, int]] = {}
 
     # -- helpers ------------------------------------------------------------------------------
     def ranking(self, method: str) -> Ranking:
@@ -88,21 +88,17 @@ class Planner:
             r = self.rates.rankings[method] = POLICIES[method].rank(self.index, self.rates)
         return r
 
-    def rounds(self, excluded: frozenset[int]) -> list[int]:
-        """The forward fixpoint's rounds without the excluded FUs (cached per exclusion set)."""
-        return self._fixpoint(excluded)[0]
-
-    def reachable(self, excluded: frozenset[int]) -> bytearray:
-        return self._fixpoint(excluded)[1]
-
-    def _fixpoint(self, excluded: frozenset[int]) -> tuple[list[int], bytearray]:
-        r = self._rounds.get(excluded)
+    def rounds(self, g: int, excluded: frozenset[int]) -> dict[int, int]:
+        """The forward fixpoint over the goal's cone (cached per goal and exclusion set)."""
+        key = (g, excluded)
+        r = self._rounds.get(key)
         if r is None:
-            rounds = analysis.forward_rounds(self.index, self.kitchen_ids, excluded)
-            r = (rounds, bytearray(x != analysis.UNREACHED for x in rounds))
-            if len(self._rounds) > 16:
+            r = analysis.forward_rounds(
+                self.index, self.kitchen_ids, analysis.cone(self.index, g, (), excluded)
+            )
+            if len(self._rounds) > 64:
                 self._rounds.clear()
-            self._rounds[excluded] = r
+            self._rounds[key] = r
         return r
 
     def _excluded(self, exclude: Iterable[FunctionalUnit]) -> frozenset[int]:
@@ -149,12 +145,10 @@ class Planner:
 
     def _strict(self, g: int, method: str, excluded: frozenset[int], max_depth: int | None) -> Outcome:
         policy = POLICIES[method]
-        rounds = self.rounds(excluded)
-        if rounds[g] == analysis.UNREACHED:
+        rounds = self.rounds(g, excluded)
+        if g not in rounds:
             return self._unreachable(g, excluded, rounds)
-        search = StrictSearch(
-            self.index, self.ranking(method), self.kitchen_mask, self.reachable(excluded), excluded
-        )
+        search = StrictSearch(self.index, self.ranking(method), self.kitchen_mask, rounds, excluded)
         bound = self.index.n_units if max_depth is None else max_depth
         notes: list[str] = []
         if policy.deepening:
@@ -176,7 +170,7 @@ class Planner:
         weights = unit_weights(self.index, self.rates, objective)
         cost, best = knuth(self.index, weights, g, self.kitchen_ids, excluded)
         if cost.get(g, INF) == INF:
-            return self._unreachable(g, excluded, self.rounds(excluded))
+            return self._unreachable(g, excluded, self.rounds(g, excluded))
         tree = extract_tree(self.index, best, g)
         if objective == "steps":
             score = cost[g][1]
@@ -202,7 +196,7 @@ class Planner:
             (f"nearest known objects: {listing}",),
         )
 
-    def _unreachable(self, g: int, excluded: frozenset[int], rounds: list[int]) -> Outcome:
+    def _unreachable(self, g: int, excluded: frozenset[int], rounds: dict[int, int]) -> Outcome:
         why = analysis.blockage(self.index, g, self.kitchen_ids, rounds, excluded)
         objs = self.index.objects
         goal = objs[g]
