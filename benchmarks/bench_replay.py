@@ -2,8 +2,9 @@
 
     python benchmarks/bench_replay.py [FILE.mcap] [--repeat N]
 
-Default file: the golden recording (``recordings/golden/run.mcap``). Each figure is the best of N
-runs (messages per second over the whole file):
+Default file: the golden recording (``recordings/golden/run.mcap``). The measures run round robin N
+times; rates are the best round (messages per second over the whole file), ratios the median over
+rounds of the per-round ratio (robust to a shared, loaded machine):
 
 * ``raw mcap``          ``make_reader(f).iter_messages()``: records only, no decoding;
 * ``raw mcap + json``   the same, each message body decoded with ``json.loads`` (the package
@@ -22,8 +23,8 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 from mcap.reader import make_reader
@@ -33,16 +34,6 @@ from executor.record.read import read_mcap
 from executor.replay import timeline
 
 REPO = Path(__file__).resolve().parents[1]
-
-
-def best(fn: Callable[[], int], repeat: int) -> tuple[float, int]:
-    times = []
-    n = 0
-    for _ in range(repeat):
-        t = time.perf_counter()
-        n = fn()
-        times.append(time.perf_counter() - t)
-    return min(times), n
 
 
 def main() -> None:
@@ -79,7 +70,7 @@ def main() -> None:
         return rec.messages
 
     size = path.stat().st_size / 1e6
-    print(f"file: {path} ({size:.2f} MB), best of {args.repeat}, load average {os.getloadavg()[0]:.1f}")
+    print(f"file: {path} ({size:.2f} MB), {args.repeat} rounds, load average {os.getloadavg()[0]:.1f}")
     rows = [
         ("raw mcap", raw),
         ("raw mcap + json", raw_json),
@@ -87,16 +78,24 @@ def main() -> None:
         ("replay + poses", replay_poses),
         ("audit", audit),
     ]
-    rates: dict[str, float] = {}
-    for name, fn in rows:
+    for _, fn in rows:
         fn()  # warm up (imports, page cache)
-        t, n = best(fn, args.repeat)
-        rates[name] = n / t
-        print(f"{name:<18} {n:>7} msgs  {t * 1e3:8.1f} ms  {n / t:>10,.0f} msg/s")
+    # round robin, so that every measure sees the same machine load; ratios are per round
+    times: dict[str, list[float]] = {name: [] for name, _ in rows}
+    counts: dict[str, int] = {}
+    for _ in range(args.repeat):
+        for name, fn in rows:
+            t = time.perf_counter()
+            counts[name] = fn()
+            times[name].append(time.perf_counter() - t)
+    for name, _ in rows:
+        t = min(times[name])
+        n = counts[name]
+        print(f"{name:<18} {n:>7} msgs  best {t * 1e3:7.1f} ms  {n / t:>10,.0f} msg/s")
     for name in ("replay", "replay + poses", "audit"):
-        r = rates[name]
-        vs_raw, vs_json = r / rates["raw mcap"], r / rates["raw mcap + json"]
-        print(f"{name:<18} {vs_raw:5.2f}x raw mcap   {vs_json:5.2f}x raw mcap + json")
+        vs_raw = statistics.median(r / x for r, x in zip(times["raw mcap"], times[name], strict=True))
+        vs_json = statistics.median(r / x for r, x in zip(times["raw mcap + json"], times[name], strict=True))
+        print(f"{name:<18} {vs_raw:5.2f}x raw mcap   {vs_json:5.2f}x raw mcap + json   (median of rounds)")
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ import zlib
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import orjson
@@ -61,9 +61,8 @@ SUMMARY_KEYS = (
 LEVEL_NAMES = {1: "debug", 2: "info", 3: "warning", 4: "error", 5: "fatal"}
 
 
-@dataclass(frozen=True, slots=True)
-class RawMessage:
-    """One recorded message, undecoded."""
+class RawMessage(NamedTuple):
+    """One recorded message, undecoded (a named tuple: immutable, and cheap to make by the thousand)."""
 
     topic: str
     schema: str
@@ -256,7 +255,24 @@ def read_mcap(path: str | Path, *, validate_crcs: bool = False, keep_raw: bool =
         rp.run(f, name)
         if validate_crcs and rp.complete and rp.error is None:
             rp.check_tail(f)
+            rp.check_statistics()
     return rp.recording(name)
+
+
+def _no_index_reader() -> type:
+    from mcap.opcode import Opcode
+    from mcap.stream_reader import StreamReader
+
+    class NoIndexStreamReader(StreamReader):
+        """A stream reader that skips the message-index records (only the audit checks them)."""
+
+        def _read_record(self, opcode: int, length: int) -> Any:
+            if opcode == Opcode.MESSAGE_INDEX:
+                self._stream.read(length)
+                return None
+            return super()._read_record(opcode, length)
+
+    return NoIndexStreamReader
 
 
 class _McapPass:
@@ -286,6 +302,7 @@ class _McapPass:
         self.error: str | None = None
         self.integrity: list[str] = []
         self.count = 0
+        self.per_channel: dict[int, int] = {}
         self.chunk_index: dict[int, list[tuple[int, int]]] = {}
         self.chunk_no = 0
 
@@ -305,7 +322,13 @@ class _McapPass:
         )
         from mcap.stream_reader import StreamReader
 
-        reader = StreamReader(f, emit_chunks=True, validate_crcs=self.verify)
+        _NoIndexStreamReader = _no_index_reader()
+        # the library's running data-section CRC only pays off when the file has one (chunk CRCs
+        # are checked here either way)
+        data_crc = self.verify and _data_section_crc(f) != 0
+        reader = (StreamReader if self.verify else _NoIndexStreamReader)(
+            f, emit_chunks=True, validate_crcs=data_crc
+        )
         try:
             for rec in reader.records:
                 t = type(rec)
@@ -348,6 +371,7 @@ class _McapPass:
         topic, sname = self.channels[cid]
         pos = self.count
         self.count += 1
+        self.per_channel[cid] = self.per_channel.get(cid, 0) + 1
         self.topics.append(topic)
         raw = None
         if self.keep_raw:
@@ -427,6 +451,18 @@ class _McapPass:
             )
         self.chunk_index[rec.channel_id] = []
 
+    def check_statistics(self) -> None:
+        """The summary's per-channel message counts against the messages read."""
+        if self.stats is None:
+            return
+        want = {cid: n for cid, n in self.stats["channel_message_counts"].items() if n}
+        if want != self.per_channel:
+            ids = set(want) | set(self.per_channel)
+            cid = min(c for c in ids if want.get(c, 0) != self.per_channel.get(c, 0))
+            topic = self.channels.get(cid, (f"channel {cid}", ""))[0]
+            have = self.per_channel.get(cid, 0)
+            self.integrity.append(f"statistics: {want.get(cid, 0)} messages on {topic}, read {have}")
+
     def check_tail(self, f: Any) -> None:
         """Summary-section CRC (footer) and attachment CRCs, read back from the file."""
         foot = self.footer
@@ -479,6 +515,32 @@ _FOOTER_LEN = 1 + 8 + 8 + 8 + 4  # opcode, length, summary_start, summary_offset
 _U64 = struct.Struct("<Q")
 _U32 = struct.Struct("<I")
 _MSG_HEAD = struct.Struct("<HIQQ")  # channel id, sequence, log time, publish time
+
+
+def _data_section_crc(f: Any) -> int | None:
+    """The Data End record's CRC, found through the footer (None when the file has no footer: a
+    truncated file, where the running CRC is kept on). Leaves ``f`` at the start."""
+    try:
+        size = f.seek(0, io.SEEK_END)
+        if size < 2 * len(_MAGIC) + _FOOTER_LEN + 13:
+            return None
+        f.seek(size - len(_MAGIC) - _FOOTER_LEN)
+        foot = f.read(_FOOTER_LEN)
+        if foot[0] != 0x02 or f.read(len(_MAGIC)) != _MAGIC:
+            return None
+        (summary_start,) = _U64.unpack_from(foot, 9)
+        (summary_offset_start,) = _U64.unpack_from(foot, 17)
+        data_end = (summary_start or summary_offset_start or size - len(_MAGIC) - _FOOTER_LEN) - 13
+        if data_end <= len(_MAGIC):
+            return None
+        f.seek(data_end)
+        rec = f.read(13)
+        if rec[0] != 0x0F:
+            return None
+        (crc,) = _U32.unpack_from(rec, 9)
+        return crc
+    finally:
+        f.seek(0)
 
 
 def _describe_error(e: BaseException) -> str:
