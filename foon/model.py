@@ -43,6 +43,16 @@ def motion_base(name: str) -> str:
     return n
 
 
+def _slot_setters(cls: type, *names: str) -> tuple[Any, ...]:
+    """The ``__set__`` of ``cls``'s slot descriptors for ``names``.
+
+    The frozen classes below set each attribute once, in ``__init__``, through these: the same
+    thing ``object.__setattr__`` does, without its per-call lookup (construction is the hot path
+    of parsing a large FOON).
+    """
+    return tuple(cls.__dict__[n].__set__ for n in names)
+
+
 @dataclass(frozen=True, slots=True)
 class State:
     """One ``S`` line: a state name, optionally with an argument.
@@ -65,12 +75,11 @@ class State:
         # identity key: a list argument is a multiset (sorted); "" stands for "no bracket" so
         # that keys sort without comparing None with a string
         key = (name, "{", tuple(sorted(args))) if bracket == "{" else (name, bracket or "", args)
-        _set = object.__setattr__
-        _set(self, "name", name)
-        _set(self, "bracket", bracket)
-        _set(self, "args", args)
-        _set(self, "id", id)
-        _set(self, "_key", key)
+        _st_name(self, name)
+        _st_bracket(self, bracket)
+        _st_args(self, args)
+        _st_id(self, id)
+        _st_key(self, key)
 
     @property
     def key(self) -> tuple[str, str, tuple[str, ...]]:
@@ -83,6 +92,11 @@ class State:
         if self.bracket == "[":
             return f"{self.name} [{self.args[0] if self.args else ''}]"
         return self.name
+
+
+_st_name, _st_bracket, _st_args, _st_id, _st_key = _slot_setters(
+    State, "name", "bracket", "args", "id", "_key"
+)
 
 
 ObjectKey = tuple[str, tuple[Any, ...], tuple[str, ...], str | None]
@@ -148,15 +162,14 @@ class FoonObject:
             states = tuple(states)
         others, ingredients, container = identity or state_identity(states)
         key: ObjectKey = (label, others, ingredients, container)
-        _set = object.__setattr__
-        _set(self, "label", label)
-        _set(self, "states", states)
-        _set(self, "moving", moving)
-        _set(self, "id", id)
-        _set(self, "marker", marker)
-        _set(self, "goal_mark", goal_mark)
-        _set(self, "_key", key)
-        _set(self, "_hash", hash(key))
+        _fo_label(self, label)
+        _fo_states(self, states)
+        _fo_moving(self, moving)
+        _fo_id(self, id)
+        _fo_marker(self, marker)
+        _fo_goal_mark(self, goal_mark)
+        _fo_key(self, key)
+        _fo_hash(self, hash(key))
 
     # -- identity -------------------------------------------------------------------------
     def __eq__(self, other: object) -> bool:
@@ -238,6 +251,11 @@ class FoonObject:
         return f"FoonObject({self.describe()!r})"
 
 
+_fo_label, _fo_states, _fo_moving, _fo_id, _fo_marker, _fo_goal_mark, _fo_key, _fo_hash = _slot_setters(
+    FoonObject, "label", "states", "moving", "id", "marker", "goal_mark", "_key", "_hash"
+)
+
+
 def parse_state_text(text: str) -> State:
     """``"on [plate]"`` → State("on", "[", ("plate",)); ``"whole"`` → State("whole")."""
     t = text.strip()
@@ -288,8 +306,11 @@ class SourceRef:
     line: int
 
     def __init__(self, path: str, line: int) -> None:
-        object.__setattr__(self, "path", path)
-        object.__setattr__(self, "line", line)
+        _sr_path(self, path)
+        _sr_line(self, line)
+
+
+_sr_path, _sr_line = _slot_setters(SourceRef, "path", "line")
 
 
 _hash_of = attrgetter("_hash")
@@ -326,13 +347,12 @@ class FunctionalUnit:
             len(outputs),
             sum(map(_hash_of, outputs)),
         )
-        _set = object.__setattr__
-        _set(self, "inputs", inputs)
-        _set(self, "motion", motion)
-        _set(self, "outputs", outputs)
-        _set(self, "source", source)
-        _set(self, "_key", key)
-        _set(self, "_hash", hash(key))
+        _fu_inputs(self, inputs)
+        _fu_motion(self, motion)
+        _fu_outputs(self, outputs)
+        _fu_source(self, source)
+        _fu_key(self, key)
+        _fu_hash(self, hash(key))
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, FunctionalUnit):
@@ -355,3 +375,8 @@ class FunctionalUnit:
 
     def __repr__(self) -> str:
         return f"FunctionalUnit({self.describe()!r})"
+
+
+_fu_inputs, _fu_motion, _fu_outputs, _fu_source, _fu_key, _fu_hash = _slot_setters(
+    FunctionalUnit, "inputs", "motion", "outputs", "source", "_key", "_hash"
+)
