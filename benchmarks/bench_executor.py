@@ -9,11 +9,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
+import time
 from typing import Any
 
+from executor.camera import open_camera
 from executor.events import CameraFrame, ListSink
 from executor.runner import RunConfig, RunResult, execute
-from executor.scene import scene_labels
+from executor.scene import build_scene, scene_labels
 from foon import examples as ex
 from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
 from foon.loading import load_foon
@@ -113,29 +116,37 @@ def main() -> None:
 
     goal = next(g for g in load_goals(ex.GOALS) if g.label == "whipped cream")
     tree = retrieve(foon, goal, kitchen, method="h1", motions=motions, utensils=utensils)
-    base = execute(tree, foon=foon, kitchen=kitchen, motions=motions, utensils=utensils, config=always)
-    sink = ListSink()
-    cam_cfg = RunConfig(success="always", camera=True, camera_size=(320, 240), camera_hz=10.0)
-    cam = execute(
-        tree, foon=foon, kitchen=kitchen, motions=motions, utensils=utensils, config=cam_cfg, sinks=[sink]
-    )
-    frames = sum(isinstance(e, CameraFrame) for e in sink.events)
-    if frames:
-        per = (cam.wall_s - base.wall_s) / frames
+    scene = build_scene(tree.units, kitchen, utensils)
+    cam, why = open_camera(scene, 320, 240)
+    if cam is None:
+        rows.append({"name": "camera", "status": why})
+    else:
+        cam.render(scene.data)
+        n = 60
+        t = time.perf_counter()
+        for _ in range(n):
+            cam.render(scene.data)
+        per = (time.perf_counter() - t) / n
+        cam.close()
+        sink = ListSink()
+        cam_cfg = RunConfig(success="always", camera=True, camera_size=(320, 240), camera_hz=10.0)
+        res = execute(
+            tree, foon=foon, kitchen=kitchen, motions=motions, utensils=utensils, config=cam_cfg, sinks=[sink]
+        )
+        frames = sum(isinstance(e, CameraFrame) for e in sink.events)
         rows.append(
             _row(
                 "example whipped cream + camera 320x240 @10 Hz",
-                cam,
+                res,
                 len(scene_labels(tree.units)),
                 {
                     "frames": frames,
                     "ms_per_frame": round(per * 1000, 2),
                     "frames_per_wall_s": round(1 / per, 1),
+                    "gl": os.environ.get("MUJOCO_GL", ""),
                 },
             )
         )
-    else:
-        rows.append({"name": "camera", "status": "no GL: frames disabled"})
 
     if args.json:
         print(json.dumps(rows, indent=2))
@@ -151,7 +162,8 @@ def main() -> None:
         )
         if "frames" in r:
             line += (
-                f"  | {r['frames']} frames, {r['ms_per_frame']} ms/frame ({r['frames_per_wall_s']} frames/s)"
+                f"  | {r['frames']} frames; render+JPEG {r['ms_per_frame']} ms/frame "
+                f"({r['frames_per_wall_s']} frames/s, MUJOCO_GL={r['gl']})"
             )
         print(line)
 

@@ -21,7 +21,7 @@ the simulation state):
   geom distance, ``mj_geomDistance``); on success the subject turns darker and flatter (the visual
   state change: geom colour and height).
 * **mix** — grasp the tool (spoon, whisk…; else the gripper), hold it upright, :data:`MIX_TURNS`
-  circles inside the container just into its contents, put the tool back → the tool tip stayed inside
+  circles inside the container skimming its contents, put the tool back → the tool tip stayed inside
   the container's footprint, no more than 2 cm over its rim, for ≥ 90 % of the circling, and swept
   ≥ 1.5 turns round where the container stood.
 * **switch** — grasp the appliance's knob (weld), turn the gripper about the knob axis to the on (or
@@ -676,7 +676,9 @@ def mix(drv: Driver, roles: Roles, aim: str | None) -> Check:
     c = drv.site_pos(over)
     floor = float(drv.d.xpos[over.body][2] - over.spec.size[2] + 2 * over.spec.wall)
     rim = float(drv.d.xpos[over.body][2] + over.spec.size[2])
-    depth = min(max(floor + 0.025, _contents_top(drv, over) - 0.015), rim - 0.01)
+    # the tip skims the top of the contents (pushing through a packed vessel jams the tool), at most
+    # just over the rim
+    depth = min(max(floor + 0.025, _contents_top(drv, over) + 0.003), rim + MIX_RIM_SLACK - 0.008)
     radius = 0.45 * min(over.inner)
     drv.goto_above(c)
     start = np.array([c[0] + radius, c[1], depth]) + offset

@@ -36,17 +36,20 @@ import mujoco
 import numpy as np
 
 from executor.events import BodyInfo
-from executor.kinds import APPLIANCE, CONTAINER, GENERIC, PARTICLE, KindSpec, classify
+from executor.kinds import APPLIANCE, CONTAINER, GENERIC, PARTICLE, UTENSIL, KindSpec, classify
 from foon.model import FoonObject, FunctionalUnit
 
 SPACING = 0.4  # metres between slot centres
 PARTICLES = 6  # spheres per liquid / powder
 PARTICLE_RADIUS = 0.011
+PARTICLE_ROLL = 0.002  # m: rolling friction (condim 6), so a settled heap stops rolling and can sleep
 KNOB_ON = 1.5  # rad: the knob angle an appliance is switched to
 KNOB_RANGE = (0.0, 1.75)
 GRIPPER_HOME = (-0.35, -0.35, 0.45)
 VESSEL_DENSITY = 6000.0  # kg/m³ of a vessel's floor: a heavy base, so a stirring tool does not drag it
-PIECE_DENSITY = 500.0  # food pieces and tools
+PIECE_DENSITY = 500.0  # food pieces
+TOOL_DENSITY = 8000.0  # steel: a held tool outweighs the food it pushes (the weld's force scales with it)
+WELD_TIMECONST = 0.004  # s: a stiff grasp (2 × the timestep), so a tool pushes food aside
 
 # collision groups: walls never touch the table (fewer contacts); everything else touches everything
 _TABLE = (1, 1)
@@ -264,7 +267,8 @@ def build_scene(
                 contype=_SOLID[0],
                 conaffinity=_SOLID[1],
                 density=800,
-                friction=[0.3, 0.005, 0.0001],
+                condim=6,
+                friction=[0.3, 0.005, PARTICLE_ROLL],
             )
             infos.append(BodyInfo(pname, lab, "particle", "sphere", (r,), s.rgba))
 
@@ -452,7 +456,8 @@ def _add_object(spec: mujoco.MjSpec, name: str, s: KindSpec, pos: Sequence[float
         _box(b, name + "_wy0", (hx - 2 * w, w, wall_h), (0, -hy + w, zc), s.rgba, _WALL)
         _box(b, name + "_wy1", (hx - 2 * w, w, wall_h), (0, hy - w, zc), s.rgba, _WALL)
     else:
-        _box(b, name + "_g", (hx, hy, hz), (0, 0, 0), s.rgba, _SOLID, PIECE_DENSITY)
+        density = TOOL_DENSITY if s.kind == UTENSIL else PIECE_DENSITY
+        _box(b, name + "_g", (hx, hy, hz), (0, 0, 0), s.rgba, _SOLID, density)
     b.add_site(name=name + "_site", pos=[0, 0, hz], size=[0.005, 0, 0])
 
 
@@ -464,5 +469,5 @@ def _weld(spec: mujoco.MjSpec, name: str, site: str) -> None:
         name1="grip",
         name2=site,
         active=False,
-        solref=[0.01, 1.0],
+        solref=[WELD_TIMECONST, 1.0],
     )
