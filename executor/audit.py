@@ -38,7 +38,7 @@ from pathlib import Path
 from typing import Any
 
 from executor.record import layout as L
-from executor.record.read import Recording, read_mcap
+from executor.record.read import Recording, read_mcap, recording_format, run_recordings
 from foon.errors import FoonError
 from foon.model import FoonObject
 
@@ -493,13 +493,10 @@ def expand(paths: Iterable[str | Path]) -> list[Path]:
     out: list[Path] = []
     for p in map(Path, paths):
         if p.is_dir():
-            found = [p / n for n in (L.RUN_MCAP, L.RUN_RRD) if (p / n).is_file()]
-            if not found:
-                raise FoonError(f"no {L.RUN_MCAP} or {L.RUN_RRD} in this directory", str(p))
-            out.extend(found)
+            out.extend(run_recordings(p))
         elif not p.exists():
             raise FoonError("no such file", str(p))
-        elif p.suffix.lower() not in (".mcap", ".rrd"):
+        elif recording_format(p) is None:
             raise FoonError("not a recording (expected .mcap or .rrd)", str(p))
         else:
             out.append(p)
@@ -510,7 +507,7 @@ def audit_paths(paths: Iterable[str | Path]) -> AuditReport:
     checks: list[Check] = []
     by_dir: dict[Path, list[Recording]] = defaultdict(list)
     for p in expand(paths):
-        rec, cs = audit_rrd(p) if p.suffix.lower() == ".rrd" else audit_mcap(p)
+        rec, cs = audit_rrd(p) if recording_format(p) == "rrd" else audit_mcap(p)
         checks.extend(cs)
         if rec is not None:
             by_dir[p.resolve().parent].append(rec)

@@ -35,8 +35,6 @@ from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion
 from foon.tasktree import TaskTree
 
-RECORDING_SUFFIXES = (".mcap", ".rrd")
-
 
 @dataclass(frozen=True)
 class Step:
@@ -434,22 +432,15 @@ def side_from_recording(rec: Any, name: str) -> Side:
 
 def load_side(path: str | Path) -> Side:
     """A task tree (``.json`` task-tree JSON, else FOON text), a recording, or a run directory."""
-    p = Path(path)
-    if p.is_dir():
-        from executor.record.layout import RUN_MCAP, RUN_RRD
+    from executor.record.read import read_recording, recording_format
 
-        for fname in (RUN_MCAP, RUN_RRD):
-            if (p / fname).is_file():
-                p = p / fname
-                break
-        else:
-            raise FoonError(f"no {RUN_MCAP} or {RUN_RRD} in this directory", str(p))
+    p = Path(path)
+    if p.is_dir() or recording_format(p) is not None:
+        if not p.exists():
+            raise FoonError("no such file", str(p))
+        return side_from_recording(read_recording(p), str(p))
     if not p.exists():
         raise FoonError("no such file", str(p))
-    if p.suffix.lower() in RECORDING_SUFFIXES:
-        from executor.record.read import read_recording
-
-        return side_from_recording(read_recording(p), str(p))
     if p.suffix.lower() == ".json":
         try:
             data = json.loads(p.read_text(encoding="utf-8"))

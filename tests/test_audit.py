@@ -182,3 +182,13 @@ def test_cli_exit_codes_and_json(golden: Path, tmp_path: Path, capsys: pytest.Ca
     assert rep["ok"] is False
     assert [c["check"] for c in rep["checks"] if not c["ok"]] == ["truncation"]
     assert main(["audit", str(tmp_path / "missing.mcap")]) == 2
+
+
+def test_killed_run_directory_is_audited_from_its_partial_files(golden: Path, tmp_path: Path) -> None:
+    run = tmp_path / "killed"
+    run.mkdir()
+    data = (golden / L.RUN_MCAP).read_bytes()
+    (run / f".{L.RUN_MCAP}.partial").write_bytes(data[: len(data) // 2])
+    fails = failed([run])
+    assert fails["truncation"].startswith("truncated, ")
+    assert "integrity" not in fails and "schema" not in fails
