@@ -70,8 +70,8 @@ class Recorder:
         if fn is not None:
             fn(event)
 
-    def close(self) -> None:  # pragma: no cover - overridden
-        pass
+    def close(self) -> None:
+        """Release what the sink holds (files, streams); nothing for an in-memory sink."""
 
 
 class FanOut:
