@@ -292,3 +292,60 @@ def test_course_goals_execute_to_a_clear_end(course_dir) -> None:
         if res.status == "succeeded":
             assert goal in res.final_state
     assert ran >= 5
+
+
+def test_events_are_json_ready() -> None:
+    import json
+
+    tree = tree_for("whipped cream", "optimal")
+    _, events = run(tree, seed=2)
+    for e in events:
+        d = e.to_dict()
+        assert d["type"] == e.kind
+        json.dumps(d)  # PoseBatch arrays become lists too
+
+
+def test_bad_settings_are_foon_errors() -> None:
+    from foon.errors import FoonError
+
+    tree = tree_for("whipped cream", "optimal")
+    for cfg in ({"success": "sometimes"}, {"seed": -1}, {"max_retries": -1}):
+        with pytest.raises(FoonError):
+            run(tree, **cfg)
+
+
+_HASH_SCRIPT = """
+import hashlib, sys
+from executor.events import ListSink, PoseBatch
+from executor.runner import RunConfig, execute
+from foon import examples as ex
+from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
+from foon.loading import load_foon
+from foon.retrieval import retrieve
+foon = load_foon(); kitchen = load_kitchen(ex.KITCHEN); motions = load_motion_table(ex.MOTIONS)
+utensils = load_utensils(ex.UTENSILS)
+goal = next(g for g in load_goals(ex.GOALS) if g.label == "salad")
+tree = retrieve(foon, goal, kitchen, method="h2", motions=motions, utensils=utensils)
+sink = ListSink()
+cfg = RunConfig(seed=5)
+execute(tree, foon=foon, kitchen=kitchen, motions=motions, utensils=utensils, config=cfg, sinks=[sink])
+h = hashlib.sha256()
+for e in sink.events:
+    if isinstance(e, PoseBatch):
+        h.update(e.positions.tobytes()); h.update(e.quats_xyzw.tobytes())
+print(h.hexdigest())
+"""
+
+
+@pytest.mark.slow
+def test_poses_are_identical_across_processes() -> None:
+    import subprocess
+    import sys
+
+    out = [
+        subprocess.run(
+            [sys.executable, "-c", _HASH_SCRIPT], capture_output=True, text=True, check=True
+        ).stdout
+        for _ in range(2)
+    ]
+    assert out[0].strip() and out[0] == out[1]
