@@ -95,3 +95,34 @@ def test_not_a_recording(tmp_path: Path) -> None:
         read_recording(tmp_path / "x.txt")
     with pytest.raises(FoonError):
         read_recording(tmp_path)
+
+
+def test_rrd_from_the_rerun_sink_reads_back(tmp_path: Path) -> None:
+    """The .rrd reader parses what the Rerun sink writes now (FU rows, attempt and state lines)."""
+    from executor.events import FUAttempt, FUFinished, StateTransition
+    from executor.record.read import read_rrd
+    from executor.record.rerun_sink import RerunSink
+
+    evs = make_events(seed=5, fail_index=2)
+    sink = RerunSink(tmp_path / "run.rrd")
+    for e in evs:
+        sink.handle(e)
+    sink.close()
+    rec = read_rrd(tmp_path / "run.rrd")
+    assert rec.complete, rec.error
+    fins = [e for e in evs if isinstance(e, FUFinished)]
+    fus = rec.fus()
+    assert [(f.index, f.started["motion"], f.outcome) for f in fus] == [
+        (e.index, e.motion, e.outcome) for e in fins
+    ]
+    assert [f.finished["why"] for f in fus if f.finished] == [e.why for e in fins]
+    assert [f.finished["sim_duration_ns"] for f in fus if f.finished] == [e.sim_duration_ns for e in fins]
+    for f in fus:
+        want = [e for e in evs if isinstance(e, FUAttempt) and e.index == f.index]
+        assert [(a["attempt"], a["outcome"], a["why"]) for a in f.attempts] == [
+            (e.attempt, e.outcome, e.why) for e in want
+        ]
+        n_st = sum(1 for e in evs if isinstance(e, StateTransition) and e.index == f.index)
+        assert len(f.transitions) == n_st
+    assert rec.header is not None and rec.header["seed"] == 5
+    assert rec.summary is not None and rec.summary["fus_executed"] == len(fins)
