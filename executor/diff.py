@@ -360,19 +360,40 @@ def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[Change]:
     return out
 
 
-def _meta_changes(ma: dict[str, Any], mb: dict[str, Any]) -> list[Change]:
+def _meta_changes(ma: dict[str, Any], mb: dict[str, Any], prefix: str = "") -> list[Change]:
+    """One change per differing key present on both sides (nested dicts compared key by key)."""
     out = []
     for key in [k for k in ma if k in mb]:
         va, vb = ma[key], mb[key]
+        name = f"{prefix}{key}"
         if va == vb:
+            continue
+        if isinstance(va, dict) and isinstance(vb, dict):
+            out.extend(_meta_changes(va, vb, f"{name}."))
+            extra = sorted(set(va) ^ set(vb))
+            if extra:
+                a_only = {k: va[k] for k in extra if k in va}
+                b_only = {k: vb[k] for k in extra if k in vb}
+                out.append(
+                    Change(
+                        "summary",
+                        None,
+                        None,
+                        "",
+                        f"{name}: keys {_short(a_only)} -> {_short(b_only)}",
+                        (name,),
+                        a_only,
+                        b_only,
+                    )
+                )
             continue
         if isinstance(va, list) and isinstance(vb, list) and all(isinstance(x, str) for x in va + vb):
             ca, cb = Counter(va), Counter(vb)
             parts = [f"- {x}" for x in (ca - cb).elements()] + [f"+ {x}" for x in (cb - ca).elements()]
-            detail = f"{key}: " + "; ".join(parts)
+            detail = f"{name}: " + "; ".join(parts)
         else:
-            detail = f"{key}: {_short(va)} -> {_short(vb)}"
-        out.append(Change("summary", None, None, "", detail, (key,), a=va, b=vb))
+            detail = f"{name}: {_short(va)} -> {_short(vb)}"
+        out.append(Change("summary", None, None, "", detail, (name,), a=va, b=vb))
     return out
 
 

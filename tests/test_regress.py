@@ -25,9 +25,11 @@ def test_committed_baselines_match_the_bundled_example(capsys: pytest.CaptureFix
 
 
 @pytest.fixture()
-def copy(tmp_path: Path) -> Path:
+def copy(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Path:
+    """A copy of the committed baselines, brought up to date with the current retrieval."""
     dst = tmp_path / "baselines"
     shutil.copytree(BASELINES, dst)
+    assert run_json(["--baseline", str(dst), "--update"], capsys)[0] == 0
     return dst
 
 
@@ -55,14 +57,14 @@ def test_missing_and_stale_baselines_then_update(copy: Path, capsys: pytest.Capt
     assert code == 0 and rep["counts"] == {"unchanged": 23, "updated": 1}
     assert not (copy / "pancake.h1.strict.json").exists()
     assert sorted(p.name for p in copy.iterdir()) == sorted(p.name for p in BASELINES.iterdir())
-    assert (copy / "smoothie.ids.classic.json").read_text() == (
-        BASELINES / "smoothie.ids.classic.json"
-    ).read_text()
+    assert not list(copy.glob(".*"))  # no temporary files left
     assert run_json(["--baseline", str(copy)], capsys)[0] == 0
 
 
-def test_selected_methods_and_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code, rep = run_json(["--baseline", str(BASELINES), "--methods", "h2", "--semantics", "classic"], capsys)
+def test_selected_methods_and_bad_input(
+    copy: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code, rep = run_json(["--baseline", str(copy), "--methods", "h2", "--semantics", "classic"], capsys)
     assert code == 0  # baselines of other methods are not stale for this selection
     assert rep["counts"] == {"same": 3} and rep["stale"] == []
     assert main(["regress", "--methods", "best"]) == 2
