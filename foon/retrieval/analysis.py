@@ -61,12 +61,12 @@ def forward_rounds(index: SearchIndex, kitchen: Collection[int], units: set[int]
                 rounds[o] = r
                 into.append(o)
 
-    for u in sorted(u for u, n in waiting.items() if n == 0):  # FUs without inputs: round 1
-        fire(u, 1, frontier)
-    r = 0
-    while frontier:
-        r += 1
-        nxt: list[int] = []
+    first: list[int] = []  # outputs of FUs without inputs: round 1
+    for u in sorted(u for u, n in waiting.items() if n == 0):
+        fire(u, 1, first)
+    r = 0  # every object in the frontier has round r
+    while frontier or first:
+        nxt, first = first, []
         for o in frontier:
             for u in users[o]:
                 k = waiting.get(u)
@@ -76,6 +76,7 @@ def forward_rounds(index: SearchIndex, kitchen: Collection[int], units: set[int]
                 if k == 1:
                     fire(u, r + 1, nxt)
         frontier = nxt
+        r += 1
     return rounds
 
 

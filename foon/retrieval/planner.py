@@ -77,7 +77,7 @@ class Planner:
         table = None if motions is None else {motion_base(k): float(v) for k, v in motions.items()}
         self.rates: RateTable = self.index.rates(table)
         self.inputs = tuple(inputs)
-        self._rounds: dict[tuple[int, frozenset[int]], dict[int, int]] = {}
+        self._rounds: dict[tuple[int, frozenset[int]], tuple[dict[int, int], int]] = {}
 
     # -- helpers ------------------------------------------------------------------------------
     def ranking(self, method: str) -> Ranking:
@@ -90,12 +90,14 @@ class Planner:
 
     def rounds(self, g: int, excluded: frozenset[int]) -> dict[int, int]:
         """The forward fixpoint over the goal's cone (cached per goal and exclusion set)."""
+        return self._fixpoint(g, excluded)[0]
+
+    def _fixpoint(self, g: int, excluded: frozenset[int]) -> tuple[dict[int, int], int]:
         key = (g, excluded)
         r = self._rounds.get(key)
         if r is None:
-            r = analysis.forward_rounds(
-                self.index, self.kitchen_ids, analysis.cone(self.index, g, (), excluded)
-            )
+            units = analysis.cone(self.index, g, (), excluded)
+            r = (analysis.forward_rounds(self.index, self.kitchen_ids, units), len(units))
             if len(self._rounds) > 64:
                 self._rounds.clear()
             self._rounds[key] = r
@@ -145,18 +147,20 @@ class Planner:
 
     def _strict(self, g: int, method: str, excluded: frozenset[int], max_depth: int | None) -> Outcome:
         policy = POLICIES[method]
-        rounds = self.rounds(g, excluded)
+        rounds, cone_size = self._fixpoint(g, excluded)
         if g not in rounds:
             return self._unreachable(g, excluded, rounds)
         search = StrictSearch(self.index, self.ranking(method), self.kitchen_mask, rounds, excluded)
-        bound = self.index.n_units if max_depth is None else max_depth
+        # No plan is deeper than the number of FUs that can take part in it (each runs once), and
+        # none is shallower than the round in which the fixpoint first makes the goal.
+        bound = cone_size if max_depth is None else max_depth
         notes: list[str] = []
         if policy.deepening:
-            plan, depth, cut = search.deepen(g, 1, bound)
+            plan, depth, cut = search.deepen(g, max(1, rounds[g]), min(bound, cone_size))
             if plan is not None:
                 failure = None
                 notes.append(f"ids: shallowest plan at depth {depth}")
-            elif cut:
+            elif cut and bound < cone_size:
                 failure = f"no executable plan within depth {bound} (the ids bound)"
             else:
                 failure = self._blocked_message(g, excluded)
