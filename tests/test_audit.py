@@ -25,9 +25,10 @@ def failed(paths: list[Path]) -> dict[str, str]:
     return {c.name: c.detail for c in rep.checks if not c.ok}
 
 
-def rewrite(dst: Path, edit: Edit) -> Path:
-    """A well-formed copy of the golden MCAP whose messages went through ``edit``."""
-    rec = read_mcap(GOLDEN / L.RUN_MCAP, keep_raw=True)
+def rewrite(dst: Path, edit: Edit, src: Path | None = None, metadata: dict | None = None) -> Path:
+    """A well-formed copy of an MCAP (the golden one by default) whose messages went through ``edit``
+    (and metadata records replaced by ``metadata``, by name)."""
+    rec = read_mcap(src or GOLDEN / L.RUN_MCAP, keep_raw=True)
     msgs = edit(list(rec.order))
     with dst.open("wb") as f:
         w = Writer(f, compression=CompressionType.ZSTD, enable_crcs=True)
@@ -35,7 +36,7 @@ def rewrite(dst: Path, edit: Edit) -> Path:
         sids = {n: w.register_schema(n, "jsonschema", d) for n, d in rec.schemas.items()}
         chans: dict[str, int] = {}
         seq: dict[str, int] = {}
-        for name, md in rec.metadata.items():
+        for name, md in {**rec.metadata, **(metadata or {})}.items():
             w.add_metadata(name, md)
         for name, data in rec.attachments.items():
             w.add_attachment(0, 0, name, "text/plain", data)

@@ -138,3 +138,44 @@ def test_cli_json_follow_and_truncated(tmp_path: Path, capsys: pytest.CaptureFix
     assert len(part["fus"]) <= len(data["fus"])
     assert main(["replay", str(tmp_path / "none.mcap")]) == 2
     assert main(["replay", str(GOLDEN / L.RUN_RRD), "--resim"]) == 2
+
+
+def test_resim_resolves_moved_bundled_inputs_inside_the_package(
+    run: tuple[Path, list[Event]], tmp_path: Path
+) -> None:
+    from test_audit import body, rewrite, with_body
+
+    def move(ms: list) -> list:
+        out = []
+        for m in ms:
+            if m.topic == L.TOPIC_RUN:
+                d = body(m)
+                for i in d["inputs"]:
+                    i["path"] = "/elsewhere/foon/examples/" + Path(i["path"]).name
+                m = with_body(m, d)
+            out.append(m)
+        return out
+
+    moved = rewrite(tmp_path / "moved.mcap", move, src=run[0])
+    res = resim(read_mcap(moved, keep_raw=True))
+    assert res.identical, res.first_divergence
+    assert res.notes and all("resolved to" in n for n in res.notes)
+
+
+def test_resim_refuses_an_input_whose_digest_changed(run: tuple[Path, list[Event]], tmp_path: Path) -> None:
+    from test_audit import body, rewrite, with_body
+
+    from foon.errors import FoonError
+
+    def tamper(ms: list) -> list:
+        out = []
+        for m in ms:
+            if m.topic == L.TOPIC_RUN:
+                d = body(m)
+                d["inputs"][0]["sha256"] = "0" * 64
+                m = with_body(m, d)
+            out.append(m)
+        return out
+
+    with pytest.raises(FoonError, match="SHA-256 differs"):
+        resim(read_mcap(rewrite(tmp_path / "t.mcap", tamper, src=run[0]), keep_raw=True))

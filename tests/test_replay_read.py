@@ -97,14 +97,16 @@ def test_not_a_recording(tmp_path: Path) -> None:
         read_recording(tmp_path)
 
 
-def test_rrd_from_the_rerun_sink_reads_back(tmp_path: Path) -> None:
-    """The .rrd reader parses what the Rerun sink writes now (FU rows, attempt and state lines)."""
+@pytest.mark.parametrize("wall_clock", [False, True])
+def test_rrd_from_the_rerun_sink_reads_back(tmp_path: Path, wall_clock: bool) -> None:
+    """The .rrd reader parses what the Rerun sink writes now (FU rows, attempt and state lines),
+    with or without the wall-clock timeline."""
     from executor.events import FUAttempt, FUFinished, StateTransition
     from executor.record.read import read_rrd
     from executor.record.rerun_sink import RerunSink
 
     evs = make_events(seed=5, fail_index=2)
-    sink = RerunSink(tmp_path / "run.rrd")
+    sink = RerunSink(tmp_path / "run.rrd", wall_clock=wall_clock)
     for e in evs:
         sink.handle(e)
     sink.close()

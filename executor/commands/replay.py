@@ -110,11 +110,14 @@ def render(tl: Any, *, follow: bool = False, speed: float = 1.0) -> None:
         ("steps", "right"),
     ):
         t.add_column(col, justify=just, overflow="fold")  # type: ignore[arg-type]
+    wall = any(r.wall_s is not None for r in tl.rows)  # recorded with --wall-clock
+    if wall:
+        t.add_column("wall s", justify="right")
     for r in tl.rows:
         color = {"succeeded": "green", "failed": "red"}.get(r.outcome, "yellow")
         attempts = "\n".join(f"{a.attempt + 1}: {a.outcome} ({a.why})" for a in r.attempts)
         dur = (r.sim_ns_end - r.sim_ns_start) / 1e9 if r.sim_ns_end is not None else None
-        t.add_row(
+        cells = [
             str(r.index),
             f"{r.revision}.{r.plan_index}" if r.plan_index is not None else str(r.revision),
             Text(r.motion),
@@ -123,7 +126,10 @@ def render(tl: Any, *, follow: bool = False, speed: float = 1.0) -> None:
             Text("\n".join(r.transitions)),
             f"{r.sim_ns_start / 1e9:.2f}–{r.sim_ns_end / 1e9:.2f}\n({dur:.2f})" if dur is not None else "",
             "" if r.steps is None else str(r.steps),
-        )
+        ]
+        if wall:
+            cells.append("" if r.wall_s is None else f"{r.wall_s:.2f}")
+        t.add_row(*cells)
     console.print(t)
     _footer(tl, console, escape)
 

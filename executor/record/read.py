@@ -627,7 +627,7 @@ def read_rrd(path: str | Path) -> Recording:
                 ent = chunk.entity_path
                 if ent not in RRD_ENTITIES or chunk.is_static:
                     continue
-                for r in chunk.to_record_batch().to_pylist():
+                for r in _plain_batch(chunk.to_record_batch()).to_pylist():
                     rows.append((r.pop("rerun.controls.RowId"), ent, r))
         except (RuntimeError, OSError, ValueError) as e:
             error = f"{type(e).__name__}: {e}"
@@ -664,12 +664,20 @@ def _one(v: Any) -> Any:
     return v[0] if isinstance(v, list) and v else v
 
 
+def _plain_batch(rb: Any) -> Any:
+    """Time columns as integer nanoseconds (exact; a wall-clock timeline would not even convert to
+    Python datetimes)."""
+    import pyarrow as pa
+
+    cols = [
+        c.cast(pa.int64()) if pa.types.is_duration(c.type) or pa.types.is_timestamp(c.type) else c
+        for c in rb.columns
+    ]
+    return pa.RecordBatch.from_arrays(cols, names=rb.schema.names)
+
+
 def _ns(v: Any) -> int:
-    if v is None:
-        return 0
-    if hasattr(v, "total_seconds"):
-        return (v.days * 86_400 + v.seconds) * 1_000_000_000 + v.microseconds * 1_000
-    return int(v)
+    return 0 if v is None else int(v)
 
 
 def _rrd_events(rows: list[tuple[bytes, str, dict[str, Any]]]) -> tuple[list[dict[str, Any]], list[int]]:
