@@ -333,8 +333,9 @@ def causal_problems(rec: Recording) -> list[str]:
 
 
 def _channel_time_problems(rec: Recording) -> list[str]:
+    """``log_time`` never goes back on a channel (every channel when the raw messages were kept)."""
     last: dict[str, int] = {}
-    for m in rec.tf:
+    for m in rec.order or rec.tf:
         if m.log_time < last.get(m.topic, 0):
             return [f"time goes back on {m.topic}: message {m.sequence} at {m.log_time} ns"]
         last[m.topic] = m.log_time

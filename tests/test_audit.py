@@ -193,3 +193,14 @@ def test_killed_run_directory_is_audited_from_its_partial_files(golden: Path, tm
     fails = failed([run])
     assert fails["truncation"].startswith("truncated, ")
     assert "integrity" not in fails and "schema" not in fails
+
+
+def test_log_time_going_back_fails_causal(golden: Path, tmp_path: Path) -> None:
+    def back(ms: list[RawMessage]) -> list[RawMessage]:
+        k = [i for i, m in enumerate(ms) if m.topic == L.TOPIC_LOG][-1]
+        m = ms[k]
+        ms[k] = RawMessage(m.topic, m.schema, 0, m.sequence, m.data, m.pos)
+        return ms
+
+    fails = failed([rewrite(tmp_path / "back.mcap", back)])
+    assert set(fails) == {"causal"} and "time goes back on /log" in fails["causal"]
