@@ -31,13 +31,16 @@ def _list_items(text: str, name: str, what: str) -> list[tuple[Any, int]]:
     ws = " \t\n\r"
     idx = text.index("[") + 1
     out: list[tuple[Any, int]] = []
+    line, counted = 1, 0  # line number at text[counted]
     while True:
         while text[idx] in ws:
             idx += 1
         if text[idx] == "]":
             break
         item, end = dec.raw_decode(text, idx)
-        out.append((item, text.count("\n", 0, idx) + 1))
+        line += text.count("\n", counted, idx)
+        counted = idx
+        out.append((item, line))
         idx = end
         while text[idx] in ws:
             idx += 1
