@@ -16,6 +16,7 @@ for, so a timeline replay does not pay for them.
 from __future__ import annotations
 
 import base64
+import dataclasses
 import io
 import json
 import re
@@ -632,7 +633,10 @@ def read_rrd(path: str | Path) -> Recording:
         except (RuntimeError, OSError, ValueError) as e:
             error = f"{type(e).__name__}: {e}"
     rows.sort(key=lambda x: x[0])
-    events, times = _rrd_events(rows)
+    try:
+        events, times = _rrd_events(rows)
+    except (KeyError, TypeError, ValueError) as e:
+        raise FoonError(f"not a recording of the Rerun sink (unexpected rows: {e!r})", name) from None
     return Recording(
         path=name,
         format="rrd",
@@ -828,28 +832,24 @@ def read_recording(path: str | Path, **kw: Any) -> Recording:
 
 
 # -- back to typed events ---------------------------------------------------------------------
+def _field(cls: type, name: str, v: Any) -> Any:
+    if name == "inputs" and cls is E.RunStarted:
+        return tuple(E.InputFile(**x) for x in v)
+    if name == "bodies":
+        return tuple(E.BodyInfo(**{**b, "size": tuple(b["size"]), "rgba": tuple(b["rgba"])}) for b in v)
+    return tuple(v) if isinstance(v, list) else v
+
+
 def event_from_dict(d: dict[str, Any]) -> E.Event:
     """The typed event of one recorded body (wall-clock fields left out take their defaults)."""
     kind = d.get("type")
     cls = E.EVENT_TYPES.get(kind)  # type: ignore[arg-type]
     if cls is None or cls in (E.PoseBatch, E.CameraFrame):
         raise FoonError(f"not a recorded event type: {kind!r}")
-    kw: dict[str, Any] = {}
-    for f in E.dataclasses.fields(cls):
-        if f.name not in d:
-            continue
-        v = d[f.name]
-        if f.name == "inputs" and cls is E.RunStarted:
-            v = tuple(E.InputFile(**x) for x in v)
-        elif f.name == "bodies":
-            v = tuple(
-                E.BodyInfo(**{**b, "size": tuple(b["size"]), "rgba": tuple(b["rgba"])})  # type: ignore[arg-type]
-                for b in v
-            )
-        elif isinstance(v, list):
-            v = tuple(v)
-        kw[f.name] = v
-    return cls(**kw)
+    try:
+        return cls(**{f.name: _field(cls, f.name, d[f.name]) for f in dataclasses.fields(cls) if f.name in d})
+    except (TypeError, KeyError) as e:
+        raise FoonError(f"recorded {kind} event does not fit the event type: {e}") from None
 
 
 DERIVED_LOG_AFTER = frozenset({L.TOPIC_TIMING, L.TOPIC_REPLAN, L.TOPIC_SUMMARY})
