@@ -257,7 +257,8 @@ class Driver:
         self.step = 0
         self.dt_ns = round(self.m.opt.timestep * 1e9)
         self.observers = list(observers)
-        self._held: tuple[int, int, np.ndarray, np.ndarray] | None = None  # eq, site, saved pos, quat
+        # eq, site, and the site's saved pos, quat and sameframe flag
+        self._held: tuple[int, int, np.ndarray, np.ndarray, int] | None = None
 
     @property
     def sim_ns(self) -> int:
@@ -325,7 +326,10 @@ class Driver:
         if float(np.linalg.norm(grip - d.site_xpos[site])) > GRASP_TOL:
             return False
         body = m.site_bodyid[site]
-        saved = (m.site_pos[site].copy(), m.site_quat[site].copy())
+        saved = (m.site_pos[site].copy(), m.site_quat[site].copy(), int(m.site_sameframe[site]))
+        # the compiler marks a site aligned with its body "same frame" and then ignores site_quat:
+        # clear the flag while the site carries the grasp's relative pose
+        m.site_sameframe[site] = 0
         r = d.xmat[body].reshape(3, 3)
         m.site_pos[site] = r.T @ (grip - d.xpos[body])
         qinv = np.zeros(4)
@@ -334,16 +338,17 @@ class Driver:
         mujoco.mju_mulQuat(rel, qinv, self.quat)
         m.site_quat[site] = rel
         d.eq_active[eq] = 1
-        self._held = (eq, site, saved[0], saved[1])
+        self._held = (eq, site, *saved)
         return True
 
     def release(self) -> None:
         if self._held is None:
             return
-        eq, site, pos, quat = self._held
+        eq, site, pos, quat, sameframe = self._held
         self.d.eq_active[eq] = 0
         self.m.site_pos[site] = pos
         self.m.site_quat[site] = quat
+        self.m.site_sameframe[site] = sameframe
         self._held = None
 
     @property

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from executor import primitives as P
@@ -179,3 +180,29 @@ def test_kinds_table_and_fallbacks() -> None:
     assert classify("frobnicator", ["frobnicator"]).rule == "utensils list"
     unknown = classify("zorblax")
     assert unknown.kind == GENERIC and not unknown.known
+
+
+def test_a_second_turn_on_keeps_the_knob_on() -> None:
+    """The grasp keeps the knob's angle relative to the gripper (a regression: the compiler marks a site
+    aligned with its body "same frame", which made the weld snap the knob back to the gripper's yaw)."""
+    u, labels, kitchen, _ = CASES["switch"]
+    scene = build_scene([u], kitchen, labels=labels)
+    drv = P.Driver(scene)
+    roles = P.resolve_roles(u, scene)
+    for _ in range(2):
+        check = P.run_primitive(drv, roles)
+        assert check.ok, check.why
+    knob = scene.objects["stove"].knob_site
+    assert scene.model.site_sameframe[knob] != 0  # restored on release
+
+
+def test_a_grasp_keeps_the_objects_orientation() -> None:
+    u, labels, kitchen, _ = CASES["carry"]
+    scene = build_scene([u], kitchen, labels=labels)
+    drv = P.Driver(scene)
+    banana = scene.objects["banana"]
+    drv.move_to(drv.site_pos(banana), P._quat_about((0, 0, 1), 0.7))  # gripper yawed, banana not
+    before = scene.data.xquat[banana.body].copy()
+    assert drv.grasp(banana.site, banana.eq)
+    drv.move_to(drv.pos + np.array([0.0, 0.0, 0.1]))
+    assert np.allclose(scene.data.xquat[banana.body], before, atol=1e-3)
