@@ -20,6 +20,7 @@ Per-motion-table data (rates) lives in :class:`RateTable`, cached per index and 
 
 from __future__ import annotations
 
+import gc
 import math
 import weakref
 from collections.abc import Mapping
@@ -103,7 +104,14 @@ def search_index(foon: Foon, utensils: frozenset[str] = frozenset()) -> SearchIn
         weakref.finalize(foon, _CACHE.pop, id(foon), None)
     idx = per_foon.get(utensils)
     if idx is None:
-        idx = _build(foon, utensils)
+        # millions of small tuples and no garbage: the cyclic GC would only rescan them
+        was_enabled = gc.isenabled()
+        gc.disable()
+        try:
+            idx = _build(foon, utensils)
+        finally:
+            if was_enabled:
+                gc.enable()
         per_foon[utensils] = idx
     return idx
 
