@@ -15,6 +15,13 @@ Choices where ``retrieval.md`` is silent (a planning researcher's reading):
   the AND-OR optimum and is checked like any other (consumption can make it non-executable).
 * ``exclude`` removes FUs from every method (replanning around a failed FU); the kitchen is
   whatever the caller passes (the executor passes the current world state).
+* **Reachable but not executable** (strict): when the fixpoint says the goal could be made if
+  nothing were used up, but no order works (e.g. two steps each need the one empty bowl), the
+  message shows where the shortest AND-OR plan breaks under the check.
+* The utensil rule decides what classic semantics explores; strict and optimal need every
+  input (the check does) and only order the search by it.
+* ``ids`` deepens from the fixpoint round of the goal (no plan is shallower) to the number of
+  FUs in the goal's cone (no plan is deeper); ``max_depth`` caps it (default: no cap).
 """
 
 from __future__ import annotations
