@@ -508,6 +508,8 @@ def pour(drv: Driver, roles: Roles, aim: str | None) -> Check:
     assert dest is not None
     # (source vessel, particle ids tracked) per material
     plan: list[tuple[SceneObject, list[int]]] = []
+    already: list[str] = []  # materials whose particles are in the target already (e.g. a retry)
+    lost: list[str] = []
     if roles.materials:
         for mat in roles.materials:
             pids = list(sc.objects[mat].particles)
@@ -515,11 +517,17 @@ def pour(drv: Driver, roles: Roles, aim: str | None) -> Check:
             if src is not None:
                 inside = [b for b in pids if drv.inside(src, drv.d.xpos[b])]
                 plan.append((src, inside))
+            elif sum(drv.inside(target, drv.d.xpos[b], above=0.01) for b in pids) >= POUR_SHARE * len(pids):
+                already.append(mat)
+            else:
+                lost.append(mat)
     elif roles.subject is not None:
         src = sc.objects[roles.subject]
         plan.append((src, _particles_inside(drv, src)))
+    if lost:
+        return Check(False, f"pour: no vessel holds {', '.join(lost)} and it is not in {target.label}")
     if not plan:
-        return Check(False, "pour: no vessel holds the material")
+        return Check(True, f"{', '.join(already)} already in {target.label}", 1.0, POUR_SHARE)
     tracked: list[int] = []
     over = True
     for src, pids in plan:

@@ -206,3 +206,20 @@ def test_a_grasp_keeps_the_objects_orientation() -> None:
     assert drv.grasp(banana.site, banana.eq)
     drv.move_to(drv.pos + np.array([0.0, 0.0, 0.1]))
     assert np.allclose(scene.data.xquat[banana.body], before, atol=1e-3)
+
+
+def test_a_retried_pour_finds_the_material_already_in_the_target() -> None:
+    u, labels, kitchen, decoy = CASES["pour"]
+    scene = build_scene([u], kitchen, labels=labels)
+    drv = P.Driver(scene)
+    roles = P.resolve_roles(u, scene)
+    assert P.run_primitive(drv, roles).ok
+    again = P.run_primitive(drv, roles)
+    assert again.ok and "already in" in again.why
+    # poured into the decoy instead, the retry pours from the vessel that now holds the milk
+    scene = build_scene([u], kitchen, labels=labels)
+    drv = P.Driver(scene)
+    assert not P.run_primitive(drv, roles, aim=decoy).ok
+    pot = scene.objects[decoy]
+    assert P._holder(drv, list(scene.objects["milk"].particles), exclude="bowl") == pot
+    assert P.run_primitive(drv, roles).ok
