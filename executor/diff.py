@@ -33,7 +33,7 @@ from typing import Any
 
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion
-from foon.tasktree import TaskTree
+from foon.tasktree import TaskTree, unit_from_json, unit_to_json
 
 
 @dataclass(frozen=True)
@@ -55,6 +55,59 @@ class Side:
     steps: tuple[Step, ...]
     meta: dict[str, Any] = field(default_factory=dict)
     objects: bool = True  # False when the FUs' objects are not known (a .rrd keeps motions only)
+
+
+SIDE_FORMAT = "foon-run-baseline"
+SIDE_VERSION = 1
+
+
+def side_to_json(side: Side) -> dict[str, Any]:
+    """A side as JSON (``foon regress --runs`` keeps each run's baseline so): FUs with their run
+    fields, and the meta fields."""
+    return {
+        "format": SIDE_FORMAT,
+        "version": SIDE_VERSION,
+        "kind": side.kind,
+        "objects": side.objects,
+        "steps": [
+            {
+                "unit": unit_to_json(s.unit),
+                "outcome": s.outcome,
+                "why": s.why,
+                "attempts": s.attempts,
+                "sim_duration_ns": s.sim_duration_ns,
+                "steps": s.steps,
+            }
+            for s in side.steps
+        ],
+        "meta": side.meta,
+    }
+
+
+def side_from_json(d: dict[str, Any], name: str) -> Side:
+    if not isinstance(d, dict) or d.get("format") != SIDE_FORMAT:
+        raise FoonError(f'not a run baseline (expected "format": "{SIDE_FORMAT}")', name, 1)
+    try:
+        steps = tuple(
+            Step(
+                unit_from_json(x["unit"]),
+                x.get("outcome"),
+                x.get("why"),
+                x.get("attempts"),
+                x.get("sim_duration_ns"),
+                x.get("steps"),
+            )
+            for x in d["steps"]
+        )
+        return Side(
+            name,
+            str(d.get("kind", "recording")),
+            steps,
+            dict(d.get("meta", {})),
+            bool(d.get("objects", True)),
+        )
+    except (KeyError, TypeError, ValueError, AttributeError) as e:
+        raise FoonError(f"malformed run baseline: {e!r}", name, 1) from None
 
 
 @dataclass(frozen=True)

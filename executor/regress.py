@@ -7,6 +7,10 @@ as a slug, with a short digest of the whole goal when two goals share a label. A
 :func:`executor.diff.diff_sides` finds no semantic difference between the baseline and the tree
 retrieved now (FUs, their order and objects, method, goal, executability, leaves, missing objects).
 
+With ``--runs``, each case is also executed and recorded (seeded, so reproducible) and the run --
+executed FUs, outcomes, attempts, timings, summary -- compared with ``runs/<name>`` in the same way
+(:func:`executor.diff.side_to_json` keeps it compact: no poses).
+
 Baselines are machine-independent: input files (and FU sources) are recorded by file name, not by
 path.
 ``update`` rewrites every baseline (each atomically: temporary file, then rename) and deletes the
@@ -17,20 +21,22 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import re
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from executor.diff import DiffResult, diff_sides, side_from_tree
+from executor.diff import DiffResult, Side, diff_sides, side_from_json, side_from_tree, side_to_json
 from foon.errors import FoonError
 from foon.model import FoonObject
 from foon.tasktree import TaskTree
 
 DEFAULT_BASELINES = Path("recordings") / "baselines"
 SUFFIX = ".json"
+RUNS_DIR = "runs"  # run baselines (``--runs``), same file names
 
 
 @dataclass(frozen=True)
@@ -70,22 +76,31 @@ class RegressReport:
     results: tuple[CaseResult, ...]
     stale: tuple[str, ...]  # baseline files no case produces (deleted when updating)
     updated: bool
+    runs: tuple[CaseResult, ...] = ()  # the re-recorded runs against runs/<name> (``record``)
 
     @property
     def ok(self) -> bool:
-        return all(r.ok for r in self.results) and (self.updated or not self.stale)
+        every = (*self.results, *self.runs)
+        return all(r.ok for r in every) and (self.updated or not self.stale)
 
     def counts(self) -> dict[str, int]:
         return dict(Counter(r.status for r in self.results))
 
+    def run_counts(self) -> dict[str, int]:
+        return dict(Counter(r.status for r in self.runs))
+
     def to_dict(self) -> dict[str, Any]:
-        return {
+        d: dict[str, Any] = {
             "baseline_dir": self.baseline_dir,
             "ok": self.ok,
             "counts": self.counts(),
             "stale": list(self.stale),
             "cases": [r.to_dict() for r in self.results],
         }
+        if self.runs:
+            d["run_counts"] = self.run_counts()
+            d["runs"] = [r.to_dict() for r in self.runs]
+        return d
 
 
 def slug(text: str) -> str:
@@ -139,41 +154,34 @@ def _selected(name: str, methods: Sequence[str], semantics: Sequence[str]) -> bo
     return len(parts) >= 3 and parts[-2] in methods and parts[-1] in semantics
 
 
-def regress(
-    planner: Any,
-    goals: Sequence[FoonObject],
-    baseline_dir: str | Path,
-    *,
-    methods: Sequence[str],
-    semantics: Sequence[str],
-    update: bool = False,
-) -> RegressReport:
-    """Retrieve every case with ``planner`` (a :class:`foon.retrieval.Planner`) and compare or update."""
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _compare(
+    path: Path, text: str, now: Side, load: Callable[[Path], Side], update: bool, tol: Any
+) -> tuple[str, DiffResult | None]:
+    """One case against its baseline file (or the file rewritten, with ``update``)."""
     from foon.commands.common import atomic_write_text
 
-    root = Path(baseline_dir)
-    if root.exists() and not root.is_dir():
-        raise FoonError("the baseline must be a directory", str(root))
-    results: list[CaseResult] = []
-    trees: list[tuple[Case, TaskTree]] = []
-    for c in cases(goals, methods, semantics):
-        tree = planner.retrieve(c.goal, c.method, c.semantics)
-        trees.append((c, tree))
-    for c, tree in trees:
-        path = root / c.name
-        if update:
-            text = baseline_text(tree)
-            old = path.read_text(encoding="utf-8") if path.is_file() else None
-            if old != text:
-                atomic_write_text(path, text)
-            results.append(CaseResult(c, "unchanged" if old == text else "updated", None, tree.executable))
-            continue
-        if not path.is_file():
-            results.append(CaseResult(c, "new", None, tree.executable))
-            continue
-        d = diff_sides(side_from_tree(load_baseline(path), str(path)), side_from_tree(tree, "now"))
-        results.append(CaseResult(c, "same" if d.same else "different", d, tree.executable))
-    wanted = {c.name for c, _ in trees}
+    if update:
+        old = path.read_text(encoding="utf-8") if path.is_file() else None
+        if old == text:
+            return "unchanged", None
+        atomic_write_text(path, text)
+        os.chmod(path, 0o666 & ~_umask())  # the temporary file was private
+        return "updated", None
+    if not path.is_file():
+        return "new", None
+    d = diff_sides(load(path), now, tol)
+    return ("same" if d.same else "different"), d
+
+
+def _stale(
+    root: Path, wanted: set[str], methods: Sequence[str], semantics: Sequence[str], update: bool
+) -> list[str]:
     stale = sorted(
         p.name
         for p in (root.glob(f"*{SUFFIX}") if root.is_dir() else ())
@@ -182,4 +190,58 @@ def regress(
     if update:
         for name in stale:
             (root / name).unlink()
-    return RegressReport(str(root), tuple(results), tuple(stale), update)
+    return stale
+
+
+def _load_tree_side(path: Path) -> Side:
+    return side_from_tree(load_baseline(path), str(path))
+
+
+def _load_run_side(path: Path) -> Side:
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise FoonError(f"run baseline is not JSON: {e}", str(path), getattr(e, "lineno", 0)) from None
+    return side_from_json(data, str(path))
+
+
+def regress(
+    planner: Any,
+    goals: Sequence[FoonObject],
+    baseline_dir: str | Path,
+    *,
+    methods: Sequence[str],
+    semantics: Sequence[str],
+    update: bool = False,
+    record: Callable[[Case], Side] | None = None,
+    tolerance: Any = None,
+) -> RegressReport:
+    """Retrieve every case with ``planner`` (a :class:`foon.retrieval.Planner`) and compare or update.
+
+    With ``record`` (a case -> the :class:`Side` of a fresh recorded run), each case is also run and
+    its executed FUs, outcomes, attempts, timings and summary compared with ``runs/<name>`` (within
+    ``tolerance`` for timings).
+    """
+    root = Path(baseline_dir)
+    if root.exists() and not root.is_dir():
+        raise FoonError("the baseline must be a directory", str(root))
+    results: list[CaseResult] = []
+    all_cases = cases(goals, methods, semantics)
+    trees = [(c, planner.retrieve(c.goal, c.method, c.semantics)) for c in all_cases]
+    for c, tree in trees:
+        status, d = _compare(
+            root / c.name, baseline_text(tree), side_from_tree(tree, "now"), _load_tree_side, update, None
+        )
+        results.append(CaseResult(c, status, d, tree.executable))
+    wanted = {c.name for c in all_cases}
+    stale = _stale(root, wanted, methods, semantics, update)
+    run_results: list[CaseResult] = []
+    if record is not None:
+        runs = root / RUNS_DIR
+        for c, tree in trees:
+            side = record(c)
+            text = json.dumps(side_to_json(side), indent=2) + "\n"
+            status, d = _compare(runs / c.name, text, side, _load_run_side, update, tolerance)
+            run_results.append(CaseResult(c, status, d, tree.executable))
+        stale += [f"{RUNS_DIR}/{n}" for n in _stale(runs, wanted, methods, semantics, update)]
+    return RegressReport(str(root), tuple(results), tuple(stale), update, tuple(run_results))

@@ -74,3 +74,34 @@ def test_selected_methods_and_bad_input(
     bad.mkdir()
     (bad / "salad.h1.strict.json").write_text("{not json")
     assert main(["regress", "--baseline", str(bad)]) == 2
+
+
+def test_runs_are_recorded_and_diffed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    goals = tmp_path / "goals.json"
+    goals.write_text(
+        json.dumps(
+            [
+                {
+                    "label": "salad",
+                    "states": ["mixed"],
+                    "container": "salad bowl",
+                    "ingredients": ["cucumber", "lettuce", "olive oil", "tomato"],
+                }
+            ]
+        )
+    )
+    base = tmp_path / "b"
+    args = ["--goals", str(goals), "--methods", "h1", "--semantics", "strict", "--runs", "--seed", "6"]
+    code, rep = run_json([*args, "--baseline", str(base), "--update"], capsys)
+    assert code == 0 and rep["run_counts"] == {"updated": 1}
+    run_file = base / "runs" / "salad.h1.strict.json"
+    assert run_file.stat().st_mode & 0o044  # readable by others, like any file written here
+    code, rep = run_json([*args, "--baseline", str(base)], capsys)
+    assert code == 0 and rep["run_counts"] == {"same": 1}
+    data = json.loads(run_file.read_text())
+    assert data["steps"], "the run executed FUs"
+    data["steps"][0]["outcome"] = "failed" if data["steps"][0]["outcome"] == "succeeded" else "succeeded"
+    run_file.write_text(json.dumps(data))
+    code, rep = run_json([*args, "--baseline", str(base)], capsys)
+    assert code == 1 and rep["counts"] == {"same": 1} and rep["run_counts"] == {"different": 1}
+    assert [c["kind"] for c in rep["runs"][0]["changes"]] == ["outcome"]

@@ -24,6 +24,13 @@ def register(sub: Any) -> None:
     p.add_argument("--baseline", help="baseline directory (default: recordings/baselines)")
     p.add_argument("--methods", default="ids,h1,h2,optimal", help="comma-separated (default: all four)")
     p.add_argument("--semantics", default="strict,classic", help="comma-separated (default: both)")
+    p.add_argument(
+        "--runs",
+        action="store_true",
+        help="also execute and record every case, and diff the runs with baselines/runs/ (slow)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="with --runs: the runs' seed (default 0)")
+    p.add_argument("--tolerance", default="0", help="with --runs: allowed sim-time difference (s or %%)")
     p.add_argument("--update", action="store_true", help="rewrite the baselines from the current retrieval")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
@@ -55,13 +62,19 @@ def run(args: argparse.Namespace) -> int:
     goals = load_goals(inp.goals)
     if not goals:
         raise FoonError("no goals in the goals file", str(inp.goals))
-    planner = Planner(
-        load_foon([str(f) for f in inp.files]),
-        load_kitchen(inp.kitchen),
-        load_motion_table(inp.motions) if inp.motions else None,
-        load_utensils(inp.utensils) if inp.utensils else frozenset(),
-        inp.digests(),
-    )
+    foon = load_foon([str(f) for f in inp.files])
+    kitchen = load_kitchen(inp.kitchen)
+    motions = load_motion_table(inp.motions) if inp.motions else None
+    utensils = load_utensils(inp.utensils) if inp.utensils else frozenset()
+    planner = Planner(foon, kitchen, motions, utensils, inp.digests())
+    record = None
+    if args.runs:
+        from executor.commands.run import Problem
+
+        base = Problem(foon, goals[0], tuple(kitchen), dict(motions or {}), utensils, inp.digests())
+        record = run_recorder(base, args.seed)
+    from executor.diff import Tolerance
+
     rep = regress(
         planner,
         goals,
@@ -69,6 +82,8 @@ def run(args: argparse.Namespace) -> int:
         methods=methods,
         semantics=semantics,
         update=args.update,
+        record=record,
+        tolerance=Tolerance.parse(args.tolerance),
     )
     if args.json:
         from foon.commands.common import print_json
@@ -77,6 +92,37 @@ def run(args: argparse.Namespace) -> int:
     else:
         render(rep)
     return 0 if rep.ok else 1
+
+
+def run_recorder(base: Any, seed: int) -> Any:
+    """A case -> the side of a fresh run of it (MCAP only, in a temporary directory)."""
+    import dataclasses
+    import tempfile
+    from pathlib import Path
+
+    from executor.commands.run import record_run
+    from executor.diff import Side, side_from_recording
+    from executor.record import layout as L
+    from executor.record.read import read_mcap
+    from executor.runner import RunConfig
+
+    def record(case: Any) -> Side:
+        problem = dataclasses.replace(base, goal=case.goal)
+        with tempfile.TemporaryDirectory() as tmp:
+            rec = record_run(
+                problem,
+                method=case.method,
+                semantics=case.semantics,
+                config=RunConfig(seed=seed),
+                out=tmp,
+                rrd=False,
+            )
+            if rec.directory is None:
+                meta = {"status": rec.status, "reason": rec.summary.get("reason")}
+                return Side(case.name, "recording", (), meta)
+            return side_from_recording(read_mcap(Path(tmp) / L.RUN_MCAP), case.name)
+
+    return record
 
 
 def _choices(text: str, allowed: tuple[str, ...], flag: str) -> list[str]:
@@ -114,6 +160,20 @@ def render(rep: Any) -> None:
             Text(diffs),
         )
     console.print(t)
+    if rep.runs:
+        rt = Table(title=Text("runs against runs/"))
+        for col in ("goal", "method", "semantics", "status", "differences"):
+            rt.add_column(col, overflow="fold")
+        for r in rep.runs:
+            diffs = "; ".join(c.detail for c in r.diff.changes[:3]) if r.diff else ""
+            rt.add_row(
+                Text(r.case.goal.label),
+                r.case.method,
+                r.case.semantics,
+                Text(r.status, style=style.get(r.status, "")),
+                Text(diffs),
+            )
+        console.print(rt)
     for name in rep.stale:
         what = "deleted" if rep.updated else "no case produces it"
         console.print(f"[yellow]stale baseline[/yellow] {escape(name)}: {what}")
