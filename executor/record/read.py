@@ -8,6 +8,11 @@ of the ``foon.*`` channels are ``Event.to_dict()`` JSON (see :mod:`executor.reco
 ``/tf`` pose messages are kept as raw bytes and decoded only when :meth:`Recording.poses` is asked
 for, so a timeline replay does not pay for them.
 
+A ``.rrd`` (:func:`read_rrd`) keeps less: the Rerun sink's FU rows (index, motion, outcome, attempts,
+timing), attempt and state-transition lines and the run header/summary values, not the FUs'
+objects or the poses as events. A file without footer (a killed run) is cut after its last complete
+message and read with ``RrdReader(...).stream()``.
+
 :func:`events_from_recording` turns a recording back into typed :mod:`executor.events` events
 (poses regrouped into :class:`PoseBatch` runs, log lines into :class:`LogMessage`), which is what
 ``foon replay --to-rrd`` feeds to the Rerun sink.
