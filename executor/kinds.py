@@ -123,7 +123,7 @@ TABLE: dict[str, KindSpec] = {
     "mug": _CUP,
     "measuring cup": _CUP,
     "muffin cup": _c(0.03, 0.03, 0.025, WHITE),
-    "glass": _c(0.045, 0.045, 0.06, GLASS),
+    "glass": _c(0.05, 0.05, 0.06, GLASS),
     "drinking glass": _c(0.045, 0.045, 0.06, GLASS),
     "highball glass": _c(0.04, 0.04, 0.07, GLASS),
     "shot glass": _c(0.025, 0.025, 0.03, GLASS),
