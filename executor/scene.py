@@ -3,7 +3,7 @@
 Layout (deterministic: the same units, kitchen and utensils give the same compiled model, checked by
 ``SceneBuilt.model_sha256``):
 
-* a static table whose top is the plane ``z = 0``;
+* a static table whose top is the plane ``z = 0`` (and a floor plane below it);
 * one body per label that is an **input** of some unit, or the container (``in [X]``) of an input or
   an output, in order of first appearance in the tree, on a square grid of :data:`SPACING` metre slots.
   Labels that only appear as outputs (``smoothie``) get no body: physically they are the contents of
@@ -18,7 +18,10 @@ Layout (deterministic: the same units, kitchen and utensils give the same compil
 
 Physics: Newton solver, elliptic cones, ``implicitfast`` integrator, no thread pool, sleeping islands
 enabled (a fixed setting — sleep on vs off gives different trajectories, and resting bodies then cost
-almost nothing), angles in radians (``spec.compiler.degree = False``).
+almost nothing), angles in radians (``spec.compiler.degree = False``). Masses are chosen for the
+primitives to work: heavy vessel floors (a stirring tool does not drag the bowl), steel-dense tools
+(the weld's force scales with the held body's mass, so a tool pushes light food aside rather than
+being deflected by it), particles with rolling friction (a settled heap stops rolling and sleeps).
 """
 
 from __future__ import annotations
