@@ -36,6 +36,17 @@ def cone(index: SearchIndex, goal: int, kitchen: Collection[int], excluded: Coll
     return units
 
 
+def users_within(index: SearchIndex, units: set[int]) -> dict[int, list[int]]:
+    """For each input object of ``units``, the FUs of ``units`` using it, in FU order: walking
+    these keeps a search from paying for a tool (a knife) that thousands of FUs elsewhere use."""
+    out: dict[int, list[int]] = {}
+    inputs = index.inputs
+    for u in sorted(units):
+        for o in inputs[u]:
+            out.setdefault(o, []).append(u)
+    return out
+
+
 def forward_rounds(index: SearchIndex, kitchen: Collection[int], units: set[int]) -> dict[int, int]:
     """Round in which each object first becomes present, ignoring consumption, using ``units``
     only (a :func:`cone`); an object never made is absent.
@@ -45,7 +56,8 @@ def forward_rounds(index: SearchIndex, kitchen: Collection[int], units: set[int]
     consumption this over-approximates what the strict search can make, so an absent object is a
     dead end.
     """
-    inputs, outputs, users = index.inputs, index.outputs, index.users
+    inputs, outputs = index.inputs, index.outputs
+    users = users_within(index, units)
     rounds: dict[int, int] = {}
     waiting = {u: len(inputs[u]) for u in units}
     frontier = []
@@ -68,10 +80,8 @@ def forward_rounds(index: SearchIndex, kitchen: Collection[int], units: set[int]
     while frontier or first:
         nxt, first = first, []
         for o in frontier:
-            for u in users[o]:
-                k = waiting.get(u)
-                if k is None:  # outside the cone
-                    continue
+            for u in users.get(o, ()):
+                k = waiting[u]
                 waiting[u] = k - 1
                 if k == 1:
                     fire(u, r + 1, nxt)

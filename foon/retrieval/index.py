@@ -12,8 +12,7 @@ graph is turned into plain tuples of ints once per ``(foon, utensils)`` and cach
   so strict and optimal search for all of them, but the item inside first (making it usually
   brings the utensil's state along, and then the utensil needs no search of its own);
 * ``outputs[u]`` are the distinct non-bare outputs (a bare tool produces nothing);
-* ``producers[o]`` the FUs making object ``o`` in FU order, ``users[o]`` the FUs having it among
-  their inputs.
+* ``producers[o]`` the FUs making object ``o`` in FU order.
 
 Per-motion-table data (rates) lives in :class:`RateTable`, cached per index and table.
 """
@@ -44,7 +43,6 @@ class SearchIndex:
     adds: tuple[tuple[int, ...], ...]  # every output, bare ones too: what running the FU makes present
     consumed: tuple[tuple[int, ...], ...]  # inputs whose label reappears among the outputs
     producers: tuple[tuple[int, ...], ...]
-    users: tuple[tuple[int, ...], ...]  # FUs having the object among all their inputs
     steps: tuple[tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...]], ...]  # (inputs, consumed, adds)
     motion: tuple[str, ...]  # motion_base per FU
     n_inputs: tuple[int, ...]  # len(unit.inputs) as written (h2 counts input objects)
@@ -150,7 +148,6 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
     adds: list[tuple[int, ...]] = []
     consumed: list[tuple[int, ...]] = []
     prod: dict[int, list[int]] = {}
-    users: dict[int, list[int]] = {}
     for ui, u in enumerate(foon.units):
         ins_o, outs_o = u.inputs, u.outputs
         in_ids = ids_of(ins_o)
@@ -172,16 +169,11 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
         consumed.append(_dedup([i for i, o in zip(in_ids, ins_o, strict=True) if o.label in out_labels]))
         for o in made:
             prod.setdefault(o, []).append(ui)
-        for o in ins:
-            users.setdefault(o, []).append(ui)
     n = len(objects)
     empty: tuple[int, ...] = ()
     producers = [empty] * n
     for o, us in prod.items():
         producers[o] = tuple(us)
-    used_by = [empty] * n
-    for o, us in users.items():
-        used_by[o] = tuple(us)
     return SearchIndex(
         foon=foon,
         utensils=utensils,
@@ -194,7 +186,6 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
         adds=tuple(adds),
         consumed=tuple(consumed),
         producers=tuple(producers),
-        users=tuple(used_by),
         steps=tuple(zip(inputs, consumed, adds, strict=True)),
         motion=tuple(u.motion.base for u in foon.units),
         n_inputs=tuple(len(u.inputs) for u in foon.units),

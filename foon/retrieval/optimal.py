@@ -22,7 +22,7 @@ from __future__ import annotations
 import heapq
 from collections.abc import Collection
 
-from foon.retrieval.analysis import cone
+from foon.retrieval.analysis import cone, users_within
 from foon.retrieval.index import RateTable, SearchIndex
 
 Cost = tuple[int, float]
@@ -54,7 +54,8 @@ def knuth(
     waiting: dict[int, int] = {}
     acc: dict[int, Cost] = {}
     heap: list[tuple[Cost, int]] = []
-    inputs, outputs, users = index.inputs, index.outputs, index.users
+    inputs, outputs = index.inputs, index.outputs
+    users = users_within(index, relevant)
     zero: Cost = (0, 0.0)
 
     def fire(u: int) -> None:
@@ -86,10 +87,8 @@ def knuth(
         done.add(o)
         if o == goal:
             break
-        for u in users[o]:
-            k = waiting.get(u)
-            if k is None:  # outside the cone
-                continue
+        for u in users.get(o, ()):
+            k = waiting[u]
             waiting[u] = k - 1
             a = acc.get(u, zero)
             acc[u] = (a[0] + c[0], a[1] + c[1])
