@@ -226,6 +226,7 @@ def test_strict_refuses_when_the_only_bowl_is_used_up() -> None:
     s = retrieve(BOWLS, obj("g"), k, "h2", "strict")
     assert s.units == () and not s.check.ok
     assert "no executable order" in s.check.message
+    assert "breaks at step 1, pour: bowl (empty) was used up by an earlier step" in s.check.message
 
 
 # -- optimal ---------------------------------------------------------------------------------------

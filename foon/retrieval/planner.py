@@ -245,8 +245,8 @@ class Planner:
                 f" {chk.missing_input.describe()} was used up by an earlier step)"
             )
         return (
-            f"goal {goal.describe()} can be reached only if used-up objects came back: no executable "
-            f"order found{detail}"
+            f"goal {goal.describe()} could be made if nothing were used up, but no executable "
+            f"order was found{detail}"
         )
 
     def _rate_notes(self, uses_rates: bool, expanded: Iterable[int]) -> tuple[str, ...]:
