@@ -128,12 +128,14 @@ def main() -> None:
             cam.render(scene.data)
         per = (time.perf_counter() - t) / n
         cam.close()
+        base = execute(tree, foon=foon, kitchen=kitchen, motions=motions, utensils=utensils, config=always)
         sink = ListSink()
         cam_cfg = RunConfig(success="always", camera=True, camera_size=(320, 240), camera_hz=10.0)
         res = execute(
             tree, foon=foon, kitchen=kitchen, motions=motions, utensils=utensils, config=cam_cfg, sinks=[sink]
         )
         frames = sum(isinstance(e, CameraFrame) for e in sink.events)
+        in_run = (res.wall_s - base.wall_s) / max(1, frames)  # interleaved with physics: caches are cold
         rows.append(
             _row(
                 "example whipped cream + camera 320x240 @10 Hz",
@@ -143,6 +145,7 @@ def main() -> None:
                     "frames": frames,
                     "ms_per_frame": round(per * 1000, 2),
                     "frames_per_wall_s": round(1 / per, 1),
+                    "ms_per_frame_in_run": round(in_run * 1000, 2),
                     "gl": os.environ.get("MUJOCO_GL", ""),
                 },
             )
@@ -162,8 +165,9 @@ def main() -> None:
         )
         if "frames" in r:
             line += (
-                f"  | {r['frames']} frames; render+JPEG {r['ms_per_frame']} ms/frame "
-                f"({r['frames_per_wall_s']} frames/s, MUJOCO_GL={r['gl']})"
+                f"  | {r['frames']} frames; render+JPEG {r['ms_per_frame']} ms/frame back to back "
+                f"({r['frames_per_wall_s']} frames/s), {r['ms_per_frame_in_run']} ms/frame within the run "
+                f"(MUJOCO_GL={r['gl']})"
             )
         print(line)
 
