@@ -34,7 +34,8 @@ more ingredients, else the container named by an output's ``in [X]``, else the f
 appliance) input; the *tool* is the first utensil input; the *subject* is the first input that is
 neither. A family whose roles cannot be filled (a switch with no appliance, a mix with no container…)
 runs as ``generic`` and says so in :attr:`Roles.note`. A ``carry`` whose subject is a liquid or powder is
-executed as a ``pour`` of it (you cannot pick up milk).
+executed as a ``pour`` of it (you cannot pick up milk). ``Roles.family`` — the family actually executed —
+is what ``FUStarted.family`` reports.
 
 Every primitive takes ``aim``: the label the motion is directed at instead of the role it should act on
 (a deliberately wrong target for tests); the check still judges the real role.
