@@ -362,6 +362,12 @@ class Driver:
             return self.d.xpos[list(so.particles)].mean(axis=0)
         return self.d.site_xpos[so.site].copy()
 
+    def centre(self, so: SceneObject) -> np.ndarray:
+        """The body's origin (its centre), or the particles' centroid."""
+        if so.body < 0:
+            return self.d.xpos[list(so.particles)].mean(axis=0)
+        return self.d.xpos[so.body].copy()
+
     def top_z(self, so: SceneObject) -> float:
         """Highest point of ``so`` now (geom sizes included: a cut piece is flatter)."""
         m, d = self.m, self.d
@@ -622,7 +628,8 @@ def cut(drv: Driver, roles: Roles, aim: str | None) -> Check:
         drop = float(drv.d.site_xpos[sc.gripper_site][2] - low)
     else:
         drop = 0.0
-    drv.goto_above(drv.site_pos(over))
+    yaw = _blade_yaw(drv, tool, over) if tool is not None else 0.0
+    drv.goto_above(drv.site_pos(over), _qmul(_quat_about((0, 0, 1), yaw), drv.quat))
     hits = 0
     best = [math.inf]
 
@@ -634,7 +641,7 @@ def cut(drv: Driver, roles: Roles, aim: str | None) -> Check:
                 best[0] = min(best[0], dist)
 
     for _ in range(CUT_STROKES):
-        c, top = drv.site_pos(over), drv.top_z(over)  # follow the object if a stroke pushed it
+        c, top = drv.centre(over), drv.top_z(over)  # follow the object if a stroke pushed it
         drv.move_to((c[0], c[1], top + drop + 0.05))
         best[0] = math.inf
         drv.move_to((c[0], c[1], top + drop - CUT_DEPTH), speed=0.3, monitor=watch)
@@ -647,6 +654,39 @@ def cut(drv: Driver, roles: Roles, aim: str | None) -> Check:
     if ok:
         _cut_look(drv, subj)
     return Check(ok, f"{hits}/{CUT_STROKES} strokes reached {subj.label}", float(hits), float(CUT_STROKES))
+
+
+def _blade_yaw(drv: Driver, tool: SceneObject, over: SceneObject) -> float:
+    """The turn about the vertical (0, ±45° or 90°) that gives the held blade the most clearance from
+    whatever stands as high as the object to cut (first on ties), so a neighbour does not stop it."""
+    blade = drv.d.xmat[tool.body].reshape(3, 3)[:2, 0]
+    blade = blade / (np.linalg.norm(blade) or 1.0)
+    c = drv.centre(over)
+    top = drv.top_z(over)
+    half = tool.spec.size[0]
+    blockers = [
+        (drv.d.xpos[so.body][:2], max(so.spec.size[0], so.spec.size[1]))
+        for so in drv.scene.objects.values()
+        if so.body >= 0
+        and so.label not in (over.label, tool.label)
+        and drv.top_z(so) > top - 0.01
+        and not drv.inside(so, c)  # not the vessel the object lies in
+    ]
+    best, best_clear = 0.0, -math.inf
+    for yaw in (0.0, math.pi / 2, math.pi / 4, -math.pi / 4):
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        d = np.array([cy * blade[0] - sy * blade[1], sy * blade[0] + cy * blade[1]])
+        a, b = c[:2] - half * d, c[:2] + half * d
+        clear = min((_seg_dist(p, a, b) - r for p, r in blockers), default=math.inf)
+        if clear > best_clear + 1e-9:
+            best, best_clear = yaw, clear
+    return best
+
+
+def _seg_dist(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    ab = b - a
+    t = min(1.0, max(0.0, float(np.dot(p - a, ab) / (np.dot(ab, ab) or 1.0))))
+    return float(np.linalg.norm(p - (a + t * ab)))
 
 
 def _cut_look(drv: Driver, so: SceneObject) -> None:

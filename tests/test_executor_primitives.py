@@ -223,3 +223,24 @@ def test_a_retried_pour_finds_the_material_already_in_the_target() -> None:
     pot = scene.objects[decoy]
     assert P._holder(drv, list(scene.objects["milk"].particles), exclude="bowl") == pot
     assert P.run_primitive(drv, roles).ok
+
+
+def test_the_blade_turns_away_from_a_tall_neighbour() -> None:
+    import mujoco
+
+    u = unit([obj("tomato", "whole"), obj("knife")], "slice", [obj("tomato", "sliced"), obj("knife")])
+    scene = build_scene([u], [], labels=["tomato", "knife", "pot"])
+    m, d = scene.model, scene.data
+    tomato, pot = scene.objects["tomato"], scene.objects["pot"]
+    adr = m.jnt_qposadr[m.body_jntadr[pot.body]]
+    d.qpos[adr : adr + 3] = d.xpos[tomato.body] + np.array([0.135, 0.0, 0.032])  # beside it, along x
+    mujoco.mj_forward(m, d)
+    drv = P.Driver(scene)
+    roles = P.resolve_roles(u, scene)
+    assert drv.pick(scene.objects["knife"])
+    assert P._blade_yaw(drv, scene.objects["knife"], tomato) != 0.0
+    drv.put_back(scene.objects["knife"])
+    before = d.xpos[pot.body].copy()
+    check = P.run_primitive(drv, roles)
+    assert check.ok, check.why
+    assert np.linalg.norm(d.xpos[pot.body] - before) < 0.01  # the blade did not shove the pot aside
