@@ -224,15 +224,16 @@ def _sha256(p: Path) -> str:
 
 
 def resolve_input(role: str, path: str, sha256: str) -> Path:
-    """The recorded input file: at its path when the digest matches, else the bundled example's."""
-    p = Path(path)
-    if p.is_file() and _sha256(p) == sha256:
-        return p
+    """The recorded input file: the bundled example's when recorded as such (``foon/examples/<name>``,
+    see ``InputDigest.of``) or when a moved bundled file matches the digest, else at its path."""
     from foon import examples
 
-    bundled = Path(examples.__file__).resolve().parent / p.name
-    if bundled.is_file() and _sha256(bundled) == sha256:
-        return bundled
+    p = Path(path)
+    bundled = examples.EXAMPLE_DIR / p.name
+    candidates = [bundled, p] if path == f"foon/examples/{p.name}" else [p, bundled]
+    for c in candidates:
+        if c.is_file() and _sha256(c) == sha256:
+            return c
     why = "changed since the run (SHA-256 differs)" if p.is_file() else "not found"
     raise FoonError(f"recorded {role} input {why}", path)
 

@@ -30,8 +30,16 @@ class InputDigest:
 
     @classmethod
     def of(cls, role: str, path: str | Path) -> InputDigest:
+        """Digest of ``path``. A bundled-example file is recorded as ``foon/examples/<name>``, so
+        that trees and recordings of the example are the same bytes in every checkout."""
         p = Path(path)
-        return cls(role, str(p), hashlib.sha256(p.read_bytes()).hexdigest())
+        digest = hashlib.sha256(p.read_bytes()).hexdigest()
+        from foon.examples import EXAMPLE_DIR
+
+        shown = str(p)
+        if p.resolve().parent == EXAMPLE_DIR:
+            shown = f"foon/examples/{p.name}"
+        return cls(role, shown, digest)
 
     def to_dict(self) -> dict[str, str]:
         return {"role": self.role, "path": self.path, "sha256": self.sha256}

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import fastjsonschema
+import jsonschema_rs
 import pytest
 from jsonschema import Draft202012Validator
 from mcap.exceptions import McapError
@@ -90,8 +90,8 @@ def test_fu_sequence_is_the_same_in_rrd_mcap_and_summary(runs) -> None:
 
 
 def test_every_mcap_message_of_a_real_run_validates(runs) -> None:
-    """Every message against the schema registered in the file: a compiled fastjsonschema validator
-    for all, and jsonschema's draft 2020-12 validator (~8 ms a pose message) for all but the
+    """Every message against the schema registered in the file: a compiled draft 2020-12 validator
+    (jsonschema_rs) for all, and jsonschema's draft 2020-12 validator (~8 ms a pose message) for all but the
     thousands of ``/tf`` messages after the first 50."""
     strict: dict[str, Draft202012Validator] = {}
     fast: dict[str, Callable[[Any], Any]] = {}
@@ -100,7 +100,7 @@ def test_every_mcap_message_of_a_real_run_validates(runs) -> None:
         for sc, ch, msg in mcap_messages(runs[name] / L.RUN_MCAP):
             if sc.name not in strict:
                 strict[sc.name] = Draft202012Validator(json.loads(sc.data))
-                fast[sc.name] = fastjsonschema.compile(json.loads(sc.data))
+                fast[sc.name] = jsonschema_rs.validator_for(json.loads(sc.data)).validate
             body = json.loads(msg.data)
             fast[sc.name](body)
             counts[ch.topic] = n = counts.get(ch.topic, 0) + 1
@@ -275,7 +275,7 @@ def test_a_course_goal_runs_and_records(course_dir: Path, tmp_path: Path) -> Non
     fast: dict[str, Callable[[Any], Any]] = {}
     for sc, _, msg in mcap_messages(out / L.RUN_MCAP):
         if sc.name not in fast:
-            fast[sc.name] = fastjsonschema.compile(json.loads(sc.data))
+            fast[sc.name] = jsonschema_rs.validator_for(json.loads(sc.data)).validate
         fast[sc.name](json.loads(msg.data))
 
 
