@@ -32,13 +32,13 @@ from __future__ import annotations
 
 import json
 from collections import defaultdict
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from executor.record import layout as L
-from executor.record.read import Recording, read_mcap, recording_format, run_recordings
+from executor.record.read import RawMessage, Recording, read_mcap, recording_format, run_recordings
 from foon.errors import FoonError
 from foon.model import FoonObject
 
@@ -165,6 +165,13 @@ def compiled_validators(rec: Recording) -> dict[str, Any]:
 
 
 def check_schemas(rec: Recording) -> Check:
+    """Every message against its channel's schema, in one pass over each schema's messages.
+
+    The pass decodes each message and validates it at once (no loop in Python: ``all`` over
+    ``map``), so a valid recording costs one ``orjson.loads`` and one ``is_valid`` per message. A
+    schema whose messages are not all valid is gone through again message by message, to count the
+    invalid ones and name the first (in file order) with ``iter_errors``.
+    """
     import orjson
 
     try:
@@ -172,30 +179,48 @@ def check_schemas(rec: Recording) -> Check:
     except FoonError as e:
         return Check("schema", False, e.message, rec.path)
     loads = orjson.loads
-    bad = 0
-    first = ""
+    groups: dict[str, list[RawMessage]] = defaultdict(list)
     for m in rec.order:
-        v = validators.get(m.schema)
-        if v is None:
-            err = f"no schema registered for {m.topic}"
-        else:
+        groups[m.schema].append(m)
+    bad = 0
+    first: tuple[int, str] | None = None
+    for schema, msgs in groups.items():
+        v = validators.get(schema)
+        if v is not None:
             try:
-                doc = loads(m.data)
-            except orjson.JSONDecodeError as e:
-                err = f"not JSON: {e}"
-            else:
-                if v.is_valid(doc):
+                if all(map(v.is_valid, map(loads, [m.data for m in msgs]))):
                     continue
-                e0 = next(iter(v.iter_errors(doc)))
-                where = "/".join(str(x) for x in e0.instance_path) or "(root)"
-                err = f"{where}: {e0.message}"
-        bad += 1
-        if not first:
-            first = f"{m.topic} message {m.sequence} ({m.schema}): {err}"
-    if bad:
-        return Check("schema", False, f"{bad} of {len(rec.order)} messages invalid; first: {first}", rec.path)
-    names = ", ".join(sorted({m.schema for m in rec.order}))
+            except orjson.JSONDecodeError:
+                pass
+        for m in msgs:
+            err = _schema_error(v, m, loads)
+            if err is not None:
+                bad += 1
+                if first is None or m.pos < first[0]:
+                    first = (m.pos, f"{m.topic} message {m.sequence} ({m.schema}): {err}")
+    if first is not None:
+        return Check(
+            "schema", False, f"{bad} of {len(rec.order)} messages invalid; first: {first[1]}", rec.path
+        )
+    names = ", ".join(sorted(groups))
     return Check("schema", True, f"{len(rec.order)} messages valid against {names}", rec.path)
+
+
+def _schema_error(v: Any, m: RawMessage, loads: Callable[[bytes], Any]) -> str | None:
+    """What is wrong with one message (None: valid against ``v``)."""
+    import orjson
+
+    if v is None:
+        return f"no schema registered for {m.topic}"
+    try:
+        doc = loads(m.data)
+    except orjson.JSONDecodeError as e:
+        return f"not JSON: {e}"
+    if v.is_valid(doc):
+        return None
+    e0 = next(iter(v.iter_errors(doc)))
+    where = "/".join(str(x) for x in e0.instance_path) or "(root)"
+    return f"{where}: {e0.message}"
 
 
 # -- causal consistency -------------------------------------------------------------------------

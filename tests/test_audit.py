@@ -204,3 +204,51 @@ def test_log_time_going_back_fails_causal(golden: Path, tmp_path: Path) -> None:
 
     fails = failed([rewrite(tmp_path / "back.mcap", back)])
     assert set(fails) == {"causal"} and "time goes back on /log" in fails["causal"]
+
+
+def test_invalid_messages_are_all_counted_and_the_first_in_file_order_named(
+    golden: Path, tmp_path: Path
+) -> None:
+    def corrupt(ms: list[RawMessage]) -> list[RawMessage]:
+        tf = [i for i, m in enumerate(ms) if m.topic == L.TOPIC_TF]
+        fu = [i for i, m in enumerate(ms) if m.topic == L.TOPIC_FU and i > tf[2]]
+        d = body(ms[tf[2]])
+        d["transforms"][0]["timestamp"]["nsec"] = -1  # below the schema's minimum
+        ms[tf[2]] = with_body(ms[tf[2]], d)
+        d = body(ms[fu[-1]])
+        d["index"] = "one"
+        ms[fu[-1]] = with_body(ms[fu[-1]], d)
+        m = ms[tf[-1]]
+        ms[tf[-1]] = RawMessage(m.topic, m.schema, m.log_time, m.sequence, b'{"transforms": [', m.pos)
+        return ms
+
+    rec = read_mcap(GOLDEN / L.RUN_MCAP)
+    fails = failed([rewrite(tmp_path / "bad.mcap", corrupt)])
+    assert fails["schema"].startswith(f"3 of {rec.messages} messages invalid; first: {L.TOPIC_TF} message 2 ")
+    assert "nsec" in fails["schema"]
+
+
+def test_message_index_not_matching_its_chunk_fails_integrity(golden: Path, tmp_path: Path) -> None:
+    """An index entry moved (the data-section CRC made to agree, so only the index check can tell)."""
+    import struct
+    import zlib
+
+    src = golden / L.RUN_MCAP
+    with src.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None
+    chunk = max(summary.chunk_indexes, key=lambda c: c.compressed_size)
+    tf = next(c.id for c in summary.channels.values() if c.topic == L.TOPIC_TF)
+    at = chunk.message_index_offsets[tf]
+    data = bytearray(src.read_bytes())
+    assert data[at] == 0x07  # a message index record: opcode, length, channel id, entries' length, entries
+    struct.pack_into("<Q", data, at + 1 + 8 + 2 + 4, struct.unpack_from("<Q", data, at + 15)[0] + 1)
+    (summary_start,) = struct.unpack_from("<Q", data, len(data) - 8 - 4 - 8 - 8)
+    data_end = summary_start - 13
+    assert data[data_end] == 0x0F
+    struct.pack_into("<I", data, data_end + 9, zlib.crc32(bytes(data[:data_end])))
+    bad = tmp_path / "index.mcap"
+    bad.write_bytes(bytes(data))
+    fails = failed([bad])
+    assert set(fails) == {"integrity"}
+    assert f"message index of channel {tf} does not match its messages" in fails["integrity"]

@@ -265,20 +265,34 @@ def read_mcap(path: str | Path, *, validate_crcs: bool = False, keep_raw: bool =
     return rp.recording(name)
 
 
-def _no_index_reader() -> type:
+class RawIndex(NamedTuple):
+    """A message-index record as read: its channel and its entries still packed (``<QQ`` pairs)."""
+
+    channel_id: int
+    entries: bytes
+    declared: int  # the entries' length the record declares
+
+
+def _index_reader(keep: bool) -> type:
+    """A stream reader that hands message-index records over as :class:`RawIndex` (``keep``: only
+    the audit checks them) or skips them; either way one read of the record's bytes, where the
+    library parses every entry with two small reads."""
     from mcap.opcode import Opcode
     from mcap.stream_reader import StreamReader
 
-    class NoIndexStreamReader(StreamReader):
-        """A stream reader that skips the message-index records (only the audit checks them)."""
-
+    class IndexStreamReader(StreamReader):
         def _read_record(self, opcode: int, length: int) -> Any:
             if opcode == Opcode.MESSAGE_INDEX:
-                self._stream.read(length)
-                return None
+                body = self._stream.read(length)
+                if not keep:
+                    return None
+                if length < 6:
+                    return RawIndex(-1, b"", 0)
+                cid, declared = _INDEX_HEAD.unpack_from(body)
+                return RawIndex(cid, body[6 : 6 + declared], declared)
             return super()._read_record(opcode, length)
 
-    return NoIndexStreamReader
+    return IndexStreamReader
 
 
 class _McapPass:
@@ -321,28 +335,22 @@ class _McapPass:
             Chunk,
             Footer,
             Message,
-            MessageIndex,
             Metadata,
             Schema,
             Statistics,
         )
-        from mcap.stream_reader import StreamReader
 
-        _NoIndexStreamReader = _no_index_reader()
         # the library's running data-section CRC only pays off when the file has one (chunk CRCs
         # are checked here either way)
         data_crc = self.verify and _data_section_crc(f) != 0
-        reader = (StreamReader if self.verify else _NoIndexStreamReader)(
-            f, emit_chunks=True, validate_crcs=data_crc
-        )
+        reader = _index_reader(self.verify)(f, emit_chunks=True, validate_crcs=data_crc)
         try:
             for rec in reader.records:
                 t = type(rec)
                 if t is Chunk:
                     self.chunk(rec)
-                elif t is MessageIndex:
-                    if self.verify:
-                        self.check_index(rec)
+                elif t is RawIndex:
+                    self.check_index(rec)
                 elif t is Message:
                     self.message(rec.channel_id, rec.sequence, rec.log_time, rec.data)
                 elif t is Channel:
@@ -444,18 +452,21 @@ class _McapPass:
                     self.integrity.append(f"chunk {self.chunk_no - 1}: no message index for channel {cid}")
             self.chunk_index = index
 
-    def check_index(self, rec: Any) -> None:
-        want = self.chunk_index.get(rec.channel_id)
+    def check_index(self, rec: RawIndex) -> None:
+        """One message-index record against the messages of the chunk before it."""
+        cid = rec.channel_id
+        if rec.declared != len(rec.entries) or rec.declared % _INDEX_ENTRY.size:
+            self.integrity.append(f"chunk {self.chunk_no}: message index of channel {cid} is malformed")
+            self.chunk_index[cid] = []
+            return
+        want = self.chunk_index.get(cid)
         if want is None:
+            self.integrity.append(f"chunk {self.chunk_no}: message index for channel {cid} not in it")
+        elif sorted(_INDEX_ENTRY.iter_unpack(rec.entries)) != sorted(want):
             self.integrity.append(
-                f"chunk {self.chunk_no}: message index for channel {rec.channel_id} not in it"
+                f"chunk {self.chunk_no}: message index of channel {cid} does not match its messages"
             )
-        elif sorted(rec.records) != sorted(want):
-            self.integrity.append(
-                f"chunk {self.chunk_no}: message index of channel {rec.channel_id} "
-                "does not match its messages"
-            )
-        self.chunk_index[rec.channel_id] = []
+        self.chunk_index[cid] = []
 
     def check_statistics(self) -> None:
         """The summary's per-channel message counts against the messages read."""
@@ -521,6 +532,8 @@ _FOOTER_LEN = 1 + 8 + 8 + 8 + 4  # opcode, length, summary_start, summary_offset
 _U64 = struct.Struct("<Q")
 _U32 = struct.Struct("<I")
 _MSG_HEAD = struct.Struct("<HIQQ")  # channel id, sequence, log time, publish time
+_INDEX_HEAD = struct.Struct("<HI")  # message index: channel id, entries' length in bytes
+_INDEX_ENTRY = struct.Struct("<QQ")  # message index entry: log time, offset in the chunk's records
 
 
 def _data_section_crc(f: Any) -> int | None:
