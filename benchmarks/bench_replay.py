@@ -9,13 +9,18 @@ rounds of the per-round ratio (robust to a shared, loaded machine):
 * ``raw mcap``          ``make_reader(f).iter_messages()``: records only, no decoding;
 * ``raw mcap + json``   the same, each message body decoded with ``json.loads`` (the package
                         ships no JSON decoder; this is what reading the file's content costs);
+* ``raw + orjson``      the same with ``orjson.loads``, the fastest decoder here;
+* ``raw + validate``    the same, each decoded body then ``is_valid`` against its channel's
+                        compiled schema (``jsonschema_rs``): the least any audit that validates
+                        every message as Python objects pays, without CRCs or the other checks;
 * ``replay``            ``read_mcap`` + ``timeline``: what ``foon replay`` does (pose bodies are kept
                         raw, decoded only on demand);
 * ``replay + poses``    the same with every pose message decoded into arrays;
 * ``audit``             ``audit_mcap``: CRCs, message indexes, every message validated against its
                         JSON Schema, causal consistency.
 
-The targets (issue 5): replay ≥ 0.7× and audit ≥ 0.5× the raw reader's rate.
+The targets (issue 5): replay ≥ 0.7× and audit ≥ 0.5× the raw reader's rate. The audit's ratio
+to ``raw + validate`` says how close it is to that floor.
 """
 
 from __future__ import annotations
@@ -27,9 +32,10 @@ import statistics
 import time
 from pathlib import Path
 
+import orjson
 from mcap.reader import make_reader
 
-from executor.audit import audit_mcap
+from executor.audit import audit_mcap, compiled_validators
 from executor.record.read import read_mcap
 from executor.replay import timeline
 
@@ -53,6 +59,22 @@ def main() -> None:
                 1 for _, _, m in make_reader(f).iter_messages(log_time_order=False) if json.loads(m.data)
             )
 
+    def raw_orjson() -> int:
+        with path.open("rb") as f:
+            return sum(
+                1 for _, _, m in make_reader(f).iter_messages(log_time_order=False) if orjson.loads(m.data)
+            )
+
+    validators = compiled_validators(read_mcap(path))
+
+    def raw_validate() -> int:
+        n = 0
+        with path.open("rb") as f:
+            for sc, _, m in make_reader(f).iter_messages(log_time_order=False):
+                assert validators[sc.name].is_valid(orjson.loads(m.data))
+                n += 1
+        return n
+
     def replay() -> int:
         rec = read_mcap(path)
         timeline(rec)
@@ -74,6 +96,8 @@ def main() -> None:
     rows = [
         ("raw mcap", raw),
         ("raw mcap + json", raw_json),
+        ("raw + orjson", raw_orjson),
+        ("raw + validate", raw_validate),
         ("replay", replay),
         ("replay + poses", replay_poses),
         ("audit", audit),
@@ -92,10 +116,16 @@ def main() -> None:
         t = min(times[name])
         n = counts[name]
         print(f"{name:<18} {n:>7} msgs  best {t * 1e3:7.1f} ms  {n / t:>10,.0f} msg/s")
-    for name in ("replay", "replay + poses", "audit"):
-        vs_raw = statistics.median(r / x for r, x in zip(times["raw mcap"], times[name], strict=True))
-        vs_json = statistics.median(r / x for r, x in zip(times["raw mcap + json"], times[name], strict=True))
-        print(f"{name:<18} {vs_raw:5.2f}x raw mcap   {vs_json:5.2f}x raw mcap + json   (median of rounds)")
+
+    def ratio(base: str, name: str) -> float:
+        return statistics.median(r / x for r, x in zip(times[base], times[name], strict=True))
+
+    for name in ("raw + validate", "replay", "replay + poses", "audit"):
+        print(
+            f"{name:<18} {ratio('raw mcap', name):5.2f}x raw mcap   "
+            f"{ratio('raw mcap + json', name):5.2f}x raw mcap + json   "
+            f"{ratio('raw + validate', name):5.2f}x raw + validate   (median of rounds)"
+        )
 
 
 if __name__ == "__main__":
