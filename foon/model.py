@@ -29,7 +29,7 @@ CONTAINS = "contains"
 IN = "in"
 
 
-@lru_cache(maxsize=1 << 16)  # the same few thousand names recur across a whole FOON
+@lru_cache(maxsize=1 << 18)  # names recur across a whole FOON (a 1M-unit one has ~100k)
 def norm(text: str) -> str:
     """Identity form of a label, state or motion name: trimmed, inner spaces folded, lower-cased."""
     return " ".join(text.split()).lower()
@@ -108,22 +108,31 @@ StatesIdentity = tuple[tuple[Any, ...], tuple[str, ...], str | None]
 def state_identity(states: Sequence[State]) -> StatesIdentity:
     """The identity part of a state list: ``contains {…}`` gives ingredients (a multiset), the
     first ``in […]`` the container; every other state counts with its argument."""
-    ingredients: list[str] = []
+    if len(states) == 1:  # the usual block: one state line
+        k = states[0]._key
+        if k[1] == "{" and k[0] == CONTAINS:
+            return ((), k[2], None)  # the key's arguments are already sorted
+        if k[1] == "[" and k[0] == IN and k[2]:
+            return ((), (), k[2][0])
+        return ((k,), (), None)
+    ingredients: tuple[str, ...] = ()
     container: str | None = None
     others = []
+    lists = 0
     for s in states:
         k = s._key
         if k[1] == "{" and k[0] == CONTAINS:
-            ingredients.extend(s.args)
-        elif k[1] == "[" and k[0] == IN and container is None and s.args:
-            container = s.args[0]
+            ingredients += k[2]
+            lists += 1
+        elif k[1] == "[" and k[0] == IN and container is None and k[2]:
+            container = k[2][0]
         else:
             others.append(k)
     if len(others) > 1:
         others.sort()
-    if len(ingredients) > 1:
-        ingredients.sort()
-    return (tuple(others), tuple(ingredients), container)
+    if lists > 1:
+        ingredients = tuple(sorted(ingredients))
+    return (tuple(others), ingredients, container)
 
 
 @dataclass(frozen=True, slots=True, eq=False)

@@ -3,16 +3,57 @@
 Merging hashes every unit once (O(n)): a unit is a duplicate when its motion and its input and
 output multisets are equal to an earlier unit's (see ``FunctionalUnit`` identity). The first
 occurrence is kept; unit order is the order of first appearance across the files.
+
+``producers`` is built with the merge; ``consumers`` and the vocabularies (``objects``, ``labels``,
+``motions``) on first use, since retrieval does not need them (it builds its own integer index).
 """
 
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from functools import cached_property
+from operator import attrgetter
 
 from foon.errors import Diagnostic
 from foon.model import FoonObject, FunctionalUnit
+
+_outputs = attrgetter("outputs")
+_inputs = attrgetter("inputs")
+
+
+def _index(
+    units: tuple[FunctionalUnit, ...],
+    side: Callable[[FunctionalUnit], tuple[FoonObject, ...]],
+    skip_bare: bool,
+) -> dict[FoonObject, tuple[int, ...]]:
+    """``object → indexes of the units listing it on ``side```` (each unit once, in unit order).
+
+    Parsers share one instance per distinct object block, so occurrences are grouped by instance
+    first (an int key, no Python-level ``__hash__``); only one instance per group is then hashed.
+    Instances that are equal objects (the same identity written differently) are merged.
+    """
+    by_instance: dict[int, list[int]] = {}
+    first: dict[int, FoonObject] = {}
+    get = by_instance.get
+    for i, u in enumerate(units):
+        for o in side(u):
+            k = id(o)
+            lst = get(k)
+            if lst is None:
+                by_instance[k] = [i]
+                first[k] = o
+            elif lst[-1] != i:  # an object listed twice is indexed once per unit
+                lst.append(i)
+    out: dict[FoonObject, tuple[int, ...]] = {}
+    for k, lst in by_instance.items():
+        o = first[k]
+        if skip_bare and not o.states:  # a bare tool (no states) produces nothing
+            continue
+        have = out.get(o)
+        out[o] = tuple(lst) if have is None else tuple(sorted({*have, *lst}))
+    return out
 
 
 @dataclass(frozen=True)
@@ -21,7 +62,6 @@ class Foon:
 
     units: tuple[FunctionalUnit, ...]
     producers: dict[FoonObject, tuple[int, ...]] = field(repr=False)
-    consumers: dict[FoonObject, tuple[int, ...]] = field(repr=False)
     duplicates_removed: int = 0
     units_read: int = 0
     diagnostics: tuple[Diagnostic, ...] = ()
@@ -35,31 +75,21 @@ class Foon:
         sources: Iterable[str] = (),
     ) -> Foon:
         all_units = units if isinstance(units, (list, tuple)) else list(units)
-        kept = list(dict.fromkeys(all_units))  # first occurrence wins, in order (one hash each)
+        kept = tuple(dict.fromkeys(all_units))  # first occurrence wins, in order (one hash each)
         read = len(all_units)
-        producers: dict[FoonObject, list[int]] = {}
-        consumers: dict[FoonObject, list[int]] = {}
-        pset = producers.setdefault
-        cset = consumers.setdefault
-        for i, u in enumerate(kept):
-            for o in u.outputs:
-                if o.states:  # a bare tool (no states) produces nothing
-                    lst = pset(o, [])
-                    if not lst or lst[-1] != i:  # an object listed twice is produced once
-                        lst.append(i)
-            for o in u.inputs:
-                lst = cset(o, [])
-                if not lst or lst[-1] != i:
-                    lst.append(i)
         return cls(
-            units=tuple(kept),
-            producers={k: tuple(v) for k, v in producers.items()},
-            consumers={k: tuple(v) for k, v in consumers.items()},
+            units=kept,
+            producers=_index(kept, _outputs, skip_bare=True),
             duplicates_removed=read - len(kept),
             units_read=read,
             diagnostics=tuple(diagnostics),
             sources=tuple(sources),
         )
+
+    @cached_property
+    def consumers(self) -> dict[FoonObject, tuple[int, ...]]:
+        """``consumers[o]``: the indexes of the FUs using ``o`` as an input (built on first use)."""
+        return _index(self.units, _inputs, skip_bare=False)
 
     # -- vocabularies -----------------------------------------------------------------------
     def objects(self) -> set[FoonObject]:
