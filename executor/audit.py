@@ -30,6 +30,7 @@ Every check is one :class:`Check` (name, pass/fail, one-line detail). For an MCA
 
 from __future__ import annotations
 
+import functools
 import json
 from collections import defaultdict
 from collections.abc import Callable, Iterable, Sequence
@@ -153,15 +154,22 @@ def _sequence_gaps(rec: Recording) -> str:
 # -- schemas ----------------------------------------------------------------------------------
 def compiled_validators(rec: Recording) -> dict[str, Any]:
     """One compiled validator per schema the recording registers (``jsonschema_rs``, draft 2020-12)."""
-    import jsonschema_rs
-
     out: dict[str, Any] = {}
     for name, data in rec.schemas.items():
         try:
-            out[name] = jsonschema_rs.validator_for(json.loads(data))
-        except (ValueError, jsonschema_rs.ValidationError) as e:
+            out[name] = _compiled(data)
+        except ValueError as e:  # not UTF-8, not JSON, or not a schema (jsonschema_rs.ValidationError)
             raise FoonError(f"the recording's schema {name!r} does not compile: {e}", rec.path) from None
     return out
+
+
+@functools.lru_cache(maxsize=64)
+def _compiled(data: bytes) -> Any:
+    """The validator of one schema document, compiled once per process (recordings of one version
+    register the same schemas; the text is parsed by ``jsonschema_rs`` itself)."""
+    import jsonschema_rs
+
+    return jsonschema_rs.validator_for(data.decode("utf-8"))
 
 
 def check_schemas(rec: Recording) -> Check:

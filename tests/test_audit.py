@@ -25,15 +25,23 @@ def failed(paths: list[Path]) -> dict[str, str]:
     return {c.name: c.detail for c in rep.checks if not c.ok}
 
 
-def rewrite(dst: Path, edit: Edit, src: Path | None = None, metadata: dict | None = None) -> Path:
+def rewrite(
+    dst: Path,
+    edit: Edit,
+    src: Path | None = None,
+    metadata: dict | None = None,
+    schemas: dict[str, bytes] | None = None,
+) -> Path:
     """A well-formed copy of an MCAP (the golden one by default) whose messages went through ``edit``
-    (and metadata records replaced by ``metadata``, by name)."""
+    (and metadata records and schemas replaced by ``metadata`` and ``schemas``, by name)."""
     rec = read_mcap(src or GOLDEN / L.RUN_MCAP, keep_raw=True)
     msgs = edit(list(rec.order))
     with dst.open("wb") as f:
         w = Writer(f, compression=CompressionType.ZSTD, enable_crcs=True)
         w.start(profile="", library="foon")
-        sids = {n: w.register_schema(n, "jsonschema", d) for n, d in rec.schemas.items()}
+        sids = {
+            n: w.register_schema(n, "jsonschema", d) for n, d in {**rec.schemas, **(schemas or {})}.items()
+        }
         chans: dict[str, int] = {}
         seq: dict[str, int] = {}
         for name, md in {**rec.metadata, **(metadata or {})}.items():
@@ -252,3 +260,11 @@ def test_message_index_not_matching_its_chunk_fails_integrity(golden: Path, tmp_
     fails = failed([bad])
     assert set(fails) == {"integrity"}
     assert f"message index of channel {tf} does not match its messages" in fails["integrity"]
+
+
+@pytest.mark.parametrize("text", [b'{"type": 5}', b"{not json", b"\xff"])
+def test_schema_that_does_not_compile_fails_schema(golden: Path, tmp_path: Path, text: bytes) -> None:
+    bad = rewrite(tmp_path / "schema.mcap", lambda ms: ms, schemas={"foxglove.Log": text})
+    fails = failed([bad])
+    assert set(fails) == {"schema"}
+    assert fails["schema"].startswith("the recording's schema 'foxglove.Log' does not compile: ")
