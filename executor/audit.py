@@ -12,7 +12,9 @@ Every check is one :class:`Check` (name, pass/fail, one-line detail). For an MCA
 ``schema``
     Every message is validated against the JSON Schema the file itself registers for its channel,
     with compiled draft 2020-12 validators (``jsonschema_rs``; ``fastjsonschema`` knows drafts 4-7
-    only, and was 30 times slower on pose messages here).
+    only, and was 30 times slower on pose messages here). Decoding every body (``orjson``) and
+    validating it are nearly all of an audit's time: ``benchmarks/bench_replay.py`` measures the
+    audit against that floor.
 ``causal``
     Replays the recorded world state from :func:`initial_state`; every state transition must chain
     (its ``before`` present in the state, its ``after`` not yet, ``seq`` counting up by one, caused

@@ -236,8 +236,13 @@ def test_invalid_messages_are_all_counted_and_the_first_in_file_order_named(
     assert "nsec" in fails["schema"]
 
 
-def test_message_index_not_matching_its_chunk_fails_integrity(golden: Path, tmp_path: Path) -> None:
-    """An index entry moved (the data-section CRC made to agree, so only the index check can tell)."""
+@pytest.mark.parametrize(
+    ("field", "want"),
+    [("entry", "does not match its messages"), ("length", "is malformed")],
+)
+def test_damaged_message_index_fails_integrity(golden: Path, tmp_path: Path, field: str, want: str) -> None:
+    """An index entry moved, or the entries' length off by one (the data-section CRC made to agree,
+    so only the index check can tell)."""
     import struct
     import zlib
 
@@ -250,7 +255,11 @@ def test_message_index_not_matching_its_chunk_fails_integrity(golden: Path, tmp_
     at = chunk.message_index_offsets[tf]
     data = bytearray(src.read_bytes())
     assert data[at] == 0x07  # a message index record: opcode, length, channel id, entries' length, entries
-    struct.pack_into("<Q", data, at + 1 + 8 + 2 + 4, struct.unpack_from("<Q", data, at + 15)[0] + 1)
+    if field == "entry":
+        first = at + 1 + 8 + 2 + 4
+        struct.pack_into("<Q", data, first, struct.unpack_from("<Q", data, first)[0] + 1)
+    else:
+        struct.pack_into("<I", data, at + 11, struct.unpack_from("<I", data, at + 11)[0] - 1)
     (summary_start,) = struct.unpack_from("<Q", data, len(data) - 8 - 4 - 8 - 8)
     data_end = summary_start - 13
     assert data[data_end] == 0x0F
@@ -259,7 +268,7 @@ def test_message_index_not_matching_its_chunk_fails_integrity(golden: Path, tmp_
     bad.write_bytes(bytes(data))
     fails = failed([bad])
     assert set(fails) == {"integrity"}
-    assert f"message index of channel {tf} does not match its messages" in fails["integrity"]
+    assert f"message index of channel {tf} {want}" in fails["integrity"]
 
 
 @pytest.mark.parametrize("text", [b'{"type": 5}', b"{not json", b"\xff"])

@@ -286,8 +286,8 @@ def _index_reader(keep: bool) -> type:
                 body = self._stream.read(length)
                 if not keep:
                     return None
-                if length < 6:
-                    return RawIndex(-1, b"", 0)
+                if length < _INDEX_HEAD.size:
+                    return RawIndex(-1, b"", -1)  # too short for its header: malformed
                 cid, declared = _INDEX_HEAD.unpack_from(body)
                 return RawIndex(cid, body[6 : 6 + declared], declared)
             return super()._read_record(opcode, length)
