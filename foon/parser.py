@@ -43,7 +43,13 @@ _DIALECTS = (COURSE, SEED, LAB)
 AGENTS = {"robot": "Robot", "human": "Human"}
 ASSUMED = "Assumed"
 _FAST = frozenset("OSM#/")
-_BRACKETS = frozenset("{}[]")
+
+
+def _no_brackets(text: str) -> bool:
+    """No ``{ } [ ]`` in ``text`` (four C-level scans: much cheaper than a set test per character)."""
+    return not ("{" in text or "}" in text or "[" in text or "]" in text)
+
+
 _BROKEN = Motion("?")
 _TIME = re.compile(r"\d+:[0-5]\d(?::[0-5]\d)?")
 
@@ -155,17 +161,15 @@ _Body = tuple[tuple[State, ...], StatesIdentity, tuple[_Problem, ...], int, bool
 
 def _parse_body(body: str, state_cache: dict[str, _StateHit]) -> _Body:
     """Parse the lines of a block after its ``O`` line."""
+    if "\n" not in body:  # one state line: the usual case (the caller caches it as a body)
+        hit = state_cache.get(body) or _parse_state(body)
+        if hit[0] is not None and not hit[1]:
+            sts = (hit[0],)
+            return sts, state_identity(sts), (), hit[2], False
     problems: list[_Problem] = []
     states: list[State] = []
     level = 0
     fatal = False
-    if "\n" not in body:  # one state line: the usual case
-        hit = state_cache.get(body)
-        if hit is None:
-            hit = state_cache[body] = _parse_state(body)
-        if hit[0] is not None and not hit[1]:
-            sts = (hit[0],)
-            return sts, state_identity(sts), (), hit[2], False
     for off, line in enumerate(body.split("\n"), 1):
         hit = state_cache.get(line)
         if hit is None:
@@ -193,16 +197,16 @@ def _parse_state(line: str) -> _StateHit:
     if line[:2] == "S\t":  # the common forms, read with the fewest steps
         name, tab, arg = line[2:].partition("\t")
         name = name.strip()
-        if name and _BRACKETS.isdisjoint(name) and "\t" not in arg:
+        if name and _no_brackets(name) and "\t" not in arg:
             if not tab:
                 return State(name), (), 0
             arg = arg.strip()
             inner = arg[1:-1]
-            if arg[:1] == "{" and arg[-1:] == "}" and _BRACKETS.isdisjoint(inner) and inner.strip():
+            if arg[:1] == "{" and arg[-1:] == "}" and _no_brackets(inner) and inner.strip():
                 items = inner.split(",")
                 if "" not in map(str.strip, items):
                     return State(name, "{", tuple(items)), (), 0
-            elif arg[:1] == "[" and arg[-1:] == "]" and _BRACKETS.isdisjoint(inner) and inner.strip():
+            elif arg[:1] == "[" and arg[-1:] == "]" and _no_brackets(inner) and inner.strip():
                 return State(name, "[", (inner,)), (), 0
     st, problems = _parse_state_line(line.strip())
     return st, problems, 2 if st is not None and st.id is not None else 0
@@ -226,7 +230,7 @@ def _parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], .
         cut = min(i for i in (name.find("{"), name.find("[")) if i >= 0)
         fields = [fields[0], name[:cut].strip(), name[cut:]]
         name = fields[1]
-    if not name or not _BRACKETS.isdisjoint(name):
+    if not name or not _no_brackets(name):
         problems.append(("brackets in a state name (the argument goes in its own TAB field)", _ERROR))
         return None, tuple(problems)
     if len(fields) == 2:
@@ -237,7 +241,7 @@ def _parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], .
     arg = fields[2]
     if len(arg) >= 2 and arg[0] == "{" and arg[-1] == "}":
         inner = arg[1:-1]
-        if not _BRACKETS.isdisjoint(inner):
+        if not _no_brackets(inner):
             problems.append(("malformed ingredient list", _ERROR))
             return None, tuple(problems)
         items = list(map(str.strip, inner.split(","))) if inner.strip() else []
@@ -249,7 +253,7 @@ def _parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], .
         return State(name, "{", tuple(items), sid), tuple(problems)
     if len(arg) >= 2 and arg[0] == "[" and arg[-1] == "]":
         inner = arg[1:-1].strip()
-        if not _BRACKETS.isdisjoint(inner):
+        if not _no_brackets(inner):
             problems.append(("malformed related object", _ERROR))
             return None, tuple(problems)
         if not inner:
