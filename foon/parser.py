@@ -381,31 +381,22 @@ class _Parser:
     def good_block(self, key: str) -> FoonObject | None:
         """The object of block ``key`` (its text without the leading ``O``) if it has no problems.
 
-        Parsed on first sight: a clean block is cached in ``self.good``, one with problems in
-        ``self.bad`` (with its object, if it has one despite warnings, and its problems).
+        Built on first sight from the cached parses of its ``O`` line and of its ``S`` lines: a
+        clean block is cached in ``self.good``, one with problems in ``self.bad`` (with its object,
+        if it has one despite warnings, and its problems).
         """
         obj = self.good.get(key)
         if obj is not None:
             return obj
-        if key in self.bad:
-            return None
         head, nl, body = key.partition("\n")
-        h = self.heads.get(head)
-        if h is None:
-            h = self.heads[head] = _parse_head("O" + head)
-        label, moving, oid, marker, goal, found, level, fatal = h
-        if nl:
-            b = self.bodies.get(body)
-            if b is None:
-                b = self.bodies[body] = _parse_body(body, self.states)
-        else:
-            b = _NO_BODY
-        states, identity, body_problems, body_level, body_fatal = b
-        if body_level > level:
-            level = body_level
-        if level > self.level:
-            self.level = level
-        if found or body_problems or fatal or body_fatal:
+        h = self.heads.get(head) or self.head(head)
+        b = (self.bodies.get(body) or self.body(body)) if nl else _NO_BODY
+        if not h[5] and not b[2]:  # neither part has a problem
+            obj = self.good[key] = FoonObject(h[0], b[0], h[1], h[2], h[3], h[4], b[1])
+            return obj
+        if key not in self.bad:
+            label, moving, oid, marker, goal, found, _, fatal = h
+            states, identity, body_problems, _, body_fatal = b
             problems: list[_Problem] = [(0, msg, "O" + head, sev) for msg, sev in found]
             problems.extend(body_problems)
             kept = (
@@ -414,9 +405,21 @@ class _Parser:
                 else FoonObject(label, states, moving, oid, marker, goal, identity)
             )
             self.bad[key] = (kept, problems)
-            return None
-        obj = self.good[key] = FoonObject(label, states, moving, oid, marker, goal, identity)
-        return obj
+        return None
+
+    def head(self, head: str) -> _Head:
+        """Parse and cache an ``O`` line (given without its ``O``)."""
+        h = self.heads[head] = _parse_head("O" + head)
+        if h[6] > self.level:
+            self.level = h[6]
+        return h
+
+    def body(self, body: str) -> _Body:
+        """Parse and cache the ``S`` lines of a block."""
+        b = self.bodies[body] = _parse_body(body, self.states)
+        if b[3] > self.level:
+            self.level = b[3]
+        return b
 
     def good_input(self, key: str) -> FoonObject | None:
         """Like :meth:`good_block` for the input side, where a category marker is diagnosed."""
