@@ -198,3 +198,46 @@ def test_synthetic_generator() -> None:
     # alternative producers exist, so retrieval has choices to make
     assert sum(len(p) > 1 for p in foon.producers.values()) > 50
     assert set(foon.motions()) <= set(synth.motion_rates())
+
+
+def _naive_index(units: tuple[FunctionalUnit, ...], outputs: bool) -> dict[FoonObject, tuple[int, ...]]:
+    """The indexes by definition (one equality-hashed lookup per occurrence): the oracle."""
+    out: dict[FoonObject, list[int]] = {}
+    for i, u in enumerate(units):
+        for o in u.outputs if outputs else u.inputs:
+            if outputs and not o.states:
+                continue
+            lst = out.setdefault(o, [])
+            if i not in lst:
+                lst.append(i)
+    return {k: tuple(v) for k, v in out.items()}
+
+
+def test_indexes_merge_equal_objects_held_by_different_instances(tmp_path: Path) -> None:
+    # the same objects in three spellings (IDs and flags, spaces, case): three instances each
+    c = "//\nO\tBowl \nS\t contains\t{ egg }\nO\twhisk\nM\tbeat\nO\tbowl\nS\tcontains\t{beaten egg}\n//\n"
+    foon = load_foon([write(tmp_path, "a.txt", A), write(tmp_path, "c.txt", A_LAB + B + c)])
+    egg_bowl = FoonObject("bowl", (State("contains", "{", ("egg",)),))
+    assert len({id(o) for u in foon.units for o in u.inputs + u.outputs if o == egg_bowl}) >= 2
+    assert foon.producers == _naive_index(foon.units, outputs=True)
+    assert foon.consumers == _naive_index(foon.units, outputs=False)
+    assert list(foon.producers) == list(_naive_index(foon.units, outputs=True))  # first-seen order
+    # a unit using an object made twice, from units far apart: indexes stay in unit order
+    egg = FoonObject("egg", (State("whole"),))
+    bowl = FoonObject("bowl", (State("empty"),))
+    units = [
+        FunctionalUnit((bowl,), Motion("fill"), (FoonObject("bowl", (State("contains", "{", ("egg",)),)),)),
+        FunctionalUnit((egg,), Motion("wash"), (FoonObject("egg", (State("washed"),)),)),
+        FunctionalUnit(
+            (egg, bowl), Motion("crack"), (FoonObject("BOWL", (State("contains", "{", ("egg",)),)),)
+        ),
+    ]
+    f = Foon.from_units(units)
+    assert f.producers[egg_bowl] == (0, 2) and f.producers == _naive_index(f.units, outputs=True)
+
+
+@pytest.mark.dataset
+def test_course_indexes_match_the_definition(course_dir: Path) -> None:
+    foon = load_foon([course_dir / "FOON.txt"])
+    assert foon.producers == _naive_index(foon.units, outputs=True)
+    assert foon.consumers == _naive_index(foon.units, outputs=False)

@@ -1,0 +1,72 @@
+"""``paused_gc``: the collector is off while loading, and the objects made stay collectable."""
+
+from __future__ import annotations
+
+import gc
+import weakref
+
+from foon.loading import load_foon
+from foon.parser import paused_gc
+
+
+class _Node:
+    def __init__(self) -> None:
+        self.me = self  # a reference cycle: only the cyclic collector frees it
+
+
+def test_paused_gc_restores_state_and_resets_the_young_generation() -> None:
+    assert gc.isenabled()
+    collections: list[int] = []
+
+    def record(phase: str, info: dict[str, int]) -> None:
+        if phase == "start":
+            collections.append(info["generation"])
+
+    gc.collect()
+    gc.callbacks.append(record)
+    try:
+        with paused_gc():
+            assert not gc.isenabled()
+            keep = [(i,) * 2 for i in range(5000)]  # more allocations than a young-generation threshold
+            with paused_gc():  # nested: the inner one leaves the collector to the outer
+                assert not gc.isenabled()
+            assert not gc.isenabled()
+        assert gc.isenabled()
+        few = [[i] for i in range(10)]  # well under a threshold: no collection unless one was due
+    finally:
+        gc.callbacks.remove(record)
+    assert collections == []  # the 5000 objects were not left pending for a young-generation scan
+    assert len(keep) == 5000 and len(few) == 10
+
+
+def test_objects_made_while_paused_are_still_collected() -> None:
+    with paused_gc():
+        node = _Node()
+        ref = weakref.ref(node)
+        foon = load_foon()
+    del node
+    assert ref() is not None  # a cycle: refcounting alone does not free it
+    gc.collect()
+    assert ref() is None and len(foon.units) == 28
+
+
+def test_program_frozen_objects_stay_frozen() -> None:
+    gc.freeze()
+    try:
+        frozen = gc.get_freeze_count()
+        assert frozen > 0
+        with paused_gc():
+            load_foon()
+        assert gc.get_freeze_count() == frozen and gc.isenabled()
+    finally:
+        gc.unfreeze()
+
+
+def test_collector_left_off_when_it_was_off() -> None:
+    gc.disable()
+    try:
+        with paused_gc():
+            pass
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
