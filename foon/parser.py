@@ -99,6 +99,10 @@ _StateHit = tuple[State | None, tuple[tuple[str, str], ...], int]
 
 def _parse_head(head: str) -> _Head:
     """Parse an ``O`` line (see the module docstring for what is an error)."""
+    if head[:2] == "O\t" and "\t" not in head[2:] and "!" not in head:  # the course form
+        label = head[2:].strip()
+        if label:
+            return (label, False, None, None, False, (), 0, False)
     problems: list[tuple[str, str]] = []
     fields = _split(head)
     ok, oid = _node_id(fields[0], "O")
