@@ -377,7 +377,7 @@ class _Parser:
         self.heads: dict[str, _Head] = {}
         self.bodies: dict[str, _Body] = {}
         self.good: dict[str, FoonObject] = {}  # blocks without problems (the fast path's cache)
-        self.good_in: dict[str, FoonObject] = {}  # the same, without a category marker (inputs)
+        self.marked: set[str] = set()  # keys of good blocks with a category marker (not for inputs)
         self.good_motions: dict[str, Motion] = {}  # M lines without problems, by text after "M"
         self.level = 0
 
@@ -397,6 +397,8 @@ class _Parser:
         b = (self.bodies.get(body) or self.body(body)) if nl else _NO_BODY
         if not h[5] and not b[2]:  # neither part has a problem
             obj = self.good[key] = FoonObject(h[0], b[0], h[1], h[2], h[3], h[4], b[1])
+            if h[3] is not None:
+                self.marked.add(key)
             return obj
         if key not in self.bad:
             label, moving, oid, marker, goal, found, _, fatal = h
@@ -424,16 +426,6 @@ class _Parser:
         if b[3] > self.level:
             self.level = b[3]
         return b
-
-    def good_input(self, key: str) -> FoonObject | None:
-        """Like :meth:`good_block` for the input side, where a category marker is diagnosed."""
-        obj = self.good_in.get(key)
-        if obj is None:
-            obj = self.good.get(key) or self.good_block(key)  # often already seen as an output
-            if obj is None or obj.marker is not None:
-                return None
-            self.good_in[key] = obj
-        return obj
 
     def block(self, key: str) -> tuple[FoonObject | None, Sequence[_Problem]]:
         """(object or None, problems) of block ``key``."""
@@ -490,8 +482,7 @@ class _Parser:
         )
         good = self.good.get
         good_block = self.good_block
-        good_in = self.good_in.get
-        good_input = self.good_input
+        marked = self.marked
         motions = self.good_motions.get
         good_motion = self.good_motion
         units = self.units
@@ -512,10 +503,12 @@ class _Parser:
                     motion = motions(mtail) or good_motion(mtail)
                     ok = motion is not None
                     in_keys = ins[2:].split("\nO")
-                    inputs = tuple(map(good_in, in_keys))
+                    inputs = tuple(map(good, in_keys))
                     if not all(inputs):  # first sight of a block (or a defect): parse and cache it
-                        inputs = tuple(map(good_input, in_keys))
+                        inputs = tuple(map(good_block, in_keys))
                         ok = ok and all(inputs)
+                    if marked and not marked.isdisjoint(in_keys):
+                        ok = False  # a category marker on an input: diagnosed line by line
                     out_keys = outs[1:].split("\nO")
                     outputs = tuple(map(good, out_keys))
                     if not all(outputs):
