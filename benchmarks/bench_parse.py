@@ -2,8 +2,10 @@
 
 Each figure is the median (and minimum) of repeated runs of ``foon.loading.load_foon`` on a file
 (wall clock; "cpu" is the process CPU time, steadier when other jobs share the machine):
-read, decode, parse, merge with duplicate removal, and build the producer/consumer indexes.
-Synthetic FOONs come from ``benchmarks/synth.py`` (generated once per size, not timed).
+read, decode, parse, merge with duplicate removal, and build the producer index (``consumers``
+and the vocabularies are built on first use, not timed here).
+Synthetic FOONs come from ``benchmarks/synth.py`` (generated once per size, not timed). "max RSS"
+is the process's peak resident memory so far (generating a synthetic FOON counts too), in MB.
 
     python benchmarks/bench_parse.py                  # course FOON + 10k, 100k, 1M units
     python benchmarks/bench_parse.py --sizes 10000 100000 --json
@@ -14,6 +16,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import sys
 import tempfile
@@ -54,6 +57,7 @@ def time_load(path: Path, repeats: int) -> dict[str, Any]:
         "min_ms": min(times) * 1e3,
         "cpu_median_ms": statistics.median(cpu) * 1e3,
         "us_per_unit": statistics.median(times) * 1e6 / max(1, stats["units_read"]),
+        "max_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
 
 
@@ -87,13 +91,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps({"python": sys.version.split()[0], "cpus": os.cpu_count(), "rows": rows}, indent=2))
         return 0
-    head = ("case", "units", "objects", "runs", "median ms", "min ms", "cpu ms", "µs/unit")
+    head = ("case", "units", "objects", "runs", "median ms", "min ms", "cpu ms", "µs/unit", "max RSS")
     print(f"{head[0]:<20} {head[1]:>10} {head[2]:>10} {head[3]:>5} " + " ".join(f"{h:>10}" for h in head[4:]))
     for r in rows:
         print(
             f"{r['case']:<20} {r['units']:>10,} {r['objects']:>10,} {r['repeats']:>5} "
             + " ".join(f"{r[k]:>10.{d}f}" for k, d in (("median_ms", 1), ("min_ms", 1), ("cpu_median_ms", 1)))
-            + f" {r['us_per_unit']:>10.2f}"
+            + f" {r['us_per_unit']:>10.2f} {r['max_rss_mb']:>10.0f}"
         )
     print(
         f"load average while running: {' '.join(f'{x:.2f}' for x in os.getloadavg())} ({os.cpu_count()} CPUs)"
