@@ -7,7 +7,8 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from foon.errors import Diagnostic, FoonError
-from foon.parser import ParseResult, parse_file, paused_gc, read_bytes
+from foon.gc_pause import paused_gc
+from foon.parser import ParseResult, parse_file, read_bytes
 from foon.universal import Foon
 
 

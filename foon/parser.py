@@ -28,14 +28,13 @@ Unambiguous variants are normalised silently: ``assumed``/``Assume`` → ``Assum
 
 from __future__ import annotations
 
-import gc
 import re
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from foon.errors import Diagnostic, FoonError
+from foon.gc_pause import paused_gc
 from foon.model import FoonObject, FunctionalUnit, Motion, SourceRef, State, StatesIdentity, state_identity
 
 COURSE, SEED, LAB = "course", "seed", "lab"
@@ -620,32 +619,6 @@ class _Parser:
         finish_unit()
 
 
-@contextmanager
-def paused_gc() -> Iterator[None]:
-    """Pause the cyclic garbage collector while building many small acyclic objects.
-
-    Parsing allocates tens of thousands of tuples and nodes and no cycles; generation scans
-    triggered by those allocations would cost more than the parse itself. On leaving, the
-    objects made meanwhile would still sit in the youngest generation, and the first allocation
-    after re-enabling would scan them all (7 ms for the course FOON, a quarter of the load).
-    They are long-lived, so they are handed to the oldest generation directly
-    (``gc.freeze()`` + ``gc.unfreeze()``: two O(1) list moves, also resetting the allocation
-    count), where the next full collection looks at them as it would after promotion. Skipped
-    when the program keeps frozen objects of its own (``unfreeze`` would release them) or when
-    the collector was already off (the caller manages it).
-    """
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            if not gc.get_freeze_count():
-                gc.freeze()
-                gc.unfreeze()
-            gc.enable()
-
-
 def parse_text(text: str, path: str = "<string>") -> ParseResult:
     """Parse FOON text. Never raises for bad content: every defect is a diagnostic."""
     p = _Parser(path)
@@ -709,4 +682,6 @@ def parse_bytes(data: bytes, path: str = "<bytes>") -> ParseResult:
 
 def parse_file(path: str | Path) -> ParseResult:
     """Parse one FOON file. ``FoonError`` for a directory, a missing/unreadable or empty file, binary data."""
-    return parse_bytes(read_bytes(path), str(path))
+    from foon.examples import display_path
+
+    return parse_bytes(read_bytes(path), display_path(path))

@@ -32,14 +32,9 @@ class InputDigest:
     def of(cls, role: str, path: str | Path) -> InputDigest:
         """Digest of ``path``. A bundled-example file is recorded as ``foon/examples/<name>``, so
         that trees and recordings of the example are the same bytes in every checkout."""
-        p = Path(path)
-        digest = hashlib.sha256(p.read_bytes()).hexdigest()
-        from foon.examples import EXAMPLE_DIR
+        from foon.examples import display_path
 
-        shown = str(p)
-        if p.resolve().parent == EXAMPLE_DIR:
-            shown = f"foon/examples/{p.name}"
-        return cls(role, shown, digest)
+        return cls(role, display_path(path), hashlib.sha256(Path(path).read_bytes()).hexdigest())
 
     def to_dict(self) -> dict[str, str]:
         return {"role": self.role, "path": self.path, "sha256": self.sha256}

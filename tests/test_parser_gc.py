@@ -5,8 +5,8 @@ from __future__ import annotations
 import gc
 import weakref
 
+from foon.gc_pause import paused_gc
 from foon.loading import load_foon
-from foon.parser import paused_gc
 
 
 class _Node:

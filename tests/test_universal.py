@@ -35,7 +35,7 @@ def write(tmp_path: Path, name: str, text: str) -> Path:
 def test_default_is_the_bundled_example() -> None:
     foon = load_foon()
     assert list(foon.units) == list(parse_file(FOON).units)
-    assert foon.stats()["units"] == 28 and foon.sources == (str(FOON),)
+    assert foon.stats()["units"] == 28 and foon.sources == ("foon/examples/kitchen_foon.txt",)
 
 
 def test_merge_removes_duplicates_in_order(tmp_path: Path) -> None:

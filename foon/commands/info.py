@@ -23,8 +23,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def summary(files: list[str], strict: bool, top: int = 10) -> dict[str, Any]:
     """The facts ``foon info`` prints, as JSON-ready data."""
+    from foon.gc_pause import paused_gc
     from foon.loading import default_paths, merge_results, parse_all
-    from foon.parser import paused_gc
 
     with paused_gc():
         results = parse_all(files, strict=strict)

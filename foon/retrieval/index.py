@@ -19,13 +19,13 @@ Per-motion-table data (rates) lives in :class:`RateTable`, cached per index and 
 
 from __future__ import annotations
 
-import gc
 import math
 import weakref
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from foon.gc_pause import paused_gc
 from foon.model import FoonObject, FunctionalUnit
 from foon.universal import Foon
 
@@ -103,13 +103,8 @@ def search_index(foon: Foon, utensils: frozenset[str] = frozenset()) -> SearchIn
     idx = per_foon.get(utensils)
     if idx is None:
         # millions of small tuples and no garbage: the cyclic GC would only rescan them
-        was_enabled = gc.isenabled()
-        gc.disable()
-        try:
+        with paused_gc():
             idx = _build(foon, utensils)
-        finally:
-            if was_enabled:
-                gc.enable()
         per_foon[utensils] = idx
     return idx
 
