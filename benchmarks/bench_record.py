@@ -30,7 +30,7 @@ from executor.record import layout as L
 from executor.record.mcap_sink import McapSink
 from executor.record.schemas import SCHEMA_ENCODING, schema_bytes
 from executor.record.session import RecordingSession
-from executor.runner import RunConfig, execute
+from executor.runner import RunConfig
 
 
 def load(goal_label: str):
@@ -49,17 +49,7 @@ def load(goal_label: str):
 
 
 def run(problem, tree, config, sinks):
-    return execute(
-        tree,
-        foon=problem.foon,
-        kitchen=problem.kitchen,
-        motions=problem.motions,
-        utensils=problem.utensils,
-        config=config,
-        sinks=sinks,
-        inputs=problem.inputs,
-        run_id="bench",
-    )
+    return problem.execute(tree, config, sinks, "bench")
 
 
 def timed(fn):

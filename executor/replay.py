@@ -242,7 +242,7 @@ def resim(rec: Recording) -> ResimResult:
     """Re-execute ``rec`` from its recorded inputs and seed; compare every message bit for bit."""
     from executor.commands.run import load_problem
     from executor.record.mcap_sink import McapSink
-    from executor.runner import RunConfig, execute
+    from executor.runner import RunConfig
     from foon.retrieval import retrieve
 
     if rec.format != "mcap":
@@ -284,17 +284,7 @@ def resim(rec: Recording) -> ResimResult:
         out = Path(tmp) / L.RUN_MCAP
         sink = McapSink(out)
         try:
-            result = execute(
-                tree,
-                foon=problem.foon,
-                kitchen=problem.kitchen,
-                motions=problem.motions,
-                utensils=problem.utensils,
-                config=config,
-                sinks=[sink],
-                inputs=problem.inputs,
-                run_id=h["run_id"],
-            )
+            result = problem.execute(tree, config, [sink], h["run_id"])
         finally:
             sink.close()
         fresh = read_mcap(out, keep_raw=True)

@@ -9,9 +9,13 @@ RunFinished. Deterministic for a given ``seed``.
 from __future__ import annotations
 
 import io
+import json
+import struct
 from dataclasses import dataclass
 
 import numpy as np
+from mcap.exceptions import McapError
+from mcap.reader import NonSeekingReader
 
 from executor.events import (
     BodyInfo,
@@ -30,6 +34,7 @@ from executor.events import (
     StateTransition,
     TaskTreeReady,
 )
+from executor.record import layout as L
 from foon.model import FoonObject, FunctionalUnit, Motion
 from foon.tasktree import TaskTree
 
@@ -247,3 +252,16 @@ def make_events(
 
 def finished_motions(events: list[Event]) -> list[tuple[int, str, str]]:
     return [(e.index, e.motion, e.outcome) for e in events if isinstance(e, FUFinished)]
+
+
+def recover(path) -> tuple[list[dict], bool]:
+    """Finished-FU bodies readable from a possibly truncated MCAP, and whether it was truncated."""
+    out: list[dict] = []
+    with open(path, "rb") as f:
+        try:
+            for _, ch, msg in NonSeekingReader(f).iter_messages(log_time_order=False):
+                if ch.topic == L.TOPIC_FU and b'"fu_finished"' in msg.data:
+                    out.append(json.loads(msg.data))
+        except (McapError, struct.error):
+            return out, True
+    return out, False

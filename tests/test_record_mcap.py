@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 from jsonschema import Draft202012Validator
 from mcap.exceptions import McapError
-from mcap.reader import NonSeekingReader, make_reader
-from record_events import finished_motions, make_events
+from mcap.reader import make_reader
+from record_events import finished_motions, make_events, recover
 
 from executor.events import FUFinished
 from executor.record import layout as L
@@ -201,19 +201,6 @@ def test_wall_clock_fields_are_kept_when_asked(tmp_path: Path) -> None:
 
 
 # -- killed runs ------------------------------------------------------------------------------
-
-
-def recover(path: Path) -> tuple[list[dict], bool]:
-    """Finished-FU bodies readable from a possibly truncated file, and whether it was truncated."""
-    out: list[dict] = []
-    with open(path, "rb") as f:
-        try:
-            for _, ch, msg in NonSeekingReader(f).iter_messages(log_time_order=False):
-                if ch.topic == L.TOPIC_FU and b'"fu_finished"' in msg.data:
-                    out.append(json.loads(msg.data))
-        except (McapError, struct.error):
-            return out, True
-    return out, False
 
 
 def test_prefix_after_each_finished_fu_is_recoverable(tmp_path: Path) -> None:

@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import os
 import signal
-import struct
 import subprocess
 import sys
 import time
@@ -16,8 +15,8 @@ from typing import Any
 import jsonschema_rs
 import pytest
 from jsonschema import Draft202012Validator
-from mcap.exceptions import McapError
-from mcap.reader import NonSeekingReader, make_reader
+from mcap.reader import make_reader
+from record_events import recover
 from rerun.chunk import RrdReader
 
 from executor.record import layout as L
@@ -232,18 +231,6 @@ def test_sigkill_mid_run_leaves_an_mcap_with_the_finished_fus(tmp_path: Path) ->
     assert len(got) >= len(finished) and got[: len(finished)] == finished
     assert [d["index"] for d in got] == list(range(len(got)))
     assert not (out / L.RUN_MCAP).exists() and not (out / L.RUN_SUMMARY).exists()
-
-
-def recover(path: Path) -> tuple[list[dict], bool]:
-    out: list[dict] = []
-    with open(path, "rb") as f:
-        try:
-            for _, ch, msg in NonSeekingReader(f).iter_messages(log_time_order=False):
-                if ch.topic == L.TOPIC_FU and b'"fu_finished"' in msg.data:
-                    out.append(json.loads(msg.data))
-        except (McapError, struct.error):
-            return out, True
-    return out, False
 
 
 @pytest.mark.dataset

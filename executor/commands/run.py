@@ -72,6 +72,22 @@ class Problem:
     utensils: frozenset[str]
     inputs: tuple[Any, ...]  # InputDigest
 
+    def execute(self, tree: Any, config: Any, sinks: Sequence[Any], run_id: str) -> Any:
+        """Run ``tree`` on this problem (``executor.runner.execute``) and return its ``RunResult``."""
+        from executor.runner import execute
+
+        return execute(
+            tree,
+            foon=self.foon,
+            kitchen=self.kitchen,
+            motions=self.motions,
+            utensils=self.utensils,
+            config=config,
+            sinks=sinks,
+            inputs=self.inputs,
+            run_id=run_id,
+        )
+
 
 def load_problem(
     files: Sequence[str],
@@ -173,7 +189,6 @@ def record_run(
 ) -> Recorded:
     """Retrieve, execute and record one run. ``progress``: a rich console for the FU bars (or None)."""
     from executor.record.session import RecordingSession
-    from executor.runner import execute
     from foon.retrieval import METHODS, SEMANTICS, retrieve
 
     if method not in METHODS:
@@ -206,17 +221,7 @@ def record_run(
 
         sinks.append(ProgressSink(progress, max_attempts=config.max_retries + 1))
     try:
-        result = execute(
-            tree,
-            foon=problem.foon,
-            kitchen=problem.kitchen,
-            motions=problem.motions,
-            utensils=problem.utensils,
-            config=config,
-            sinks=sinks,
-            inputs=problem.inputs,
-            run_id=run_id,
-        )
+        result = problem.execute(tree, config, sinks, run_id)
     except BaseException:
         session.abandon()  # close what can be closed; the files keep their .partial names
         raise
