@@ -260,17 +260,27 @@ def test_sigkill_mid_run_leaves_the_finished_fus(tmp_path: Path) -> None:
 
 
 def test_tf_encoder_is_byte_identical_to_the_json_form() -> None:
-    """Fast path == reference path, including resting bodies, -0.0 vs 0.0 and across batches."""
+    """Fast path == reference path: resting bodies left out, -0.0 vs 0.0, across batches and key frames."""
     rng = np.random.default_rng(0)
     names = ("table", 'we"ird %s name', "gripper")
     enc = TfEncoder(names)
-    for batch in range(3):
+    last = None
+    for batch in range(4):
+        if batch == 2:
+            enc.key_frame()
+            last = None
         pos = np.repeat(rng.normal(size=(1, 3, 3)), 5, axis=0)
         pos[2:, 2] += rng.normal(size=(3, 3))  # only the gripper moves after sample 2
-        pos[3, 0, 0] = -0.0 if batch else 0.0
+        pos[3, 0, 0] = -0.0 if batch else 0.0  # and the table at sample 3, back at sample 4
         quat = np.tile([0.0, 0.0, 0.0, 1.0], (5, 3, 1))
         t = np.arange(5, dtype=np.int64) * 20_000_000 + batch * 10**9 + 7
         got = enc.encode(t, pos, quat)
-        want = [_dumps(frame_transforms(names, int(t[k]), pos[k], quat[k])).encode() for k in range(5)]
+        want = []
+        for k in range(5):
+            bits = np.concatenate([pos[k], quat[k]], axis=1).view(np.int64)
+            only = [True] * 3 if last is None else list((bits != last).any(axis=1))
+            last = bits
+            want.append(_dumps(frame_transforms(names, int(t[k]), pos[k], quat[k], only)).encode())
         assert got == want
+        assert [len(json.loads(g)["transforms"]) for g in got] == [3, 0, 1, 2, 2]
         assert json.loads(got[0])["transforms"][1]["child_frame_id"] == names[1]

@@ -203,7 +203,10 @@ def test_demo_runs_the_bundled_example_with_no_arguments(tmp_path: Path, monkeyp
 
 
 def test_sigkill_mid_run_leaves_an_mcap_with_the_finished_fus(tmp_path: Path) -> None:
-    """Kill ``foon run`` once its partial MCAP holds a finished FU; that FU is still readable."""
+    """Kill ``foon run`` once its partial MCAP holds a finished FU; that FU is still readable.
+
+    The run is stopped (SIGSTOP) while the test reads the file, so it cannot finish in between.
+    """
     out = tmp_path / "killed"
     partial = out / f".{L.RUN_MCAP}.partial"
     proc = subprocess.Popen(
@@ -218,8 +221,11 @@ def test_sigkill_mid_run_leaves_an_mcap_with_the_finished_fus(tmp_path: Path) ->
         deadline = time.monotonic() + 120
         while not finished and time.monotonic() < deadline and proc.poll() is None:
             time.sleep(0.02)
+            proc.send_signal(signal.SIGSTOP)  # look at the file while the run stands still
             if partial.exists():
                 finished, _ = recover(partial)
+            if not finished:
+                proc.send_signal(signal.SIGCONT)
     finally:
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)

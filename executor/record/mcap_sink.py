@@ -146,6 +146,8 @@ class McapSink(Recorder):
 
     def on_fu_started(self, ev: FUStarted) -> None:
         self.write(L.TOPIC_FU, ev.sim_ns, self.body(ev))
+        if self._tf is not None:
+            self._tf.key_frame()
 
     def on_fu_attempt(self, ev: FUAttempt) -> None:
         self.now_ns = max(self.now_ns, ev.sim_ns_end)
@@ -170,7 +172,13 @@ class McapSink(Recorder):
         self.log_line("warning", f"replan {ev.number}: {ev.reason}", ev.sim_ns)
 
     def on_pose_batch(self, ev: PoseBatch) -> None:
-        """One ``foxglove.FrameTransforms`` per pose sample: every body's transform from ``world``."""
+        """One ``foxglove.FrameTransforms`` per pose sample, holding the bodies whose pose changed.
+
+        The first sample of the run and the first after each FU start hold every body (a key
+        frame); a body left out of a sample rests where the last message put it, which is how
+        a transform tree reads ``/tf``. A sample where nothing moved is an empty message, so every
+        sample keeps its time.
+        """
         if len(ev.sim_ns) == 0:
             return
         times = ev.sim_ns.tolist()
@@ -179,7 +187,7 @@ class McapSink(Recorder):
                 times, self._tf_encoder().encode(ev.sim_ns, ev.positions, ev.quats_xyzw), strict=True
             ):
                 self.write_encoded(L.TOPIC_TF, t, data)
-        else:  # not JSON numbers: let the encoder say so (NaN), same shape
+        else:  # not JSON numbers: let the encoder say so (NaN), every body, same shape
             self._tf = None
             for k, t in enumerate(times):
                 self.write(
@@ -227,8 +235,15 @@ class McapSink(Recorder):
                 self._stream.close()
 
 
-def frame_transforms(names: Sequence[str], t_ns: int, positions: Any, quats_xyzw: Any) -> dict[str, Any]:
-    """The ``foxglove.FrameTransforms`` message of one pose sample (the reference form)."""
+def frame_transforms(
+    names: Sequence[str],
+    t_ns: int,
+    positions: Any,
+    quats_xyzw: Any,
+    only: Sequence[bool] | None = None,
+) -> dict[str, Any]:
+    """The ``foxglove.FrameTransforms`` message of one pose sample (the reference form): every
+    body's transform from ``world``, or only those where ``only`` is true."""
     ts = foxglove_time(t_ns)
     return {
         "transforms": [
@@ -239,19 +254,21 @@ def frame_transforms(names: Sequence[str], t_ns: int, positions: Any, quats_xyzw
                 "translation": {"x": float(p[0]), "y": float(p[1]), "z": float(p[2])},
                 "rotation": {"x": float(q[0]), "y": float(q[1]), "z": float(q[2]), "w": float(q[3])},
             }
-            for name, p, q in zip(names, positions, quats_xyzw, strict=True)
+            for k, (name, p, q) in enumerate(zip(names, positions, quats_xyzw, strict=True))
+            if only is None or only[k]
         ]
     }
 
 
 class TfEncoder:
-    """Encodes pose samples as :func:`frame_transforms` JSON bytes, fast.
+    """Encodes pose samples as ``/tf`` JSON bytes: per sample, the bodies whose pose changed.
 
-    ``/tf`` is nearly all of a recording's messages and formatting floats is nearly all of their
-    cost, while most bodies rest during most samples. So each body's JSON fragment is kept and
-    re-formatted only when its pose bits change; the rest of the message is filled from fixed
-    templates (names JSON-escaped once, floats as ``repr``, which is what :mod:`json` writes). The
-    output is byte-identical to ``_dumps(frame_transforms(...))`` (tested). Poses must be finite.
+    ``/tf`` is nearly all of a recording's messages, and most bodies rest during most samples.
+    A body is written when its pose bits differ from its previous sample's, and every body in
+    the first sample after construction or :meth:`key_frame`. Floats are formatted as ``repr``
+    (what :mod:`json` writes) into fixed templates (names JSON-escaped once), so the output is
+    byte-identical to ``_dumps(frame_transforms(..., only=changed))`` (tested). Poses must be
+    finite.
     """
 
     _POSE = '"translation":{"x":%r,"y":%r,"z":%r},"rotation":{"x":%r,"y":%r,"z":%r,"w":%r}}'
@@ -264,8 +281,11 @@ class TfEncoder:
             + _dumps(WORLD_FRAME).replace("%", "%%")
             + ',"child_frame_id":'
         )
-        self._tails: list[str] = [""] * len(self.names)
         self._last: np.ndarray | None = None  # (N, 7) bits of the last sample
+
+    def key_frame(self) -> None:
+        """Write every body in the next sample."""
+        self._last = None
 
     def encode(self, sim_ns: np.ndarray, positions: np.ndarray, quats_xyzw: np.ndarray) -> list[bytes]:
         """One message per sample of a batch (``positions`` (T, N, 3), ``quats_xyzw`` (T, N, 4))."""
@@ -273,16 +293,17 @@ class TfEncoder:
         ks_arr, bodies_arr = np.nonzero(changed)  # (sample, body) pairs that moved, sample-major
         fresh = vals[ks_arr, bodies_arr].tolist()  # only those become Python floats
         ks, bodies = ks_arr.tolist(), bodies_arr.tolist()
-        tails, names_json, pose, head = self._tails, self._names_json, self._POSE, self._prefix
+        names_json, pose, head = self._names_json, self._POSE, self._prefix
         out: list[bytes] = []
         j, m = 0, len(ks)
         for k, t in enumerate(sim_ns.tolist()):
-            while j < m and ks[j] == k:
-                i = bodies[j]
-                tails[i] = names_json[i] + pose % tuple(fresh[j])
-                j += 1
-            prefix = head % divmod(t, 1_000_000_000)
-            out.append(('{"transforms":[' + prefix + ("," + prefix).join(tails) + "]}").encode())
+            parts = []
+            if j < m and ks[j] == k:
+                prefix = head % divmod(t, 1_000_000_000)
+                while j < m and ks[j] == k:
+                    parts.append(prefix + names_json[bodies[j]] + pose % tuple(fresh[j]))
+                    j += 1
+            out.append(('{"transforms":[' + ",".join(parts) + "]}").encode())
         return out
 
 

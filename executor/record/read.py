@@ -213,28 +213,37 @@ class Recording:
         return out
 
     def poses(self) -> PoseTrack | None:
-        """Decode the ``/tf`` messages into arrays (None when the recording has none)."""
+        """Decode the ``/tf`` messages into arrays (None when the recording has none).
+
+        A message holds the bodies that moved (see ``McapSink.on_pose_batch``); a body missing
+        from a sample keeps its pose from the sample before, and is NaN before its first message.
+        Bodies are in order of first appearance (the scene's order, from the first key frame).
+        """
         if not self.tf:
             return None
-        names: tuple[str, ...] | None = None
+        index: dict[str, int] = {}
         times = np.empty(len(self.tf), dtype=np.int64)
-        pos: list[list[tuple[float, float, float]]] = []
-        quat: list[list[tuple[float, float, float, float]]] = []
+        ks: list[int] = []
+        bodies: list[int] = []
+        vals: list[tuple[float, ...]] = []
         for k, m in enumerate(self.tf):
-            tfs = _loads(m.data)["transforms"]
-            if names is None:
-                names = tuple(t["child_frame_id"] for t in tfs)
             times[k] = m.log_time
-            pos.append([(t["translation"]["x"], t["translation"]["y"], t["translation"]["z"]) for t in tfs])
-            quat.append(
-                [
-                    (t["rotation"]["x"], t["rotation"]["y"], t["rotation"]["z"], t["rotation"]["w"])
-                    for t in tfs
-                ]
-            )
-        return PoseTrack(
-            names or (), times, np.asarray(pos, dtype=np.float64), np.asarray(quat, dtype=np.float64)
-        )
+            for t in _loads(m.data)["transforms"]:
+                i = index.setdefault(t["child_frame_id"], len(index))
+                p, q = t["translation"], t["rotation"]
+                ks.append(k)
+                bodies.append(i)
+                vals.append((p["x"], p["y"], p["z"], q["x"], q["y"], q["z"], q["w"]))
+        n_t, n_b = len(self.tf), len(index)
+        fresh = np.full((n_t, n_b, 7), np.nan)
+        written = np.zeros((n_t, n_b), dtype=bool)
+        if vals:
+            fresh[ks, bodies] = np.asarray(vals, dtype=np.float64)
+            written[ks, bodies] = True
+        # carry each body's last written pose forward: the sample each entry comes from
+        src = np.maximum.accumulate(np.where(written, np.arange(n_t)[:, None], 0), axis=0)
+        full = fresh[src, np.arange(n_b)[None, :]]
+        return PoseTrack(tuple(index), times, full[..., :3].copy(), full[..., 3:].copy())
 
 
 # -- MCAP -----------------------------------------------------------------------------------------
