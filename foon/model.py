@@ -13,7 +13,7 @@ rules of ``shared/docs/retrieval.md``:
 
 Objects keep their states in the order they were written, including the ``contains`` and ``in``
 states (with their lab IDs), so that a writer can reproduce a file line for line; the
-identity key is computed once, in ``__post_init__``, which makes hashing O(1) after creation.
+identity key is computed once, at construction, which makes hashing O(1) after creation.
 """
 
 from __future__ import annotations
@@ -43,17 +43,19 @@ def motion_base(name: str) -> str:
     return n
 
 
-def _slot_setters(cls: type, *names: str) -> tuple[Any, ...]:
-    """The ``__set__`` of ``cls``'s slot descriptors for ``names``.
+def _draft(cls: type) -> Any:
+    """A plain class with the slot layout of the frozen class ``cls``: how instances are built.
 
-    The frozen classes below set each attribute once, in ``__init__``, through these: the same
-    thing ``object.__setattr__`` does, without its per-call lookup (construction is the hot path
-    of parsing a large FOON).
+    The constructors below fill a draft with ordinary attribute stores (specialised by the
+    interpreter: a few ns each, where ``object.__setattr__`` or a slot descriptor's ``__set__``
+    costs 50-70 ns) and then turn it into an instance of ``cls`` by assigning ``__class__``
+    (allowed between classes of the same layout). The result is an ordinary frozen ``cls``
+    instance; the draft never escapes. Construction is the hot path of parsing a large FOON.
     """
-    return tuple(cls.__dict__[n].__set__ for n in names)
+    return type(f"_{cls.__name__}Draft", (), {"__slots__": cls.__slots__, "__module__": __name__})
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, init=False)
 class State:
     """One ``S`` line: a state name, optionally with an argument.
 
@@ -67,19 +69,21 @@ class State:
     id: int | None = field(default=None, compare=False)
     _key: tuple[str, str, tuple[str, ...]] = field(init=False, repr=False, compare=False)
 
-    def __init__(
-        self, name: str, bracket: str | None = None, args: tuple[str, ...] = (), id: int | None = None
-    ) -> None:
+    def __new__(
+        cls, name: str, bracket: str | None = None, args: tuple[str, ...] = (), id: int | None = None
+    ) -> State:
         name = norm(name)
         args = tuple(map(norm, args)) if args else ()
+        s = _StateDraft()
+        s.name = name
+        s.bracket = bracket
+        s.args = args
+        s.id = id
         # identity key: a list argument is a multiset (sorted); "" stands for "no bracket" so
         # that keys sort without comparing None with a string
-        key = (name, "{", tuple(sorted(args))) if bracket == "{" else (name, bracket or "", args)
-        _st_name(self, name)
-        _st_bracket(self, bracket)
-        _st_args(self, args)
-        _st_id(self, id)
-        _st_key(self, key)
+        s._key = (name, "{", tuple(sorted(args))) if bracket == "{" else (name, bracket or "", args)
+        s.__class__ = cls
+        return s  # type: ignore[no-any-return]
 
     @property
     def key(self) -> tuple[str, str, tuple[str, ...]]:
@@ -94,9 +98,7 @@ class State:
         return self.name
 
 
-_st_name, _st_bracket, _st_args, _st_id, _st_key = _slot_setters(
-    State, "name", "bracket", "args", "id", "_key"
-)
+_StateDraft = _draft(State)
 
 
 ObjectKey = tuple[str, tuple[Any, ...], tuple[str, ...], str | None]
@@ -135,7 +137,7 @@ def state_identity(states: Sequence[State]) -> StatesIdentity:
     return (tuple(others), ingredients, container)
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@dataclass(frozen=True, slots=True, eq=False, init=False)
 class FoonObject:
     """An object node.
 
@@ -152,11 +154,8 @@ class FoonObject:
     _key: ObjectKey = field(init=False, repr=False)
     _hash: int = field(init=False, repr=False)
 
-    # A hand-written __init__ (dataclass keeps it): parsers build thousands of objects, and
-    # computing the identity key in one call is much cheaper than a generated __init__ plus
-    # __post_init__.
-    def __init__(
-        self,
+    def __new__(
+        cls,
         label: str,
         states: tuple[State, ...] = (),
         moving: bool = False,
@@ -164,21 +163,13 @@ class FoonObject:
         marker: int | None = None,
         goal_mark: bool = False,
         identity: StatesIdentity | None = None,
-    ) -> None:
+    ) -> FoonObject:
         """``identity`` may pass ``state_identity(states)`` already computed (parsers cache it)."""
-        label = norm(label)
         if type(states) is not tuple:
             states = tuple(states)
-        others, ingredients, container = identity or state_identity(states)
-        key: ObjectKey = (label, others, ingredients, container)
-        _fo_label(self, label)
-        _fo_states(self, states)
-        _fo_moving(self, moving)
-        _fo_id(self, id)
-        _fo_marker(self, marker)
-        _fo_goal_mark(self, goal_mark)
-        _fo_key(self, key)
-        _fo_hash(self, hash(key))
+        return build_object(
+            norm(label), states, moving, id, marker, goal_mark, identity or state_identity(states)
+        )
 
     # -- identity -------------------------------------------------------------------------
     def __eq__(self, other: object) -> bool:
@@ -260,9 +251,33 @@ class FoonObject:
         return f"FoonObject({self.describe()!r})"
 
 
-_fo_label, _fo_states, _fo_moving, _fo_id, _fo_marker, _fo_goal_mark, _fo_key, _fo_hash = _slot_setters(
-    FoonObject, "label", "states", "moving", "id", "marker", "goal_mark", "_key", "_hash"
-)
+_ObjectDraft = _draft(FoonObject)
+
+
+def build_object(
+    label: str,
+    states: tuple[State, ...],
+    moving: bool,
+    id: int | None,
+    marker: int | None,
+    goal_mark: bool,
+    identity: StatesIdentity,
+) -> FoonObject:
+    """A :class:`FoonObject` from fields already in identity form: ``label`` normalised,
+    ``states`` a tuple and ``identity`` its :func:`state_identity` (what ``FoonObject(...)`` does
+    after normalising; parsers call it directly with cached parts)."""
+    o = _ObjectDraft()
+    o.label = label
+    o.states = states
+    o.moving = moving
+    o.id = id
+    o.marker = marker
+    o.goal_mark = goal_mark
+    others, ingredients, container = identity
+    o._key = key = (label, others, ingredients, container)
+    o._hash = hash(key)
+    o.__class__ = FoonObject
+    return o  # type: ignore[no-any-return]
 
 
 def parse_state_text(text: str) -> State:
@@ -307,25 +322,28 @@ class Motion:
         return hash(self._base)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, init=False)
 class SourceRef:
     """Where a unit was read: file and the line of its first ``O`` line."""
 
     path: str
     line: int
 
-    def __init__(self, path: str, line: int) -> None:
-        _sr_path(self, path)
-        _sr_line(self, line)
+    def __new__(cls, path: str, line: int) -> SourceRef:
+        r = _SourceDraft()
+        r.path = path
+        r.line = line
+        r.__class__ = cls
+        return r  # type: ignore[no-any-return]
 
 
-_sr_path, _sr_line = _slot_setters(SourceRef, "path", "line")
+_SourceDraft = _draft(SourceRef)
 
 
 _hash_of = attrgetter("_hash")
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+@dataclass(frozen=True, slots=True, eq=False, init=False)
 class FunctionalUnit:
     """Input objects → one motion → output objects."""
 
@@ -336,32 +354,34 @@ class FunctionalUnit:
     _key: tuple[Any, ...] = field(init=False, repr=False)
     _hash: int = field(init=False, repr=False)
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         inputs: tuple[FoonObject, ...],
         motion: Motion,
         outputs: tuple[FoonObject, ...],
         source: SourceRef | None = None,
-    ) -> None:
+    ) -> FunctionalUnit:
         if type(inputs) is not tuple:
             inputs = tuple(inputs)
         if type(outputs) is not tuple:
             outputs = tuple(outputs)
+        u = _UnitDraft()
+        u.inputs = inputs
+        u.motion = motion
+        u.outputs = outputs
+        u.source = source
         # a multiset signature of each side (size and sum of object hashes): equal multisets give
         # equal keys; the rare equal key of different multisets is settled in __eq__
-        key = (
+        u._key = key = (
             motion._base,
             len(inputs),
             sum(map(_hash_of, inputs)),
             len(outputs),
             sum(map(_hash_of, outputs)),
         )
-        _fu_inputs(self, inputs)
-        _fu_motion(self, motion)
-        _fu_outputs(self, outputs)
-        _fu_source(self, source)
-        _fu_key(self, key)
-        _fu_hash(self, hash(key))
+        u._hash = hash(key)
+        u.__class__ = cls
+        return u  # type: ignore[no-any-return]
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, FunctionalUnit):
@@ -386,6 +406,4 @@ class FunctionalUnit:
         return f"FunctionalUnit({self.describe()!r})"
 
 
-_fu_inputs, _fu_motion, _fu_outputs, _fu_source, _fu_key, _fu_hash = _slot_setters(
-    FunctionalUnit, "inputs", "motion", "outputs", "source", "_key", "_hash"
-)
+_UnitDraft = _draft(FunctionalUnit)
