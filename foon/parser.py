@@ -29,13 +29,23 @@ Unambiguous variants are normalised silently: ``assumed``/``Assume`` → ``Assum
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from foon.errors import Diagnostic, FoonError
 from foon.gc_pause import paused_gc
-from foon.model import FoonObject, FunctionalUnit, Motion, SourceRef, State, StatesIdentity, state_identity
+from foon.model import (
+    FoonObject,
+    FunctionalUnit,
+    Motion,
+    SourceRef,
+    State,
+    StatesIdentity,
+    build_object,
+    norm,
+    state_identity,
+)
 
 COURSE, SEED, LAB = "course", "seed", "lab"
 _DIALECTS = (COURSE, SEED, LAB)
@@ -89,7 +99,7 @@ def _parse_flag(text: str) -> bool | None:
     return None
 
 
-# Cached parse of one O line: label, moving, id, marker, goal mark, problems (message,
+# Cached parse of one O line: label (normalised), moving, id, marker, goal mark, problems (message,
 # severity), dialect level, fatal.
 _Head = tuple[str, bool, int | None, int | None, bool, tuple[tuple[str, str], ...], int, bool]
 # Cached parse of one S line (raw text): state or None, problems, dialect level. A blank or
@@ -102,7 +112,7 @@ def _parse_head(head: str) -> _Head:
     if head[:2] == "O\t" and "\t" not in head[2:] and "!" not in head:  # the course form
         label = head[2:].strip()
         if label:
-            return (label, False, None, None, False, (), 0, False)
+            return (norm(label), False, None, None, False, (), 0, False)
     problems: list[tuple[str, str]] = []
     fields = _split(head)
     ok, oid = _node_id(fields[0], "O")
@@ -155,44 +165,34 @@ def _parse_head(head: str) -> _Head:
         else:
             problems.append((f"bad category marker {m!r} (expected a number)", _ERROR))
             fatal = True
-    return (label, moving, oid, marker, goal, tuple(problems), level, fatal)
+    return (norm(label), moving, oid, marker, goal, tuple(problems), level, fatal)
 
 
 # Cached parse of the S lines of a block (their text): states, their identity part, problems
-# (offset from the O line, message, text, severity), dialect level, fatal.
-_Body = tuple[tuple[State, ...], StatesIdentity, tuple[_Problem, ...], int, bool]
+# (offset from the O line, message, text, severity), fatal. (The dialect level is noted when
+# each S line is first parsed.)
+_Body = tuple[tuple[State, ...], StatesIdentity, tuple[_Problem, ...], bool]
 
 
-def _parse_body(body: str, state_cache: dict[str, _StateHit]) -> _Body:
-    """Parse the lines of a block after its ``O`` line."""
-    if "\n" not in body:  # one state line: the usual case (the caller caches it as a body)
-        hit = state_cache.get(body) or _parse_state(body)
-        if hit[0] is not None and not hit[1]:
-            sts = (hit[0],)
-            return sts, state_identity(sts), (), hit[2], False
+def _parse_body(lines: list[str], state_of: Callable[[str], _StateHit]) -> _Body:
+    """Parse the lines of a block after its ``O`` line (``state_of``: the cached line parse)."""
     problems: list[_Problem] = []
     states: list[State] = []
-    level = 0
     fatal = False
-    for off, line in enumerate(body.split("\n"), 1):
-        hit = state_cache.get(line)
-        if hit is None:
-            hit = state_cache[line] = _parse_state(line)
-        st, found, lvl = hit
+    for off, line in enumerate(lines, 1):
+        st, found, _ = state_of(line)
         if found:
             for msg, sev in found:
                 problems.append((off, msg, line.strip(), sev))
         if st is None:
             fatal = fatal or bool(found)
             continue
-        if lvl > level:
-            level = lvl
         states.append(st)
     sts = tuple(states)
-    return sts, state_identity(sts), tuple(problems), level, fatal
+    return sts, state_identity(sts), tuple(problems), fatal
 
 
-_NO_BODY: _Body = ((), state_identity(()), (), 0, False)
+_NO_BODY: _Body = ((), state_identity(()), (), False)
 _NO_PROBLEMS: tuple[_Problem, ...] = ()
 
 
@@ -374,6 +374,7 @@ class _Parser:
         self.bad: dict[str, tuple[FoonObject | None, list[_Problem]]] = {}  # blocks with problems
         self.motions: dict[str, tuple[Motion | None, list[_Problem], int]] = {}
         self.states: dict[str, _StateHit] = {}
+        self.good_states: dict[str, State] = {}  # S lines without problems
         self.heads: dict[str, _Head] = {}
         self.bodies: dict[str, _Body] = {}
         self.good: dict[str, FoonObject] = {}  # blocks without problems (the fast path's cache)
@@ -396,13 +397,13 @@ class _Parser:
         h = self.heads.get(head) or self.head(head)
         b = (self.bodies.get(body) or self.body(body)) if nl else _NO_BODY
         if not h[5] and not b[2]:  # neither part has a problem
-            obj = self.good[key] = FoonObject(h[0], b[0], h[1], h[2], h[3], h[4], b[1])
+            obj = self.good[key] = build_object(h[0], b[0], h[1], h[2], h[3], h[4], b[1])
             if h[3] is not None:
                 self.marked.add(key)
             return obj
         if key not in self.bad:
             label, moving, oid, marker, goal, found, _, fatal = h
-            states, identity, body_problems, _, body_fatal = b
+            states, identity, body_problems, body_fatal = b
             problems: list[_Problem] = [(0, msg, "O" + head, sev) for msg, sev in found]
             problems.extend(body_problems)
             kept = (
@@ -422,10 +423,30 @@ class _Parser:
 
     def body(self, body: str) -> _Body:
         """Parse and cache the ``S`` lines of a block."""
-        b = self.bodies[body] = _parse_body(body, self.states)
-        if b[3] > self.level:
-            self.level = b[3]
+        lines = body.split("\n")
+        good = self.good_states.get
+        states = tuple(map(good, lines))
+        if not all(states):  # a line seen for the first time, or one with a problem
+            for line in lines:
+                if line not in self.states:
+                    self.state(line)
+            states = tuple(map(good, lines))
+        if all(states):
+            b = self.bodies[body] = (states, state_identity(states), _NO_PROBLEMS, False)
+        else:
+            b = self.bodies[body] = _parse_body(lines, self.state)
         return b
+
+    def state(self, line: str) -> _StateHit:
+        """Parse and cache an ``S`` line (or any line inside a block)."""
+        hit = self.states.get(line)
+        if hit is None:
+            hit = self.states[line] = _parse_state(line)
+            if hit[2] > self.level:
+                self.level = hit[2]
+            if hit[0] is not None and not hit[1]:
+                self.good_states[line] = hit[0]
+        return hit
 
     def block(self, key: str) -> tuple[FoonObject | None, Sequence[_Problem]]:
         """(object or None, problems) of block ``key``."""
