@@ -53,6 +53,7 @@ _DIALECTS = (COURSE, SEED, LAB)
 AGENTS = {"robot": "Robot", "human": "Human"}
 ASSUMED = "Assumed"
 _FAST = frozenset("OSM#/")
+_CHUNK = 1 << 20  # characters of text split into units at a time
 
 
 def _no_brackets(text: str) -> bool:
@@ -373,8 +374,8 @@ class _Parser:
         self.diags: list[Diagnostic] = []
         self.bad: dict[str, tuple[FoonObject | None, list[_Problem]]] = {}  # blocks with problems
         self.motions: dict[str, tuple[Motion | None, list[_Problem], int]] = {}
-        self.states: dict[str, _StateHit] = {}
         self.good_states: dict[str, State] = {}  # S lines without problems
+        self.bad_states: dict[str, _StateHit] = {}  # other lines inside blocks (problems, comments)
         self.heads: dict[str, _Head] = {}
         self.bodies: dict[str, _Body] = {}
         self.good: dict[str, FoonObject] = {}  # blocks without problems (the fast path's cache)
@@ -428,8 +429,7 @@ class _Parser:
         states = tuple(map(good, lines))
         if not all(states):  # a line seen for the first time, or one with a problem
             for line in lines:
-                if line not in self.states:
-                    self.state(line)
+                self.state(line)
             states = tuple(map(good, lines))
         if all(states):
             b = self.bodies[body] = (states, state_identity(states), _NO_PROBLEMS, False)
@@ -439,13 +439,18 @@ class _Parser:
 
     def state(self, line: str) -> _StateHit:
         """Parse and cache an ``S`` line (or any line inside a block)."""
-        hit = self.states.get(line)
+        st = self.good_states.get(line)
+        if st is not None:
+            return st, (), 0  # (its level was noted when it was parsed)
+        hit = self.bad_states.get(line)
         if hit is None:
-            hit = self.states[line] = _parse_state(line)
+            hit = _parse_state(line)
             if hit[2] > self.level:
                 self.level = hit[2]
             if hit[0] is not None and not hit[1]:
                 self.good_states[line] = hit[0]
+            else:
+                self.bad_states[line] = hit
         return hit
 
     def block(self, key: str) -> tuple[FoonObject | None, Sequence[_Problem]]:
@@ -482,14 +487,38 @@ class _Parser:
         return bad
 
     # -- whole text ---------------------------------------------------------------------------
-    def text(self, text: str) -> None:
+    def text(self, text: str, chunk: int = _CHUNK) -> None:
+        """Read a whole text, ``chunk`` characters at a time (cut at ``//`` separator lines).
+
+        Cutting at a separator line changes nothing for either reader (a unit never spans it), and
+        it keeps only one chunk's parts alive at a time instead of a copy of the whole text split
+        into a million strings.
+        """
         if "\r" in text:
             text = text.replace("\r\n", "\n").replace("\r", "\n")
-        text = "\n" + text.rstrip("\n")  # trailing blank lines are ignorable; "\n" starts line 1
+        end = len(text)
+        while end and text[end - 1] == "\n":  # trailing blank lines are ignorable
+            end -= 1
+        start = 0
+        base = 0  # lines before the chunk
+        while True:
+            cut = text.find("\n//\n", start + chunk, end) if end - start > chunk else -1
+            stop = end if cut < 0 else cut
+            # every line of a chunk starts with "\n": the first chunk is given one, and a later one
+            # starts with the newline that ends its separator line
+            piece = "\n" + text[:stop] if start == 0 else text[start:stop]
+            self.chunk(piece, base)
+            if cut < 0:
+                return
+            base += piece.count("\n") + 1  # the chunk's lines and the separator line
+            start = cut + 3
+
+    def chunk(self, text: str, base: int) -> None:
+        """Read ``text`` (each line preceded by ``"\n"``) whose first line is line ``base + 1``."""
         parts = text.split("\n//")
         # every part after the first must start where its separator line ended
         if any(p and p[0] != "\n" for p in parts[1:]):
-            self.lines_slow(text.split("\n")[1:], 1)
+            self.lines_slow(text.split("\n")[1:], base + 1)
             return
         # Fast path, per unit: C-level splits and dict lookups. A part qualifies when every line
         # starts with O, S or M, its first line is an O line, it has one M line followed by an O
@@ -510,7 +539,6 @@ class _Parser:
         path = self.path
         unit = FunctionalUnit
         ref = SourceRef
-        base = 0  # newlines of the text before the current part
         for i, p in enumerate(parts):
             n = p.count("\n")
             if (
@@ -695,9 +723,12 @@ def read_text(path: str | Path) -> str:
 
 def parse_bytes(data: bytes, path: str = "<bytes>") -> ParseResult:
     """Parse the bytes of a FOON file (what :func:`parse_file` does after reading it)."""
-    res = parse_text(decode_text(data, path), path)
+    return _nonempty(parse_text(decode_text(data, path), path))
+
+
+def _nonempty(res: ParseResult) -> ParseResult:
     if not res.units and not res.diagnostics:
-        raise FoonError("no functional units in file", path)
+        raise FoonError("no functional units in file", res.path)
     return res
 
 
@@ -705,4 +736,6 @@ def parse_file(path: str | Path) -> ParseResult:
     """Parse one FOON file. ``FoonError`` for a directory, a missing/unreadable or empty file, binary data."""
     from foon.examples import display_path
 
-    return parse_bytes(read_bytes(path), display_path(path))
+    name = display_path(path)
+    # the file's bytes are freed once decoded (a large file is not held twice while parsing)
+    return _nonempty(parse_text(decode_text(read_bytes(path), name), name))
