@@ -1,5 +1,8 @@
 """The JSON Schemas of the MCAP channels: one file per schema name in the repository's ``schemas/``.
 
+An installed wheel carries the same files as the package ``foon_schemas`` (see ``pyproject.toml``);
+a source checkout reads them from ``schemas/`` directly.
+
 Each file is self-contained (draft 2020-12, versioned ``$id``) and is registered in the MCAP byte
 for byte, so a reader can validate a recording from the file alone.
 """
@@ -15,7 +18,18 @@ from jsonschema import Draft202012Validator
 
 from foon.errors import FoonError
 
-SCHEMA_DIR = Path(__file__).resolve().parents[2] / "schemas"
+
+def _schema_dir() -> Path:
+    """The installed ``foon_schemas`` (a wheel, or an editable install), else the checkout's."""
+    from importlib.util import find_spec
+
+    spec = find_spec("foon_schemas")
+    if spec is not None and spec.submodule_search_locations:
+        return Path(next(iter(spec.submodule_search_locations)))
+    return Path(__file__).resolve().parents[2] / "schemas"
+
+
+SCHEMA_DIR = _schema_dir()
 SCHEMA_ENCODING = "jsonschema"
 
 
