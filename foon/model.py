@@ -365,23 +365,7 @@ class FunctionalUnit:
             inputs = tuple(inputs)
         if type(outputs) is not tuple:
             outputs = tuple(outputs)
-        u = _UnitDraft()
-        u.inputs = inputs
-        u.motion = motion
-        u.outputs = outputs
-        u.source = source
-        # a multiset signature of each side (size and sum of object hashes): equal multisets give
-        # equal keys; the rare equal key of different multisets is settled in __eq__
-        u._key = key = (
-            motion._base,
-            len(inputs),
-            sum(map(_hash_of, inputs)),
-            len(outputs),
-            sum(map(_hash_of, outputs)),
-        )
-        u._hash = hash(key)
-        u.__class__ = cls
-        return u  # type: ignore[no-any-return]
+        return build_unit(inputs, motion, outputs, source)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, FunctionalUnit):
@@ -407,3 +391,27 @@ class FunctionalUnit:
 
 
 _UnitDraft = _draft(FunctionalUnit)
+
+
+def build_unit(
+    inputs: tuple[FoonObject, ...], motion: Motion, outputs: tuple[FoonObject, ...], source: SourceRef | None
+) -> FunctionalUnit:
+    """A :class:`FunctionalUnit` from input and output tuples (what ``FunctionalUnit(...)`` does
+    after making them tuples; parsers call it directly)."""
+    u = _UnitDraft()
+    u.inputs = inputs
+    u.motion = motion
+    u.outputs = outputs
+    u.source = source
+    # a multiset signature of each side (size and sum of object hashes): equal multisets give
+    # equal keys; the rare equal key of different multisets is settled in __eq__
+    u._key = key = (
+        motion._base,
+        len(inputs),
+        sum(map(_hash_of, inputs)),
+        len(outputs),
+        sum(map(_hash_of, outputs)),
+    )
+    u._hash = hash(key)
+    u.__class__ = FunctionalUnit
+    return u  # type: ignore[no-any-return]

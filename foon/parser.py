@@ -43,6 +43,7 @@ from foon.model import (
     State,
     StatesIdentity,
     build_object,
+    build_unit,
     norm,
     state_identity,
 )
@@ -424,6 +425,15 @@ class _Parser:
 
     def body(self, body: str) -> _Body:
         """Parse and cache the ``S`` lines of a block."""
+        if "\n" not in body:  # one S line: the usual block
+            st = self.good_states.get(body)
+            if st is None:
+                self.state(body)
+                st = self.good_states.get(body)
+            if st is not None:
+                sts = (st,)
+                b = self.bodies[body] = (sts, state_identity(sts), _NO_PROBLEMS, False)
+                return b
         lines = body.split("\n")
         good = self.good_states.get
         states = tuple(map(good, lines))
@@ -537,7 +547,7 @@ class _Parser:
         good_motion = self.good_motion
         units = self.units
         path = self.path
-        unit = FunctionalUnit
+        unit = build_unit
         ref = SourceRef
         for i, p in enumerate(parts):
             n = p.count("\n")
@@ -547,18 +557,20 @@ class _Parser:
                 and ((i and plain_tail) or p.count("\nO") + p.count("\nS") + p.count("\nM") == n)
             ):
                 ins, sep, rest = p.partition("\nM")
-                mtail, _, outs = rest.partition("\n")
-                if sep and outs[:1] == "O" and "\nM" not in outs:
+                # the M line, then the output blocks (no M line: rest and so sep are empty)
+                mtail, sep, outs = rest.partition("\nO")
+                if sep and "\n" not in mtail and "\nM" not in outs:
                     motion = motions(mtail) or good_motion(mtail)
                     ok = motion is not None
-                    in_keys = ins[2:].split("\nO")
+                    in_keys = ins.split("\nO")
+                    del in_keys[0]  # the empty text before the first O line
                     inputs = tuple(map(good, in_keys))
                     if not all(inputs):  # first sight of a block (or a defect): parse and cache it
                         inputs = tuple(map(good_block, in_keys))
                         ok = ok and all(inputs)
                     if marked and not marked.isdisjoint(in_keys):
                         ok = False  # a category marker on an input: diagnosed line by line
-                    out_keys = outs[1:].split("\nO")
+                    out_keys = outs.split("\nO")
                     outputs = tuple(map(good, out_keys))
                     if not all(outputs):
                         outputs = tuple(map(good_block, out_keys))
