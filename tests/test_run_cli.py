@@ -20,6 +20,7 @@ from record_events import recover
 from rerun.chunk import RrdReader
 
 from executor.record import layout as L
+from executor.record.read import read_rrd
 from foon.cli import main
 
 BIN = Path(sys.executable).parent
@@ -202,8 +203,9 @@ def test_demo_runs_the_bundled_example_with_no_arguments(tmp_path: Path, monkeyp
         assert (tmp_path / "recordings" / "demo" / d / L.RUN_RRD).is_file()
 
 
-def test_sigkill_mid_run_leaves_an_mcap_with_the_finished_fus(tmp_path: Path) -> None:
-    """Kill ``foon run`` once its partial MCAP holds a finished FU; that FU is still readable.
+def test_sigkill_mid_run_leaves_recordings_with_the_finished_fus(tmp_path: Path) -> None:
+    """Kill ``foon run`` once its partial MCAP holds two finished FUs: the MCAP and the .rrd (no
+    footer) still give every FU finished before the kill.
 
     The run is stopped (SIGSTOP) while the test reads the file, so it cannot finish in between.
     """
@@ -219,24 +221,29 @@ def test_sigkill_mid_run_leaves_an_mcap_with_the_finished_fus(tmp_path: Path) ->
     finished: list[dict] = []
     try:
         deadline = time.monotonic() + 120
-        while not finished and time.monotonic() < deadline and proc.poll() is None:
+        while len(finished) < 2 and time.monotonic() < deadline and proc.poll() is None:
             time.sleep(0.02)
             proc.send_signal(signal.SIGSTOP)  # look at the file while the run stands still
             if partial.exists():
                 finished, _ = recover(partial)
-            if not finished:
+            if len(finished) < 2:
                 proc.send_signal(signal.SIGCONT)
     finally:
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)
-    if proc.returncode != -signal.SIGKILL:
-        pytest.skip("the run finished before it could be killed")
-    assert finished, "no finished FU was readable while the run went on"
+    assert proc.returncode == -signal.SIGKILL, "the run finished before it could be killed"
+    assert len(finished) >= 2, "no two finished FUs were readable while the run went on"
     got, truncated = recover(partial)
     assert truncated
     assert len(got) >= len(finished) and got[: len(finished)] == finished
     assert [d["index"] for d in got] == list(range(len(got)))
     assert not (out / L.RUN_MCAP).exists() and not (out / L.RUN_SUMMARY).exists()
+    # the .rrd is flushed at the end of each FU, after the MCAP sink has written it
+    rrd = read_rrd(out / f".{L.RUN_RRD}.partial")
+    assert rrd.error is not None and "no footer" in rrd.error
+    rows = [(f.index, f.outcome) for f in rrd.fus()]
+    assert len(rows) >= len(finished) - 1
+    assert rows == [(d["index"], d["outcome"]) for d in got[: len(rows)]]
 
 
 @pytest.mark.dataset

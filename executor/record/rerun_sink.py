@@ -16,9 +16,10 @@ equal with ``rerun rrd compare --unordered``. Entity paths are :mod:`executor.re
 * ``run``: run header and summary (TextDocument + AnyValues).
 
 The per-FU rows (FU rows, current FU, attempts, state lines and lanes, timings) and the poses
-are buffered and sent on :meth:`RerunSink.close`, one ``send_columns`` per entity (a ``log``
-call costs ~0.2 ms, several per FU); the scene, the task tree, log lines, camera frames and the
-run header/summary are logged as they happen.
+are buffered and sent when the FU finishes, one ``send_columns`` per entity (a ``log`` call
+costs ~0.2 ms, several per FU), and flushed to the file: a killed run leaves a ``.rrd`` without
+footer that still holds every finished FU. The scene, the task tree, log lines, camera frames
+and the run header/summary are logged as they happen.
 """
 
 from __future__ import annotations
@@ -236,6 +237,8 @@ class RerunSink(Recorder):
             timing["wall_s"] = ev.wall_s
         for key, value in timing.items():
             self.later(f"{L.ENTITY_TIMING}/{key}", step, ev.sim_ns, (rr.Scalars, {"scalars": float(value)}))
+        self._send_buffered()
+        self.rec.flush()  # the FU is in the file: a killed run keeps every finished FU
 
     def on_state_transition(self, ev: StateTransition) -> None:
         self.step = max(self.step, ev.step)
@@ -259,11 +262,11 @@ class RerunSink(Recorder):
         )
 
     def on_pose_batch(self, ev: PoseBatch) -> None:
-        """Buffer, per body, the samples where it moved; :meth:`close` sends them as columns.
+        """Buffer, per body, the samples where it moved; sent as columns when the FU finishes.
 
         Rerun shows the latest transform at any time, so a resting body's repeated poses add
-        nothing. One ``send_columns`` per body for the whole run (instead of one per body and
-        batch, or a ``log`` per sample) keeps the sink's cost small next to the simulation.
+        nothing. One ``send_columns`` per body and FU (instead of one per body and batch, or a
+        ``log`` per sample) keeps the sink's cost small next to the simulation.
         """
         if len(ev.sim_ns) == 0:
             return
@@ -278,7 +281,7 @@ class RerunSink(Recorder):
 
     def later(self, entity: str, step: int, sim_ns: int, *parts: tuple[Any, dict[str, Any]]) -> None:
         """Buffer one row at ``entity`` — ``(archetype, fields)`` parts, the same archetypes for
-        every row of an entity — to be sent with the others on close."""
+        every row of an entity — to be sent with the others when the FU finishes."""
         self._later.setdefault(entity, []).append((int(step), int(sim_ns), parts))
 
     def _send_buffered(self) -> None:
