@@ -4,8 +4,9 @@ Each figure is the median (and minimum) of repeated runs of ``foon.loading.load_
 (wall clock; "cpu" is the process CPU time, steadier when other jobs share the machine):
 read, decode, parse, merge with duplicate removal, and build the producer index (``consumers``
 and the vocabularies are built on first use, not timed here).
-Synthetic FOONs come from ``benchmarks/synth.py`` (generated once per size, not timed). "max RSS"
-is the process's peak resident memory so far (generating a synthetic FOON counts too), in MB.
+Synthetic FOONs come from ``benchmarks/synth.py``, generated once per size in a child process (not
+timed, and the generator's own garbage does not sit in the heap the loader then works in). "max
+RSS" is this process's peak resident memory so far, in MB.
 
     python benchmarks/bench_parse.py                  # course FOON + 10k, 100k, 1M units
     python benchmarks/bench_parse.py --sizes 10000 100000 --json
@@ -18,6 +19,7 @@ import json
 import os
 import resource
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -26,11 +28,10 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from synth import generate
-
 from foon.loading import load_foon
 
 REPO = Path(__file__).resolve().parents[1]
+SYNTH = Path(__file__).resolve().parent / "synth.py"
 DATA_DIR = Path(os.environ.get("FOON_DATA_DIR", REPO.parent / "shared" / "foon-data"))
 
 
@@ -56,6 +57,7 @@ def time_load(path: Path, repeats: int) -> dict[str, Any]:
         "median_ms": statistics.median(times) * 1e3,
         "min_ms": min(times) * 1e3,
         "cpu_median_ms": statistics.median(cpu) * 1e3,
+        "cpu_min_ms": min(cpu) * 1e3,
         "us_per_unit": statistics.median(times) * 1e6 / max(1, stats["units_read"]),
         "max_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     }
@@ -81,22 +83,39 @@ def main(argv: list[str] | None = None) -> int:
         print(f"(course FOON not found at {course}; set FOON_DATA_DIR)", file=sys.stderr)
     with tempfile.TemporaryDirectory() as tmp:
         for n in args.sizes:
-            text, _, _ = generate(n, args.seed)
-            path = Path(tmp) / f"synth-{n}.txt"
-            path.write_text(text)
-            del text
+            out = Path(tmp) / str(n)
+            subprocess.run(
+                [sys.executable, str(SYNTH), str(n), "--seed", str(args.seed), "--out", str(out)],
+                check=True,
+                stdout=subprocess.DEVNULL,
+            )
+            path = out / "foon.txt"
             rows.append({"case": f"synthetic {n:,}", **time_load(path, args.repeats or default_repeats(n))})
             path.unlink()
 
     if args.json:
         print(json.dumps({"python": sys.version.split()[0], "cpus": os.cpu_count(), "rows": rows}, indent=2))
         return 0
-    head = ("case", "units", "objects", "runs", "median ms", "min ms", "cpu ms", "µs/unit", "max RSS")
+    head = (
+        "case",
+        "units",
+        "objects",
+        "runs",
+        "median ms",
+        "min ms",
+        "cpu med ms",
+        "cpu min ms",
+        "µs/unit",
+        "max RSS",
+    )
     print(f"{head[0]:<20} {head[1]:>10} {head[2]:>10} {head[3]:>5} " + " ".join(f"{h:>10}" for h in head[4:]))
     for r in rows:
         print(
             f"{r['case']:<20} {r['units']:>10,} {r['objects']:>10,} {r['repeats']:>5} "
-            + " ".join(f"{r[k]:>10.{d}f}" for k, d in (("median_ms", 1), ("min_ms", 1), ("cpu_median_ms", 1)))
+            + " ".join(
+                f"{r[k]:>10.{d}f}"
+                for k, d in (("median_ms", 1), ("min_ms", 1), ("cpu_median_ms", 1), ("cpu_min_ms", 1))
+            )
             + f" {r['us_per_unit']:>10.2f} {r['max_rss_mb']:>10.0f}"
         )
     print(

@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 from operator import attrgetter
+from typing import Any
 
 from foon.errors import Diagnostic
 from foon.model import FoonObject, FunctionalUnit
@@ -34,23 +35,23 @@ def _index(
     first (an int key, no Python-level ``__hash__``); only one instance per group is then hashed.
     Instances that are equal objects (the same identity written differently) are merged.
     """
-    by_instance: dict[int, list[int]] = {}
-    first: dict[int, FoonObject] = {}
+    # id(object) -> [object, unit index, ...]: the object rides along in the first slot
+    by_instance: dict[int, list[Any]] = {}
     get = by_instance.get
     for i, u in enumerate(units):
         for o in side(u):
             k = id(o)
             lst = get(k)
             if lst is None:
-                by_instance[k] = [i]
-                first[k] = o
+                by_instance[k] = [o, i]
             elif lst[-1] != i:  # an object listed twice is indexed once per unit
                 lst.append(i)
     out: dict[FoonObject, tuple[int, ...]] = {}
-    for k, lst in by_instance.items():
-        o = first[k]
+    for lst in by_instance.values():
+        o = lst[0]
         if skip_bare and not o.states:  # a bare tool (no states) produces nothing
             continue
+        del lst[0]
         have = out.get(o)
         out[o] = tuple(lst) if have is None else tuple(sorted({*have, *lst}))
     return out
