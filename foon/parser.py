@@ -198,22 +198,29 @@ _NO_BODY: _Body = ((), state_identity(()), (), False)
 _NO_PROBLEMS: tuple[_Problem, ...] = ()
 
 
+# The common S line forms in one match: "S TAB name", "S TAB name TAB {a,b}", "S TAB name TAB [x]"
+# (spaces around the argument allowed, no brackets or extra tabs); anything else is read field by field.
+_S_LINE = re.compile(
+    r"S\t([^\t{}\[\]]*)"  # the name
+    r"(?:\t[^\S\t]*(?:\{([^\t{}\[\]]*)\}|\[([^\t{}\[\]]*)\])[^\S\t]*)?"  # TAB {list} or TAB [object]
+).fullmatch
+
+
 def _parse_state(line: str) -> _StateHit:
     """One line of an object block → (state or None, problems, dialect level); cacheable."""
-    if line[:2] == "S\t":  # the common forms, read with the fewest steps
-        name, tab, arg = line[2:].partition("\t")
+    m = _S_LINE(line)
+    if m is not None:
+        name, items, one = m.groups()
         name = name.strip()
-        if name and _no_brackets(name) and "\t" not in arg:
-            if not tab:
+        if name:
+            if items is not None:
+                args = items.split(",")
+                if "" not in map(str.strip, args):
+                    return State(name, "{", tuple(args)), (), 0
+            elif one is None:
                 return State(name), (), 0
-            arg = arg.strip()
-            inner = arg[1:-1]
-            if arg[:1] == "{" and arg[-1:] == "}" and _no_brackets(inner) and inner.strip():
-                items = inner.split(",")
-                if "" not in map(str.strip, items):
-                    return State(name, "{", tuple(items)), (), 0
-            elif arg[:1] == "[" and arg[-1:] == "]" and _no_brackets(inner) and inner.strip():
-                return State(name, "[", (inner,)), (), 0
+            elif one.strip():
+                return State(name, "[", (one,)), (), 0
     st, problems = _parse_state_line(line.strip())
     return st, problems, 2 if st is not None and st.id is not None else 0
 
