@@ -47,13 +47,16 @@ def _index(
             elif lst[-1] != i:  # an object listed twice is indexed once per unit
                 lst.append(i)
     out: dict[FoonObject, tuple[int, ...]] = {}
+    setdefault = out.setdefault  # one __hash__ per object
     for lst in by_instance.values():
         o = lst[0]
         if skip_bare and not o.states:  # a bare tool (no states) produces nothing
             continue
         del lst[0]
-        have = out.get(o)
-        out[o] = tuple(lst) if have is None else tuple(sorted({*have, *lst}))
+        t = tuple(lst)
+        have = setdefault(o, t)
+        if have is not t:
+            out[o] = tuple(sorted({*have, *t}))
     return out
 
 
