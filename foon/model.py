@@ -29,10 +29,15 @@ CONTAINS = "contains"
 IN = "in"
 
 
-@lru_cache(maxsize=1 << 18)  # names recur across a whole FOON (a 1M-unit one has ~100k)
-def norm(text: str) -> str:
+def norm_text(text: str) -> str:
     """Identity form of a label, state or motion name: trimmed, inner spaces folded, lower-cased."""
     return " ".join(text.split()).lower()
+
+
+@lru_cache(maxsize=1 << 18)  # names recur across a whole FOON (a 1M-unit one has ~250k)
+def norm(text: str) -> str:
+    """:func:`norm_text`, cached (parsers keep a cache of their own per file, see ``foon.parser``)."""
+    return norm_text(text)
 
 
 def motion_base(name: str) -> str:
@@ -72,18 +77,7 @@ class State:
     def __new__(
         cls, name: str, bracket: str | None = None, args: tuple[str, ...] = (), id: int | None = None
     ) -> State:
-        name = norm(name)
-        args = tuple(map(norm, args)) if args else ()
-        s = _StateDraft()
-        s.name = name
-        s.bracket = bracket
-        s.args = args
-        s.id = id
-        # identity key: a list argument is a multiset (sorted); "" stands for "no bracket" so
-        # that keys sort without comparing None with a string
-        s._key = (name, "{", tuple(sorted(args))) if bracket == "{" else (name, bracket or "", args)
-        s.__class__ = cls
-        return s  # type: ignore[no-any-return]
+        return build_state(norm(name), bracket, tuple(map(norm, args)) if args else (), id)
 
     @property
     def key(self) -> tuple[str, str, tuple[str, ...]]:
@@ -99,6 +93,21 @@ class State:
 
 
 _StateDraft = _draft(State)
+
+
+def build_state(name: str, bracket: str | None, args: tuple[str, ...], id: int | None) -> State:
+    """A :class:`State` from a name and arguments already normalised (what ``State(...)`` does
+    after normalising them; parsers call it directly)."""
+    s = _StateDraft()
+    s.name = name
+    s.bracket = bracket
+    s.args = args
+    s.id = id
+    # identity key: a list argument is a multiset (sorted); "" stands for "no bracket" so that
+    # keys sort without comparing None with a string
+    s._key = (name, "{", tuple(sorted(args))) if bracket == "{" else (name, bracket or "", args)
+    s.__class__ = State
+    return s  # type: ignore[no-any-return]
 
 
 ObjectKey = tuple[str, tuple[Any, ...], tuple[str, ...], str | None]

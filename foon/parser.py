@@ -43,8 +43,10 @@ from foon.model import (
     State,
     StatesIdentity,
     build_object,
+    build_state,
     build_unit,
     norm,
+    norm_text,
     state_identity,
 )
 
@@ -109,7 +111,7 @@ _Head = tuple[str, bool, int | None, int | None, bool, tuple[tuple[str, str], ..
 _StateHit = tuple[State | None, tuple[tuple[str, str], ...], int]
 
 
-def _parse_head(head: str) -> _Head:
+def _parse_head(head: str, norm: Callable[[str], str] = norm) -> _Head:
     """Parse an ``O`` line (see the module docstring for what is an error)."""
     if head[:2] == "O\t" and "\t" not in head[2:] and "!" not in head:  # the course form
         label = head[2:].strip()
@@ -206,8 +208,10 @@ _S_LINE = re.compile(
 ).fullmatch
 
 
-def _parse_state(line: str) -> _StateHit:
-    """One line of an object block → (state or None, problems, dialect level); cacheable."""
+def _parse_state(line: str, norm: Callable[[str], str] = norm) -> _StateHit:
+    """One line of an object block → (state or None, problems, dialect level); cacheable.
+
+    ``norm`` normalises names (a parser passes its per-file cache)."""
     m = _S_LINE(line)
     if m is not None:
         name, items, one = m.groups()
@@ -216,11 +220,11 @@ def _parse_state(line: str) -> _StateHit:
             if items is not None:
                 args = items.split(",")
                 if "" not in map(str.strip, args):
-                    return State(name, "{", tuple(args)), (), 0
+                    return build_state(norm(name), "{", tuple(map(norm, args)), None), (), 0
             elif one is None:
-                return State(name), (), 0
+                return build_state(norm(name), None, (), None), (), 0
             elif one.strip():
-                return State(name, "[", (one,)), (), 0
+                return build_state(norm(name), "[", (norm(one),), None), (), 0
     st, problems = _parse_state_line(line.strip())
     return st, problems, 2 if st is not None and st.id is not None else 0
 
@@ -353,6 +357,15 @@ def _parse_motion(line: str) -> tuple[Motion | None, list[_Problem], int]:
     return Motion(name, id=mid, start=start, end=end, agent=agent, rate=rate), problems, level
 
 
+class _Names(dict[str, str]):
+    """Normalised names read in one file: a plain dict lookup for a repeat (cheaper than the
+    process-wide LRU cache of :func:`~foon.model.norm` at scale), dropped with the parser."""
+
+    def __missing__(self, text: str) -> str:
+        n = self[text] = norm_text(text)
+        return n
+
+
 class _Unit:
     """The unit being read on the line-by-line path: its blocks, motion, and whether it is dropped."""
 
@@ -383,6 +396,7 @@ class _Parser:
         self.bad: dict[str, tuple[FoonObject | None, list[_Problem]]] = {}  # blocks with problems
         self.motions: dict[str, tuple[Motion | None, list[_Problem], int]] = {}
         self.good_states: dict[str, State] = {}  # S lines without problems
+        self.norm = _Names().__getitem__
         self.bad_states: dict[str, _StateHit] = {}  # other lines inside blocks (problems, comments)
         self.heads: dict[str, _Head] = {}
         self.bodies: dict[str, _Body] = {}
@@ -425,7 +439,7 @@ class _Parser:
 
     def head(self, head: str) -> _Head:
         """Parse and cache an ``O`` line (given without its ``O``)."""
-        h = self.heads[head] = _parse_head("O" + head)
+        h = self.heads[head] = _parse_head("O" + head, self.norm)
         if h[6] > self.level:
             self.level = h[6]
         return h
@@ -461,7 +475,7 @@ class _Parser:
             return st, (), 0  # (its level was noted when it was parsed)
         hit = self.bad_states.get(line)
         if hit is None:
-            hit = _parse_state(line)
+            hit = _parse_state(line, self.norm)
             if hit[2] > self.level:
                 self.level = hit[2]
             if hit[0] is not None and not hit[1]:
