@@ -447,11 +447,8 @@ class _Parser:
     def body(self, body: str) -> _Body:
         """Parse and cache the ``S`` lines of a block."""
         if "\n" not in body:  # one S line: the usual block
-            st = self.good_states.get(body)
-            if st is None:
-                self.state(body)
-                st = self.good_states.get(body)
-            if st is not None:
+            st, found, _ = self.state(body)
+            if st is not None and not found:
                 sts = (st,)
                 b = self.bodies[body] = (sts, state_identity(sts), _NO_PROBLEMS, False)
                 return b
