@@ -114,9 +114,16 @@ def _dedup(ids: list[int]) -> tuple[int, ...]:
 
 
 def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
-    """One pass over the units; every object is hashed once per occurrence, the rest is ints."""
+    """One pass over the units; every object is hashed once per occurrence, the rest is ints.
+
+    What the pass asks of an object (its label, whether it has states, whether it is a utensil
+    holding one item) is looked up once per distinct object, in lists indexed by object id.
+    """
     obj_id: dict[FoonObject, int] = {}
     objects: list[FoonObject] = []
+    label_of: list[str] = []
+    has_states: list[bool] = []
+    holds_one: list[bool] = []  # a utensil with exactly one ingredient (the utensil rule's case)
     get = obj_id.get
     # The parser shares one instance per distinct object, so most lookups go by identity (an
     # int) and only the first sighting of each instance pays for the object's own hash.
@@ -132,6 +139,9 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
                 if i is None:
                     i = obj_id[o] = len(objects)
                     objects.append(o)
+                    label_of.append(o.label)
+                    has_states.append(bool(o.states))
+                    holds_one.append(o.label in utensils and len(o.ingredients) == 1)
                 by_identity[id(o)] = i
             out.append(i)
         return out
@@ -149,7 +159,7 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
         out_ids = ids_of(outs_o)
         ins = _dedup(in_ids)
         inputs.append(ins)
-        if utensils and any(o.label in utensils for o in ins_o):
+        if utensils and any(holds_one[i] for i in in_ids):
             skip = {i for i, o in zip(in_ids, ins_o, strict=True) if _utensil_skipped(o, ins_o, utensils)}
             ex = tuple(i for i in ins if i not in skip)
             explored.append(ex)
@@ -157,11 +167,11 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
         else:
             explored.append(ins)
             needs.append(ins)
-        made = _dedup([i for i, o in zip(out_ids, outs_o, strict=True) if o.states])  # bare: nothing
+        made = _dedup([i for i in out_ids if has_states[i]])  # a bare tool produces nothing
         outputs.append(made)
         adds.append(_dedup(out_ids))
-        out_labels = {o.label for o in outs_o}
-        consumed.append(_dedup([i for i, o in zip(in_ids, ins_o, strict=True) if o.label in out_labels]))
+        out_labels = {label_of[i] for i in out_ids}
+        consumed.append(_dedup([i for i in in_ids if label_of[i] in out_labels]))
         for o in made:
             prod.setdefault(o, []).append(ui)
     n = len(objects)
