@@ -15,7 +15,6 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from functools import cached_property
 from operator import attrgetter
-from typing import Any
 
 from foon.errors import Diagnostic
 from foon.model import FoonObject, FunctionalUnit
@@ -31,32 +30,28 @@ def _index(
 ) -> dict[FoonObject, tuple[int, ...]]:
     """``object → indexes of the units listing it on ``side```` (each unit once, in unit order).
 
-    Parsers share one instance per distinct object block, so occurrences are grouped by instance
-    first (an int key, no Python-level ``__hash__``); only one instance per group is then hashed.
-    Instances that are equal objects (the same identity written differently) are merged.
+    One dict keyed by the objects (their hash is cached, so a lookup is cheap): a first producer
+    is stored as a 1-tuple; an object with more producers collects them in a list on the side,
+    made a tuple at the end (linear however many units list the same object).
     """
-    # id(object) -> [object, unit index, ...]: the object rides along in the first slot
-    by_instance: dict[int, list[Any]] = {}
-    get = by_instance.get
+    out: dict[FoonObject, tuple[int, ...]] = {}
+    more: dict[FoonObject, list[int]] = {}
+    get = out.get
     for i, u in enumerate(units):
         for o in side(u):
-            k = id(o)
-            lst = get(k)
-            if lst is None:
-                by_instance[k] = [o, i]
-            elif lst[-1] != i:  # an object listed twice is indexed once per unit
-                lst.append(i)
-    out: dict[FoonObject, tuple[int, ...]] = {}
-    setdefault = out.setdefault  # one __hash__ per object
-    for lst in by_instance.values():
-        o = lst[0]
-        if skip_bare and not o.states:  # a bare tool (no states) produces nothing
-            continue
-        del lst[0]
-        t = tuple(lst)
-        have = setdefault(o, t)
-        if have is not t:
-            out[o] = tuple(sorted({*have, *t}))
+            have = get(o)
+            if have is None:
+                if skip_bare and not o.states:  # a bare tool (no states) produces nothing
+                    continue
+                out[o] = (i,)
+            elif have[-1] != i:  # an object listed twice is indexed once per unit
+                lst = more.get(o)
+                if lst is None:
+                    more[o] = [have[0], i]
+                elif lst[-1] != i:
+                    lst.append(i)
+    for o, lst in more.items():
+        out[o] = tuple(lst)
     return out
 
 
