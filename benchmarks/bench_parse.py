@@ -10,6 +10,7 @@ RSS" is this process's peak resident memory so far, in MB.
 
     python benchmarks/bench_parse.py                  # course FOON + 10k, 100k, 1M units
     python benchmarks/bench_parse.py --sizes 10000 100000 --json
+    python benchmarks/bench_parse.py --floor          # where the course FOON's load time goes
 """
 
 from __future__ import annotations
@@ -28,7 +29,11 @@ from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from foon.gc_pause import paused_gc
 from foon.loading import load_foon
+from foon.model import SourceRef, build_object, build_state, build_unit
+from foon.parser import _Parser, parse_text, read_text
+from foon.universal import Foon
 
 REPO = Path(__file__).resolve().parents[1]
 SYNTH = Path(__file__).resolve().parent / "synth.py"
@@ -67,16 +72,85 @@ def default_repeats(n: int) -> int:
     return 21 if n <= 5_000 else 7 if n <= 20_000 else 3 if n <= 200_000 else 1
 
 
+def best_cpu_ms(fn: Any, repeats: int) -> float:
+    """Minimum process CPU time of ``fn()`` over ``repeats`` runs, GC paused (as while loading)."""
+    times = []
+    for _ in range(repeats):
+        with paused_gc():
+            c0 = time.process_time()
+            out = fn()
+            times.append(time.process_time() - c0)
+        del out
+    return min(times) * 1e3
+
+
+def floor(path: Path, repeats: int) -> list[tuple[str, float]]:
+    """Where a load's time goes: the constructions alone (from fields pre-extracted from a parse,
+    through the same builders the parser calls), the string work alone (splits and cache lookups
+    on warm caches, no construction), the full parse, and merge + index."""
+    text = read_text(path)
+    name = str(path)
+    warm = _Parser(name)
+    warm.text(text)
+    states = [(s.name, s.bracket, s.args, s.id) for s in warm.good_states.values()]
+    objects = [
+        (o.label, o.states, o.moving, o.id, o.marker, o.goal_mark, o.key[1:]) for o in warm.good.values()
+    ]
+    units = [(u.inputs, u.motion, u.outputs, u.source.line if u.source else 0) for u in warm.units]
+
+    def construct() -> tuple[Any, ...]:
+        return (
+            [build_state(*a) for a in states],
+            [build_object(*a) for a in objects],
+            [build_unit(i, m, o, SourceRef(name, line)) for i, m, o, line in units],
+        )
+
+    good = warm.good.get
+    motions = warm.good_motions.get
+
+    def strings() -> int:  # the fast path's splits and lookups, results discarded
+        n = 0
+        for start in range(0, len(text), 1 << 20):
+            for p in ("\n" + text[start : start + (1 << 20)]).split("\n//"):
+                ins, _, rest = p.partition("\nM")
+                mtail, _, outs = rest.partition("\nO")
+                keys = ins.split("\nO")
+                del keys[0]
+                n += all(map(good, keys)) + all(map(good, outs.split("\nO"))) + (motions(mtail) is None)
+        return n
+
+    def parse() -> Any:
+        return parse_text(text, name)
+
+    res = parse_text(text, name)
+    return [
+        (
+            f"construct {len(states):,} states, {len(objects):,} objects, {len(units):,} units",
+            best_cpu_ms(construct, repeats),
+        ),
+        ("splits and cache lookups (warm caches)", best_cpu_ms(strings, repeats)),
+        ("parse (cold caches, all of the above)", best_cpu_ms(parse, repeats)),
+        ("merge + producers index", best_cpu_ms(lambda: Foon.from_units(res.units), repeats)),
+        ("load_foon (read, parse, merge, index)", best_cpu_ms(lambda: load_foon([path]), repeats)),
+    ]
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--sizes", type=int, nargs="*", default=[10_000, 100_000, 1_000_000])
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--repeats", type=int, default=0, help="runs per case (default: by size)")
     p.add_argument("--json", action="store_true")
+    p.add_argument("--floor", action="store_true", help="break the course FOON's load down (CPU ms)")
     args = p.parse_args(argv)
 
-    rows: list[dict[str, Any]] = []
     course = DATA_DIR / "course" / "FOON.txt"
+    if args.floor:
+        for what, ms in floor(course, args.repeats or 31):
+            print(f"{what:<60} {ms:8.1f} ms (best CPU time)")
+        return 0
+
+    rows: list[dict[str, Any]] = []
     if course.is_file():
         rows.append({"case": "course FOON.txt", **time_load(course, args.repeats or 21)})
     else:
