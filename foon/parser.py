@@ -4,14 +4,16 @@ The format is fixed by ``shared/docs/foon-format.md``. A unit is the text betwee
 separator lines: object blocks (an ``O`` line and its ``S`` lines) as inputs, one ``M`` line,
 object blocks as outputs.
 
-Reading: the whole text is split once at the separator lines. A unit made only of plain
-``O``/``S``/``M`` lines is read with C-level splits and cache lookups: an object block is parsed
-once per distinct text (from the cached parses of its ``O`` line and of its ``S`` lines), an ``M``
-line once per distinct line, so the course universal FOON, where blocks repeat, needs one object
-construction per distinct block (4,362 for 11,628 blocks). Any other unit (comments,
-blank lines, leading spaces, a defect) goes to the line-by-line reader, the reference
-(:func:`parse_text_slow` runs it alone), which reports every diagnostic with its line. Both share
-the parsers and caches of blocks and lines; the tests check they give the same result.
+Reading: the text is split at the separator lines, about a megabyte at a time (chunks cut at
+separator lines, so that a large file is not held a second time as a list of unit texts). A unit
+made only of plain ``O``/``S``/``M`` lines is read with C-level splits and cache lookups: an object
+block is parsed once per distinct text (from the cached parses of its ``O`` line and of its ``S``
+lines, names normalised through a per-file dict), an ``M`` line once per distinct line, so the
+course universal FOON, where blocks repeat, needs one object construction per distinct block
+(4,361 for 11,628 blocks). Any other unit (comments, blank lines, leading spaces, a defect) goes
+to the line-by-line reader, the reference (:func:`parse_text_slow` runs it alone), which reports
+every diagnostic with its line. Both share the parsers and caches of blocks and lines; the tests
+check they give the same result. The caches live as long as the parse of one file.
 
 Defects (see the spec) become :class:`~foon.errors.Diagnostic` records:
 
@@ -418,7 +420,21 @@ class _Parser:
             return obj
         head, nl, body = key.partition("\n")
         h = self.heads.get(head) or self.head(head)
-        b = (self.bodies.get(body) or self.body(body)) if nl else _NO_BODY
+        if not nl:
+            b = _NO_BODY
+        elif "\n" in body:
+            b = self.bodies.get(body) or self.body(body)
+        else:  # one S line, the usual block: its clean parse is not cached a second time as a body
+            st = self.good_states.get(body)
+            if st is None:
+                st, found, _ = self.state(body)
+                if found:
+                    st = None
+            if st is not None:
+                sts = (st,)
+                b = (sts, state_identity(sts), _NO_PROBLEMS, False)
+            else:
+                b = self.bodies.get(body) or self.body(body)
         if not h[5] and not b[2]:  # neither part has a problem
             obj = self.good[key] = build_object(h[0], b[0], h[1], h[2], h[3], h[4], b[1])
             if h[3] is not None:
@@ -446,12 +462,6 @@ class _Parser:
 
     def body(self, body: str) -> _Body:
         """Parse and cache the ``S`` lines of a block."""
-        if "\n" not in body:  # one S line: the usual block
-            st, found, _ = self.state(body)
-            if st is not None and not found:
-                sts = (st,)
-                b = self.bodies[body] = (sts, state_identity(sts), _NO_PROBLEMS, False)
-                return b
         lines = body.split("\n")
         good = self.good_states.get
         states = tuple(map(good, lines))
