@@ -360,7 +360,6 @@ class FunctionalUnit:
     motion: Motion
     outputs: tuple[FoonObject, ...]
     source: SourceRef | None = None
-    _key: tuple[Any, ...] = field(init=False, repr=False)
     _hash: int = field(init=False, repr=False)
 
     def __new__(
@@ -379,9 +378,14 @@ class FunctionalUnit:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, FunctionalUnit):
             return NotImplemented
-        if self._hash != other._hash or self._key != other._key:
+        if (
+            self._hash != other._hash
+            or self.motion._base != other.motion._base
+            or len(self.inputs) != len(other.inputs)
+            or len(self.outputs) != len(other.outputs)
+        ):
             return False
-        # hashes of objects may collide: confirm on the full keys (as multisets; keys hold None
+        # hashes may collide: confirm on the objects' full keys (as multisets; keys hold None
         # containers, so they are counted rather than sorted)
         return Counter(o._key for o in self.inputs) == Counter(o._key for o in other.inputs) and Counter(
             o._key for o in self.outputs
@@ -412,15 +416,11 @@ def build_unit(
     u.motion = motion
     u.outputs = outputs
     u.source = source
-    # a multiset signature of each side (size and sum of object hashes): equal multisets give
-    # equal keys; the rare equal key of different multisets is settled in __eq__
-    u._key = key = (
-        motion._base,
-        len(inputs),
-        sum(map(_hash_of, inputs)),
-        len(outputs),
-        sum(map(_hash_of, outputs)),
+    # the hash of a multiset signature of each side (size and sum of object hashes): equal
+    # multisets give equal hashes; __eq__ settles the rare collision (the signature is not kept:
+    # a million units would hold a million tuples and sums for it)
+    u._hash = hash(
+        (motion._base, len(inputs), sum(map(_hash_of, inputs)), len(outputs), sum(map(_hash_of, outputs)))
     )
-    u._hash = hash(key)
     u.__class__ = FunctionalUnit
     return u  # type: ignore[no-any-return]
