@@ -103,9 +103,14 @@ def build_state(name: str, bracket: str | None, args: tuple[str, ...], id: int |
     s.bracket = bracket
     s.args = args
     s.id = id
-    # identity key: a list argument is a multiset (sorted); "" stands for "no bracket" so that
-    # keys sort without comparing None with a string
-    s._key = (name, "{", tuple(sorted(args))) if bracket == "{" else (name, bracket or "", args)
+    # identity key: a list argument is a multiset (sorted; the arguments themselves when they are
+    # written sorted, one tuple fewer); "" stands for "no bracket" so that keys sort without
+    # comparing None with a string
+    if bracket == "{":
+        ordered = tuple(sorted(args))
+        s._key = (name, "{", args if ordered == args else ordered)
+    else:
+        s._key = (name, bracket or "", args)
     s.__class__ = State
     return s  # type: ignore[no-any-return]
 
