@@ -128,3 +128,11 @@ def test_rrd_from_the_rerun_sink_reads_back(tmp_path: Path, wall_clock: bool) ->
         assert len(f.transitions) == n_st
     assert rec.header is not None and rec.header["seed"] == 5
     assert rec.summary is not None and rec.summary["fus_executed"] == len(fins)
+
+
+def test_the_readers_message_opcode_is_mcaps() -> None:
+    from mcap.opcode import Opcode
+
+    from executor.record import read
+
+    assert read._OP_MESSAGE == Opcode.MESSAGE

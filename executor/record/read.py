@@ -391,28 +391,29 @@ class _McapPass:
             self.complete = False
 
     def message(self, cid: int, seq: int, log_time: int, data: bytes) -> None:
+        """Take one message (the hot path: ``/tf`` first, records made with ``tuple.__new__``)."""
         topic, sname = self.channels[cid]
         pos = self.count
-        self.count += 1
+        self.count = pos + 1
         self.per_channel[cid] = self.per_channel.get(cid, 0) + 1
         self.topics.append(topic)
         raw = None
         if self.keep_raw:
-            raw = RawMessage(topic, sname, log_time, seq, data, pos)
+            raw = _new_raw(RawMessage, (topic, sname, log_time, seq, data, pos))
             self.order.append(raw)
-        if topic in EVENT_TOPICS:
+        if topic == _TF:
+            self.tf.append(raw or _new_raw(RawMessage, (topic, sname, log_time, seq, data, pos)))
+        elif topic in EVENT_TOPICS:
             self.events.append(_loads(data))
             self.times.append(log_time)
             self.positions.append(pos)
-        elif topic == L.TOPIC_TIMING:
+        elif topic == _TIMING:
             self.timings.append(_loads(data))
         else:
-            raw = raw or RawMessage(topic, sname, log_time, seq, data, pos)
-            if topic == L.TOPIC_TF:
-                self.tf.append(raw)
-            elif topic == L.TOPIC_LOG:
+            raw = raw or _new_raw(RawMessage, (topic, sname, log_time, seq, data, pos))
+            if topic == _LOG:
                 self.logs.append(raw)
-            elif topic == L.TOPIC_CAMERA:
+            elif topic == _CAMERA:
                 self.camera.append(raw)
 
     def chunk(self, chunk: Any) -> None:
@@ -427,19 +428,24 @@ class _McapPass:
         self.chunk_no += 1
         index: dict[int, list[tuple[int, int]]] = {}
         off = 0
-        unpack = _MSG_HEAD.unpack_from
+        unpack, head, u64 = _MSG_HEAD.unpack_from, _MSG_HEAD.size, _U64.unpack_from
+        message, verify, in_index = self.message, self.verify, index.get
         while off < size:
             op = data[off]
-            (length,) = _U64.unpack_from(data, off + 1)
+            (length,) = u64(data, off + 1)
             body = off + 9
             end = body + length
             if end > size:
                 raise ValueError(f"record overruns chunk {self.chunk_no}")
-            if op == Opcode.MESSAGE:
+            if op == _OP_MESSAGE:
                 cid, seq, log_time, _publish = unpack(data, body)
-                self.message(cid, seq, log_time, data[body + _MSG_HEAD.size : end])
-                if self.verify:
-                    index.setdefault(cid, []).append((log_time, off))
+                message(cid, seq, log_time, data[body + head : end])
+                if verify:
+                    entries = in_index(cid)
+                    if entries is None:
+                        index[cid] = [(log_time, off)]
+                    else:
+                        entries.append((log_time, off))
             elif op == Opcode.CHANNEL:
                 ch = Channel.read(ReadDataStream(io.BytesIO(data[body:end])))
                 self.channels[ch.id] = (ch.topic, self.schema_names.get(ch.schema_id, ""))
@@ -541,6 +547,9 @@ _FOOTER_LEN = 1 + 8 + 8 + 8 + 4  # opcode, length, summary_start, summary_offset
 _U64 = struct.Struct("<Q")
 _U32 = struct.Struct("<I")
 _MSG_HEAD = struct.Struct("<HIQQ")  # channel id, sequence, log time, publish time
+_OP_MESSAGE = 0x05  # mcap.opcode.Opcode.MESSAGE, as a plain int for the chunk loop
+_new_raw = tuple.__new__  # RawMessage without the named tuple's Python-level __new__
+_TF, _TIMING, _LOG, _CAMERA = L.TOPIC_TF, L.TOPIC_TIMING, L.TOPIC_LOG, L.TOPIC_CAMERA
 _INDEX_HEAD = struct.Struct("<HI")  # message index: channel id, entries' length in bytes
 _INDEX_ENTRY = struct.Struct("<QQ")  # message index entry: log time, offset in the chunk's records
 
