@@ -90,6 +90,10 @@ def overhead(problem, tree, config, repeat: int) -> dict:
             "overhead": r / b - 1,
             "bare_median_s": statistics.median(x[i] for x in bare),
             "recorded_median_s": statistics.median(x[i] for x in rec),
+            # each recorded run against the bare run just before it: robust to load that changes
+            "overhead_paired_median": statistics.median(
+                y[i] / x[i] - 1 for x, y in zip(bare, rec, strict=True)
+            ),
         }
     return out
 
@@ -227,7 +231,8 @@ def main() -> None:
         print(
             f"[overhead {clock}] {o['fus']} FUs, {o['sim_s']:.1f} s sim: bare {c['bare_s'] * 1e3:.0f} ms, "
             f"recorded {c['recorded_s'] * 1e3:.0f} ms (best of {args.repeat}) -> {c['overhead'] * 100:+.1f}% "
-            f"(medians {c['bare_median_s'] * 1e3:.0f} / {c['recorded_median_s'] * 1e3:.0f} ms)"
+            f"(medians {c['bare_median_s'] * 1e3:.0f} / {c['recorded_median_s'] * 1e3:.0f} ms; "
+            f"paired median {c['overhead_paired_median'] * 100:+.1f}%)"
         )
 
     ls = ListSink()

@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import orjson
 import pytest
 from jsonschema import Draft202012Validator
 from mcap.exceptions import McapError
@@ -21,7 +22,7 @@ from record_events import finished_motions, make_events, recover
 
 from executor.events import FUFinished
 from executor.record import layout as L
-from executor.record.mcap_sink import McapSink, TfEncoder, _dumps, frame_transforms
+from executor.record.mcap_sink import McapSink, TfEncoder, frame_transforms
 from executor.record.schemas import SCHEMA_DIR, load_schema, schema_bytes
 
 RERUN = Path(sys.executable).parent / "rerun"
@@ -280,7 +281,7 @@ def test_tf_encoder_is_byte_identical_to_the_json_form() -> None:
             bits = np.concatenate([pos[k], quat[k]], axis=1).view(np.int64)
             only = [True] * 3 if last is None else list((bits != last).any(axis=1))
             last = bits
-            want.append(_dumps(frame_transforms(names, int(t[k]), pos[k], quat[k], only)).encode())
+            want.append(orjson.dumps(frame_transforms(names, int(t[k]), pos[k], quat[k], only)))
         assert got == want
         assert [len(json.loads(g)["transforms"]) for g in got] == [3, 0, 1, 2, 2]
         assert json.loads(got[0])["transforms"][1]["child_frame_id"] == names[1]

@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
+import orjson
 from mcap.writer import CompressionType, Writer
 
 from executor.events import (
@@ -265,21 +266,21 @@ class TfEncoder:
 
     ``/tf`` is nearly all of a recording's messages, and most bodies rest during most samples.
     A body is written when its pose bits differ from its previous sample's, and every body in
-    the first sample after construction or :meth:`key_frame`. Floats are formatted as ``repr``
-    (what :mod:`json` writes) into fixed templates (names JSON-escaped once), so the output is
-    byte-identical to ``_dumps(frame_transforms(..., only=changed))`` (tested). Poses must be
-    finite.
+    the first sample after construction or :meth:`key_frame`. The floats of a whole batch are
+    formatted by one ``orjson.dumps`` of the array (shortest round-trip form) and put into fixed
+    templates (names JSON-escaped once), so the output is byte-identical to
+    ``orjson.dumps(frame_transforms(..., only=changed))`` (tested). Poses must be finite.
     """
 
-    _POSE = '"translation":{"x":%r,"y":%r,"z":%r},"rotation":{"x":%r,"y":%r,"z":%r,"w":%r}}'
+    _POSE = b'"translation":{"x":%b,"y":%b,"z":%b},"rotation":{"x":%b,"y":%b,"z":%b,"w":%b}}'
 
     def __init__(self, names: Sequence[str]) -> None:
         self.names = tuple(names)
-        self._names_json = [_dumps(n) + "," for n in self.names]
+        self._names_json = [orjson.dumps(n) + b"," for n in self.names]
         self._prefix = (
-            '{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":'
-            + _dumps(WORLD_FRAME).replace("%", "%%")
-            + ',"child_frame_id":'
+            b'{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":'
+            + orjson.dumps(WORLD_FRAME).replace(b"%", b"%%")
+            + b',"child_frame_id":'
         )
         self._last: np.ndarray | None = None  # (N, 7) bits of the last sample
 
@@ -291,9 +292,12 @@ class TfEncoder:
         """One message per sample of a batch (``positions`` (T, N, 3), ``quats_xyzw`` (T, N, 4))."""
         vals, changed, self._last = pose_changes(self._last, positions, quats_xyzw)
         ks_arr, bodies_arr = np.nonzero(changed)  # (sample, body) pairs that moved, sample-major
-        fresh = vals[ks_arr, bodies_arr].tolist()  # only those become Python floats
+        fresh = np.ascontiguousarray(vals[ks_arr, bodies_arr], dtype=np.float64).ravel()
+        nums = orjson.dumps(fresh, option=orjson.OPT_SERIALIZE_NUMPY)[1:-1].split(b",") if len(fresh) else []
+        pose = self._POSE
+        tails = [pose % tuple(nums[i : i + 7]) for i in range(0, len(nums), 7)]
         ks, bodies = ks_arr.tolist(), bodies_arr.tolist()
-        names_json, pose, head = self._names_json, self._POSE, self._prefix
+        names_json, head = self._names_json, self._prefix
         out: list[bytes] = []
         j, m = 0, len(ks)
         for k, t in enumerate(sim_ns.tolist()):
@@ -301,9 +305,9 @@ class TfEncoder:
             if j < m and ks[j] == k:
                 prefix = head % divmod(t, 1_000_000_000)
                 while j < m and ks[j] == k:
-                    parts.append(prefix + names_json[bodies[j]] + pose % tuple(fresh[j]))
+                    parts.append(prefix + names_json[bodies[j]] + tails[j])
                     j += 1
-            out.append(('{"transforms":[' + ",".join(parts) + "]}").encode())
+            out.append(b'{"transforms":[' + b",".join(parts) + b"]}")
         return out
 
 
