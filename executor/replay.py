@@ -192,8 +192,11 @@ def to_rrd(rec: Recording, out: str | Path) -> Path:
     try:
         for ev in events_from_recording(rec):
             sink.handle(ev)
-    finally:
+    except BaseException:
         sink.close()
+        tmp.unlink(missing_ok=True)  # nothing half-written is left behind
+        raise
+    sink.close()
     os.replace(tmp, dst)
     return dst
 

@@ -277,3 +277,24 @@ def test_schema_that_does_not_compile_fails_schema(golden: Path, tmp_path: Path,
     fails = failed([bad])
     assert set(fails) == {"schema"}
     assert fails["schema"].startswith("the recording's schema 'foxglove.Log' does not compile: ")
+
+
+def test_a_broken_pose_message_is_a_one_line_error_for_replay(
+    golden: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Audit names the bad /tf message; ``replay --to-rrd``, which needs the poses, exits 2 with one line."""
+
+    def drop_rotation(ms: list[RawMessage]) -> list[RawMessage]:
+        k = next(i for i, m in enumerate(ms) if m.topic == L.TOPIC_TF and body(m)["transforms"])
+        d = body(ms[k])
+        del d["transforms"][0]["rotation"]
+        ms[k] = with_body(ms[k], d)
+        return ms
+
+    bad = rewrite(tmp_path / "bad.mcap", drop_rotation)
+    assert "rotation" in failed([bad])["schema"]
+    out = tmp_path / "out.rrd"
+    assert main(["replay", str(bad), "--to-rrd", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "/tf message" in err[0] and "FrameTransforms" in err[0], err
+    assert not out.exists() and list(tmp_path.glob(".out.rrd*")) == []

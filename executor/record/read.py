@@ -228,12 +228,18 @@ class Recording:
         vals: list[tuple[float, ...]] = []
         for k, m in enumerate(self.tf):
             times[k] = m.log_time
-            for t in _loads(m.data)["transforms"]:
-                i = index.setdefault(t["child_frame_id"], len(index))
-                p, q = t["translation"], t["rotation"]
-                ks.append(k)
-                bodies.append(i)
-                vals.append((p["x"], p["y"], p["z"], q["x"], q["y"], q["z"], q["w"]))
+            try:
+                for t in _loads(m.data)["transforms"]:
+                    i = index.setdefault(t["child_frame_id"], len(index))
+                    p, q = t["translation"], t["rotation"]
+                    ks.append(k)
+                    bodies.append(i)
+                    vals.append((p["x"], p["y"], p["z"], q["x"], q["y"], q["z"], q["w"]))
+            except (ValueError, KeyError, TypeError) as e:  # orjson.JSONDecodeError is a ValueError
+                what = f"{type(e).__name__}: {e}"
+                raise FoonError(
+                    f"{L.TOPIC_TF} message {m.sequence} is not a FrameTransforms ({what})", self.path
+                ) from None
         n_t, n_b = len(self.tf), len(index)
         fresh = np.full((n_t, n_b, 7), np.nan)
         written = np.zeros((n_t, n_b), dtype=bool)
