@@ -229,6 +229,26 @@ def test_strict_refuses_when_the_only_bowl_is_used_up() -> None:
     assert "breaks at step 1, pour: bowl (empty) was used up by an earlier step" in s.check.message
 
 
+def test_ids_finds_a_goal_no_order_can_make_with_one_search(monkeypatch: pytest.MonkeyPatch) -> None:
+    """No plan fits the cone's size, so none fits any smaller depth: ids does not deepen for it."""
+    from foon.retrieval.engine import StrictSearch
+
+    bounds: list[int] = []
+    run = StrictSearch.run
+
+    def counting(self: StrictSearch, goal: int, bound: int) -> list[int] | None:
+        bounds.append(bound)
+        return run(self, goal, bound)
+
+    monkeypatch.setattr(StrictSearch, "run", counting)
+    s = retrieve(BOWLS, obj("g"), kitchen("bowl:empty", "flour", "sugar"), "ids", "strict")
+    assert s.units == () and "no executable order" in s.check.message
+    assert len(bounds) == 1
+    bounds.clear()  # a goal that can be made: one search at the cone's size, then deepening
+    t = retrieve(DEEP, obj("g"), kitchen("k", "k2"), "ids", "strict")
+    assert order(DEEP, t.units) == [3] and bounds[0] > 1 and bounds[1:] == [1]
+
+
 # -- optimal ---------------------------------------------------------------------------------------
 OPT = make_foon(
     fu(["a"], "m1", ["g"]),  # 0: 0.5 in one step
