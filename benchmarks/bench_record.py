@@ -34,22 +34,20 @@ from executor.runner import RunConfig
 
 
 def load(goal_label: str):
-    from executor.commands.run import load_problem
-    from foon import examples
-    from foon.companions import load_goals
-    from foon.retrieval import retrieve
+    import foon
 
-    problem = load_problem([], None, kitchen=None, motions=None, utensils=None, goals=None)
-    goal = next((g for g in load_goals(examples.GOALS) if g.label == goal_label), None)
+    base = foon.load_problem()
+    goal = next((g for g in base.goals if g.label == goal_label), None)
     if goal is None:
         sys.exit(f"no bundled goal {goal_label!r}")
-    problem = dataclasses.replace(problem, goal=goal)
-    tree = retrieve(problem.foon, goal, problem.kitchen, "h1", "strict", problem.motions, problem.utensils)
-    return problem, tree
+    problem = base.with_goal(goal)
+    return problem, foon.retrieve(problem, "h1", "strict")
 
 
 def run(problem, tree, config, sinks):
-    return problem.execute(tree, config, sinks, "bench")
+    from executor.runs import execute_with
+
+    return execute_with(tree, problem, config, sinks, "bench")
 
 
 def timed(fn):

@@ -35,9 +35,9 @@ from pathlib import Path
 import orjson
 from mcap.reader import make_reader
 
-from executor.audit import audit_mcap, compiled_validators
-from executor.record.read import read_mcap
-from executor.replay import timeline
+from executor.offline.audit import audit_mcap, compiled_validators
+from executor.offline.replay import timeline
+from executor.read import read_mcap
 
 REPO = Path(__file__).resolve().parents[1]
 

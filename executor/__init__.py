@@ -1,1 +1,94 @@
-"""Execute FOON task trees in a headless MuJoCo scene and record every step."""
+"""executor: run FOON task trees in a headless MuJoCo scene, record every step, read the files back.
+
+The public API, flat::
+
+    import foon, executor
+    p = foon.load_problem(goal="salad")
+    t = foon.retrieve(p, method="h2")
+    r = executor.run(t, p, seed=3, out="runs/salad")   # run.rrd + run.mcap + summary.json
+    executor.replay("runs/salad")                       # the timeline, from the files alone
+    executor.diff("recordings/golden", "runs/salad")    # semantic differences
+    executor.audit("runs/salad")                        # integrity, schemas, causality, agreement
+    executor.resim("runs/salad/run.mcap")               # re-execute and compare bit for bit
+
+Names are imported on first use (PEP 562 ``__getattr__``), because the run loop loads MuJoCo and the
+readers Rerun: ``foon replay`` should not pay for the simulator, nor ``foon run`` for the readers.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+# public name -> (module, attribute)
+_API: dict[str, tuple[str, str]] = {
+    "run": ("executor.runs", "run"),
+    "RunConfig": ("executor.runner", "RunConfig"),
+    "RunResult": ("executor.runner", "RunResult"),
+    "FUResult": ("executor.runner", "FUResult"),
+    "replay": ("executor.offline.replay", "replay"),
+    "Timeline": ("executor.offline.replay", "Timeline"),
+    "to_rrd": ("executor.offline.replay", "to_rrd"),
+    "resim": ("executor.offline.resim", "resim"),
+    "ResimResult": ("executor.offline.resim", "ResimResult"),
+    "diff": ("executor.offline.diff", "diff_paths"),
+    "DiffResult": ("executor.offline.diff", "DiffResult"),
+    "DiffChange": ("executor.offline.diff", "DiffChange"),
+    "Tolerance": ("executor.offline.diff", "Tolerance"),
+    "audit": ("executor.offline.audit", "audit_paths"),
+    "AuditReport": ("executor.offline.audit", "AuditReport"),
+    "AuditCheck": ("executor.offline.audit", "AuditCheck"),
+    "regress": ("executor.offline.regress", "regress"),
+    "RegressReport": ("executor.offline.regress", "RegressReport"),
+    "read_recording": ("executor.read", "read_recording"),
+    "Recording": ("executor.read", "Recording"),
+}
+
+__all__ = [
+    "AuditCheck",
+    "AuditReport",
+    "DiffChange",
+    "DiffResult",
+    "FUResult",
+    "Recording",
+    "RegressReport",
+    "ResimResult",
+    "RunConfig",
+    "RunResult",
+    "Timeline",
+    "Tolerance",
+    "audit",
+    "diff",
+    "read_recording",
+    "regress",
+    "replay",
+    "resim",
+    "run",
+    "to_rrd",
+]  # = sorted(_API), written out for tools that read __all__ statically
+
+if TYPE_CHECKING:
+    from executor.offline.audit import AuditCheck, AuditReport
+    from executor.offline.audit import audit_paths as audit
+    from executor.offline.diff import DiffChange, DiffResult, Tolerance
+    from executor.offline.diff import diff_paths as diff
+    from executor.offline.regress import RegressReport, regress
+    from executor.offline.replay import Timeline, replay, to_rrd
+    from executor.offline.resim import ResimResult, resim
+    from executor.read import Recording, read_recording
+    from executor.runner import FUResult, RunConfig, RunResult
+    from executor.runs import run
+
+
+def __getattr__(name: str) -> Any:
+    try:
+        module, attr = _API[name]
+    except KeyError:
+        raise AttributeError(f"module 'executor' has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(module), attr)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_API))

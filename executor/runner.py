@@ -28,6 +28,7 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from importlib import metadata
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -58,7 +59,7 @@ from foon.model import FoonObject, FunctionalUnit
 from foon.tasktree import InputDigest, TaskTree
 from foon.universal import Foon
 
-STATUSES = ("succeeded", "failed", "aborted")
+STATUSES = ("succeeded", "failed", "aborted", "unreachable")  # unreachable: not run (see executor.run)
 
 
 @dataclass(frozen=True)
@@ -86,7 +87,7 @@ class RunConfig:
 
 
 @dataclass(frozen=True)
-class FURecord:
+class FUResult:
     index: int
     revision: int  # which plan (0 = first, k = k-th replan)
     plan_index: int
@@ -105,7 +106,7 @@ class RunResult:
     run_id: str
     status: str
     reason: str
-    fus: tuple[FURecord, ...]
+    fus: tuple[FUResult, ...]
     fus_executed: int
     fus_succeeded: int
     attempts: int
@@ -116,6 +117,8 @@ class RunResult:
     steps: int
     wall_s: float
     trees: tuple[TaskTree, ...] = field(default=(), repr=False)  # the first plan and every replan's
+    directory: Path | None = None  # the run directory, when the run was recorded
+    summary: dict[str, Any] = field(default_factory=dict, repr=False)  # the ``summary.json`` document
 
     @property
     def sim_s(self) -> float:
@@ -212,7 +215,7 @@ class _Run:
         self.success = SuccessModel(config.success, motions, config.default_rate, config.seed)
         self.t0 = time.perf_counter()
         self.seq = 0
-        self.records: list[FURecord] = []
+        self.records: list[FUResult] = []
         self.attempts = 0
         self.unknown_motions: set[str] = set()
 
@@ -488,7 +491,7 @@ class _Run:
             )
         )
         self.records.append(
-            FURecord(
+            FUResult(
                 index,
                 revision,
                 plan_index,

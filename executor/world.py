@@ -17,7 +17,7 @@ from foon.tasktree import apply_unit
 
 
 @dataclass(frozen=True)
-class Change:
+class ObjectChange:
     """One object changes: ``before`` None means it appears, ``after`` None means it is consumed."""
 
     label: str
@@ -40,7 +40,7 @@ class World:
         """The first input of ``unit`` that is not present, or None when it can run."""
         return next((o for o in unit.inputs if o not in self._present), None)
 
-    def apply(self, unit: FunctionalUnit) -> tuple[Change, ...]:
+    def apply(self, unit: FunctionalUnit) -> tuple[ObjectChange, ...]:
         """Run ``unit`` symbolically; return the changes, paired by label in the unit's order."""
         before = set(self._present)
         after = set(before)
@@ -51,12 +51,12 @@ class World:
             del self._present[o]
         for o in added:
             self._present[o] = None
-        changes: list[Change] = []
+        changes: list[ObjectChange] = []
         pending = list(removed)
         for new in added:
             old = next((o for o in pending if o.label == new.label), None)
             if old is not None:
                 pending.remove(old)
-            changes.append(Change(new.label, old, new))
-        changes.extend(Change(o.label, o, None) for o in pending)
+            changes.append(ObjectChange(new.label, old, new))
+        changes.extend(ObjectChange(o.label, o, None) for o in pending)
         return tuple(changes)

@@ -1,8 +1,42 @@
-"""foon: retrieve FOON task trees, execute them in headless MuJoCo, record every step."""
+"""foon: retrieve task trees from a FOON (functional object-oriented network).
+
+The public API, flat::
+
+    import foon
+    problem = foon.load_problem(goal="salad")          # the bundled example; or FOON files + kitchen
+    tree = foon.retrieve(problem, method="h2")         # ids | h1 | h2 | optimal; strict | classic
+    foon.check(tree, problem).ok                       # executable from the kitchen?
+
+Execution, recording and the offline tools are in the separate package :mod:`executor`.
+"""
 
 from foon.errors import Diagnostic, FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion, State
+from foon.problem import Problem, check, load, load_problem, retrieve
+from foon.retrieval import METHODS, OBJECTIVES, SEMANTICS
+from foon.tasktree import CheckResult, InputDigest, TaskTree
+from foon.universal import Foon
 
 __version__ = "0.1.0"
 
-__all__ = ["Diagnostic", "FoonError", "FoonObject", "FunctionalUnit", "Motion", "State", "__version__"]
+__all__ = [
+    "METHODS",
+    "OBJECTIVES",
+    "SEMANTICS",
+    "CheckResult",
+    "Diagnostic",
+    "Foon",
+    "FoonError",
+    "FoonObject",
+    "FunctionalUnit",
+    "InputDigest",
+    "Motion",
+    "Problem",
+    "State",
+    "TaskTree",
+    "__version__",
+    "check",
+    "load",
+    "load_problem",
+    "retrieve",
+]

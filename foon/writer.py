@@ -100,6 +100,6 @@ def dumps_units(units: Iterable[FunctionalUnit], dialect: str = "course") -> str
 
 def write_units(path: str | Path, units: Iterable[FunctionalUnit], dialect: str = "course") -> None:
     """Write ``units`` to ``path`` atomically (nothing is written if a unit cannot be written)."""
-    from foon.commands.common import atomic_write_text
+    from foon.fs import atomic_write_text
 
     atomic_write_text(path, dumps_units(units, dialect))

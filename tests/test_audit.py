@@ -11,10 +11,10 @@ import pytest
 from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer
 
-from executor.audit import audit_paths
+from executor.offline.audit import audit_paths
+from executor.read import RawMessage, read_mcap, rrd_frames
 from executor.record import layout as L
-from executor.record.read import RawMessage, read_mcap, rrd_frames
-from foon.cli import main
+from foon_cli.cli import main
 
 GOLDEN = Path(__file__).resolve().parents[1] / "recordings" / "golden"
 Edit = Callable[[list[RawMessage]], list[RawMessage]]

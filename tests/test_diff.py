@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from executor.diff import Side, Step, Tolerance, diff_paths, diff_sides, side_from_tree
+from executor.offline.diff import Side, Step, Tolerance, diff_paths, diff_sides, side_from_tree
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion
 from foon.tasktree import TaskTree
@@ -203,7 +203,7 @@ def test_foon_text_against_json(tmp_path: Path) -> None:
 
 
 def test_cli_exit_codes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    from foon.cli import main
+    from foon_cli.cli import main
 
     a = tmp_path / "a.json"
     b = tmp_path / "b.json"

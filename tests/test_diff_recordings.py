@@ -10,10 +10,10 @@ import pytest
 from test_audit import body, rewrite, with_body
 from test_replay import fresh_run
 
-from executor.diff import Tolerance, diff_paths
+from executor.offline.diff import Tolerance, diff_paths
+from executor.read import RawMessage
 from executor.record import layout as L
-from executor.record.read import RawMessage
-from foon.cli import main
+from foon_cli.cli import main
 
 GOLDEN = Path(__file__).resolve().parents[1] / "recordings" / "golden"
 
@@ -67,7 +67,7 @@ def test_outcome_and_attempts_changes(tmp_path: Path) -> None:
 
 
 def test_timing_change_respects_the_tolerance(tmp_path: Path) -> None:
-    from executor.record.read import read_mcap
+    from executor.read import read_mcap
 
     fin = next(e for e in read_mcap(GOLDEN / L.RUN_MCAP).events if e["type"] == "fu_finished")
     dur = fin["sim_duration_ns"]

@@ -23,7 +23,7 @@ def test_every_package_directory_is_listed() -> None:
     listed = set(setuptools_config()["packages"])
     found = {
         ".".join(p.parent.relative_to(REPO).parts)
-        for top in ("foon", "executor")
+        for top in ("foon", "executor", "foon_cli")
         for p in (REPO / top).rglob("__init__.py")
     }
     assert found <= listed, f"add to [tool.setuptools] packages: {sorted(found - listed)}"
@@ -38,7 +38,7 @@ def test_an_installed_wheel_finds_its_schemas_and_runs(tmp_path: Path) -> None:
     src.mkdir()
     for name in ("pyproject.toml", "README.md"):
         shutil.copy2(REPO / name, src / name)
-    for name in ("foon", "executor", "schemas"):
+    for name in ("foon", "executor", "foon_cli", "schemas"):
         shutil.copytree(REPO / name, src / name, ignore=shutil.ignore_patterns("__pycache__"))
     wheels = tmp_path / "wheels"
     build = subprocess.run(
@@ -67,7 +67,7 @@ def test_an_installed_wheel_finds_its_schemas_and_runs(tmp_path: Path) -> None:
         "import executor.record.schemas as s, foon, sys; "
         "print(foon.__file__); print(s.SCHEMA_DIR); "
         f"sys.argv = ['foon', 'run', '--goal', 'salad', '--success', 'always', '--out', {str(out)!r}]; "
-        "from foon.cli import main; raise SystemExit(main())"
+        "from foon_cli.cli import main; raise SystemExit(main())"
     )
     r = subprocess.run(
         [sys.executable, "-c", code], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300

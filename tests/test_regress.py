@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from foon.cli import main
+from foon_cli.cli import main
 
 BASELINES = Path(__file__).resolve().parents[1] / "recordings" / "baselines"
 

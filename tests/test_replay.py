@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 
 from executor.events import CameraFrame, Event, ListSink, LogMessage, PoseBatch, deterministic_dict
+from executor.offline.replay import timeline, to_rrd
+from executor.offline.resim import resim
+from executor.read import events_from_recording, read_mcap, read_rrd
 from executor.record import layout as L
-from executor.record.read import events_from_recording, read_mcap, read_rrd
-from executor.replay import resim, timeline, to_rrd
-from foon.cli import main
+from foon_cli.cli import main
 
 GOLDEN = Path(__file__).resolve().parents[1] / "recordings" / "golden"
 # the golden run's settings (see executor/replay.py): a retry, a replan, state transitions
@@ -21,22 +22,12 @@ GOAL, METHOD, SEED = "salad", "h1", 6
 
 def fresh_run(out: Path, seed: int = SEED) -> tuple[Path, list[Event]]:
     """Execute the bundled example in-process into a ListSink and the MCAP sink."""
-    from executor.commands.run import load_problem
+    import foon
     from executor.record.mcap_sink import McapSink
     from executor.runner import RunConfig, execute
-    from foon.retrieval import retrieve
 
-    problem = load_problem([], GOAL, kitchen=None, motions=None, utensils=None, goals=None)
-    tree = retrieve(
-        problem.foon,
-        problem.goal,
-        problem.kitchen,
-        METHOD,
-        "strict",
-        problem.motions,
-        problem.utensils,
-        inputs=problem.inputs,
-    )
+    problem = foon.load_problem(goal=GOAL)
+    tree = foon.retrieve(problem, METHOD, "strict")
     mem = ListSink()
     path = out / L.RUN_MCAP
     sink = McapSink(path)

@@ -9,8 +9,8 @@ import pytest
 from record_events import make_events
 
 from executor.events import CameraFrame, Event, LogMessage, PoseBatch, deterministic_dict
+from executor.read import events_from_recording, read_mcap, read_recording
 from executor.record.mcap_sink import McapSink
-from executor.record.read import events_from_recording, read_mcap, read_recording
 from foon.errors import FoonError
 
 
@@ -102,7 +102,7 @@ def test_rrd_from_the_rerun_sink_reads_back(tmp_path: Path, wall_clock: bool) ->
     """The .rrd reader parses what the Rerun sink writes now (FU rows, attempt and state lines),
     with or without the wall-clock timeline."""
     from executor.events import FUAttempt, FUFinished, StateTransition
-    from executor.record.read import read_rrd
+    from executor.read import read_rrd
     from executor.record.rerun_sink import RerunSink
 
     evs = make_events(seed=5, fail_index=2)
@@ -133,6 +133,6 @@ def test_rrd_from_the_rerun_sink_reads_back(tmp_path: Path, wall_clock: bool) ->
 def test_the_readers_message_opcode_is_mcaps() -> None:
     from mcap.opcode import Opcode
 
-    from executor.record import read
+    from executor.read import mcap
 
-    assert read._OP_MESSAGE == Opcode.MESSAGE
+    assert mcap._OP_MESSAGE == Opcode.MESSAGE

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from foon.cli import main
 from foon.examples import KITCHEN
+from foon_cli.cli import main
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:

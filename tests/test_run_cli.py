@@ -19,9 +19,9 @@ from mcap.reader import make_reader
 from record_events import recover
 from rerun.chunk import RrdReader
 
+from executor.read import read_rrd
 from executor.record import layout as L
-from executor.record.read import read_rrd
-from foon.cli import main
+from foon_cli.cli import main
 
 BIN = Path(sys.executable).parent
 REPO = Path(__file__).resolve().parents[1]
@@ -212,7 +212,7 @@ def test_sigkill_mid_run_leaves_recordings_with_the_finished_fus(tmp_path: Path)
     out = tmp_path / "killed"
     partial = out / f".{L.RUN_MCAP}.partial"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "foon", "run", "--goal", "salad", "--camera", "--out", str(out)],
+        [sys.executable, "-m", "foon_cli", "run", "--goal", "salad", "--camera", "--out", str(out)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         cwd=tmp_path,

@@ -8,7 +8,6 @@ from pathlib import Path
 
 import pytest
 
-from foon.cli import main
 from foon.errors import FoonError
 from foon.examples import FOON
 from foon.graph import OBJECT, UNIT, to_networkx, unit_node
@@ -16,6 +15,7 @@ from foon.loading import file_digest, load_foon
 from foon.model import FoonObject, FunctionalUnit, Motion, State
 from foon.parser import parse_file, parse_text
 from foon.universal import Foon
+from foon_cli.cli import main
 
 A = "//\nO\tbowl\nS\tempty\nO\tegg\nS\twhole\nM\tcrack\nO\tbowl\nS\tcontains\t{egg}\n//\n"
 B = "//\nO\tbowl\nS\tcontains\t{egg}\nO\twhisk\nM\tbeat\nO\tbowl\nS\tcontains\t{beaten egg}\nO\twhisk\n//\n"

@@ -13,5 +13,5 @@ Modules (imported on demand; this package imports nothing heavy):
 * :mod:`~executor.record.schemas` — the JSON Schemas in ``schemas/``;
 * :mod:`~executor.record.rundir`, :mod:`~executor.record.session` — a run directory written
   under temporary names and committed when complete;
-* :mod:`~executor.record.read` — reading recordings back (replay, diff, audit).
+* :mod:`~executor.read` — reading recordings back (replay, diff, audit).
 """

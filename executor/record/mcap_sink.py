@@ -8,7 +8,7 @@ same events give a byte-identical file.
 
 The open chunk is ended and the stream flushed after the run header, after each task tree and
 after each finished FU, so a run killed at any point leaves a prefix from which every finished FU
-can be read with ``mcap.reader.NonSeekingReader`` (``executor.record.read`` does that).
+can be read with ``mcap.reader.NonSeekingReader`` (``executor.read`` does that).
 """
 
 from __future__ import annotations

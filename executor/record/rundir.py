@@ -15,8 +15,8 @@ from pathlib import Path
 from typing import Any
 
 from executor.record import layout as L
-from foon.commands.common import atomic_write_text
 from foon.errors import FoonError
+from foon.fs import atomic_write_text
 
 
 def revision_name(name: str, revision: int) -> str:
@@ -34,12 +34,6 @@ def _is_run_file(name: str) -> bool:
         name.startswith(stem + ".") and name.endswith("." + ext)
         for stem, _, ext in (b.rpartition(".") for b in (L.RUN_TREE_FOON, L.RUN_TREE_JSON))
     )
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 class RunDirectory:
@@ -81,7 +75,6 @@ class RunDirectory:
     def write_text(self, name: str, text: str) -> Path:
         p = self.final(name)
         atomic_write_text(p, text)
-        os.chmod(p, 0o666 & ~_umask())  # the temporary file was private; give it the usual mode
         return p
 
     def write_json(self, name: str, data: Any) -> Path:

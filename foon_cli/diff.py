@@ -27,11 +27,11 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.diff import Tolerance, diff_paths
+    import executor
 
-    res = diff_paths(args.a, args.b, Tolerance.parse(args.tolerance))
+    res = executor.diff(args.a, args.b, executor.Tolerance.parse(args.tolerance))
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json(res.to_dict())
     else:
@@ -44,7 +44,7 @@ def render(res: Any) -> None:
     from rich.table import Table
     from rich.text import Text
 
-    from foon.commands.common import console
+    from foon_cli.common import console
 
     a, b = res.a, res.b
     by_row: dict[tuple[Any, Any], list[str]] = {}

@@ -4,12 +4,12 @@ One **case** per goal of the goals file, method (``ids``, ``h1``, ``h2``, ``opti
 (``strict``, ``classic``). Its baseline is the task-tree JSON ``<goal>.<method>.<semantics>.json``
 under the baseline directory (``recordings/baselines/`` by default); ``<goal>`` is the goal's label
 as a slug, with a short digest of the whole goal when two goals share a label. A case passes when
-:func:`executor.diff.diff_sides` finds no semantic difference between the baseline and the tree
+:func:`executor.offline.diff.diff_sides` finds no semantic difference between the baseline and the tree
 retrieved now (FUs, their order and objects, method, goal, executability, leaves, missing objects).
 
 With ``--runs``, each case is also executed and recorded (seeded, so reproducible) and the run --
 executed FUs, outcomes, attempts, timings, summary -- compared with ``runs/<name>`` in the same way
-(:func:`executor.diff.side_to_json` keeps it compact: no poses).
+(:func:`executor.offline.diff.side_to_json` keeps it compact: no poses).
 
 Baselines are machine-independent: input files (and FU sources) are recorded by file name, not by
 path.
@@ -21,17 +21,31 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
-import re
+import tempfile
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from executor.diff import DiffResult, Side, diff_sides, side_from_json, side_from_tree, side_to_json
+from executor.offline.diff import (
+    DiffResult,
+    Side,
+    Tolerance,
+    diff_sides,
+    side_from_json,
+    side_from_recording,
+    side_from_tree,
+    side_to_json,
+)
+from executor.read import read_mcap
+from executor.record import layout as L
+from executor.runs import run
 from foon.errors import FoonError
+from foon.fs import atomic_write_text, slug
 from foon.model import FoonObject
+from foon.problem import Problem, retrieve
+from foon.retrieval import METHODS, SEMANTICS
 from foon.tasktree import TaskTree
 
 DEFAULT_BASELINES = Path("recordings") / "baselines"
@@ -103,10 +117,6 @@ class RegressReport:
         return d
 
 
-def slug(text: str) -> str:
-    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "goal"
-
-
 def cases(goals: Sequence[FoonObject], methods: Sequence[str], semantics: Sequence[str]) -> list[Case]:
     labels = Counter(g.label for g in goals)
     out = []
@@ -154,24 +164,15 @@ def _selected(name: str, methods: Sequence[str], semantics: Sequence[str]) -> bo
     return len(parts) >= 3 and parts[-2] in methods and parts[-1] in semantics
 
 
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def _compare(
     path: Path, text: str, now: Side, load: Callable[[Path], Side], update: bool, tol: Any
 ) -> tuple[str, DiffResult | None]:
     """One case against its baseline file (or the file rewritten, with ``update``)."""
-    from foon.commands.common import atomic_write_text
-
     if update:
         old = path.read_text(encoding="utf-8") if path.is_file() else None
         if old == text:
             return "unchanged", None
         atomic_write_text(path, text)
-        os.chmod(path, 0o666 & ~_umask())  # the temporary file was private
         return "updated", None
     if not path.is_file():
         return "new", None
@@ -206,28 +207,31 @@ def _load_run_side(path: Path) -> Side:
 
 
 def regress(
-    planner: Any,
-    goals: Sequence[FoonObject],
-    baseline_dir: str | Path,
+    problem: Problem,
+    baseline_dir: str | Path | None = None,
     *,
-    methods: Sequence[str],
-    semantics: Sequence[str],
+    methods: Sequence[str] = METHODS,
+    semantics: Sequence[str] = SEMANTICS,
     update: bool = False,
-    record: Callable[[Case], Side] | None = None,
-    tolerance: Any = None,
+    runs: bool = False,
+    seed: int = 0,
+    tolerance: Tolerance | None = None,
 ) -> RegressReport:
-    """Retrieve every case with ``planner`` (a :class:`foon.retrieval.Planner`) and compare or update.
+    """Retrieve every goal of ``problem.goals`` × method × semantics and compare with (or, with
+    ``update``, rewrite) the baseline trees in ``baseline_dir`` (default :data:`DEFAULT_BASELINES`).
 
-    With ``record`` (a case -> the :class:`Side` of a fresh recorded run), each case is also run and
-    its executed FUs, outcomes, attempts, timings and summary compared with ``runs/<name>`` (within
-    ``tolerance`` for timings).
+    With ``runs``, each case is also executed and recorded (MCAP, seed ``seed``) and its executed FUs,
+    outcomes, attempts, timings and summary compared with ``runs/<name>`` (timings within
+    ``tolerance``).
     """
-    root = Path(baseline_dir)
+    if not problem.goals:
+        raise FoonError("no goals to regress (give a goals file)", "--goals")
+    root = Path(baseline_dir) if baseline_dir is not None else DEFAULT_BASELINES
     if root.exists() and not root.is_dir():
         raise FoonError("the baseline must be a directory", str(root))
     results: list[CaseResult] = []
-    all_cases = cases(goals, methods, semantics)
-    trees = [(c, planner.retrieve(c.goal, c.method, c.semantics)) for c in all_cases]
+    all_cases = cases(problem.goals, methods, semantics)
+    trees = [(c, retrieve(problem, c.method, c.semantics, goal=c.goal)) for c in all_cases]
     for c, tree in trees:
         status, d = _compare(
             root / c.name, baseline_text(tree), side_from_tree(tree, "now"), _load_tree_side, update, None
@@ -236,12 +240,21 @@ def regress(
     wanted = {c.name for c in all_cases}
     stale = _stale(root, wanted, methods, semantics, update)
     run_results: list[CaseResult] = []
-    if record is not None:
-        runs = root / RUNS_DIR
+    if runs:
+        run_dir = root / RUNS_DIR
         for c, tree in trees:
-            side = record(c)
+            side = record_case(problem, tree, c.name, seed)
             text = json.dumps(side_to_json(side), indent=2) + "\n"
-            status, d = _compare(runs / c.name, text, side, _load_run_side, update, tolerance)
+            status, d = _compare(run_dir / c.name, text, side, _load_run_side, update, tolerance)
             run_results.append(CaseResult(c, status, d, tree.executable))
-        stale += [f"{RUNS_DIR}/{n}" for n in _stale(runs, wanted, methods, semantics, update)]
+        stale += [f"{RUNS_DIR}/{n}" for n in _stale(run_dir, wanted, methods, semantics, update)]
     return RegressReport(str(root), tuple(results), tuple(stale), update, tuple(run_results))
+
+
+def record_case(problem: Problem, tree: TaskTree, name: str, seed: int) -> Side:
+    """The side of a fresh recorded run of ``tree`` (MCAP only, in a temporary directory)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        result = run(tree, problem.with_goal(tree.goal), seed=seed, out=tmp, record=("mcap",))
+        if result.directory is None:
+            return Side(name, "recording", (), {"status": result.status, "reason": result.reason})
+        return side_from_recording(read_mcap(Path(tmp) / L.RUN_MCAP), name)

@@ -143,7 +143,7 @@ class Tolerance:
 
 
 @dataclass(frozen=True)
-class Change:
+class DiffChange:
     """One difference. ``kind``: added | removed | reordered | changed | outcome | attempts | timing |
     summary. ``fields`` names what changed (``motion``/``inputs``/``outputs`` for *changed*, the meta
     key for *summary*)."""
@@ -184,7 +184,7 @@ class DiffResult:
     a: Side
     b: Side
     rows: tuple[Row, ...]
-    changes: tuple[Change, ...]
+    changes: tuple[DiffChange, ...]
     tolerance: Tolerance
 
     @property
@@ -253,7 +253,7 @@ def diff_sides(a: Side, b: Side, tolerance: Tolerance | None = None) -> DiffResu
                 rest_b.remove(best)
 
     rows = _rows(len(ua), len(ub), pairs)
-    changes: list[Change] = []
+    changes: list[DiffChange] = []
     for r in rows:
         if r.tag == "removed":
             assert r.a_index is not None
@@ -324,10 +324,10 @@ def _objs(objs: Sequence[FoonObject]) -> list[str]:
     return [o.describe() for o in objs]
 
 
-def _one_side(kind: str, ia: int | None, ib: int | None, u: FunctionalUnit) -> Change:
+def _one_side(kind: str, ia: int | None, ib: int | None, u: FunctionalUnit) -> DiffChange:
     where = f"A#{ia}" if ia is not None else f"B#{ib}"
     word = "only in A" if kind == "removed" else "only in B"
-    return Change(kind, ia, ib, u.motion.name, f"{where} {u.describe()} ({word})", a=None, b=None)
+    return DiffChange(kind, ia, ib, u.motion.name, f"{where} {u.describe()} ({word})", a=None, b=None)
 
 
 def _multiset_delta(x: Sequence[FoonObject], y: Sequence[FoonObject]) -> str:
@@ -342,13 +342,13 @@ def _multiset_delta(x: Sequence[FoonObject], y: Sequence[FoonObject]) -> str:
     return "; ".join(parts)
 
 
-def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[Change]:
+def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[DiffChange]:
     ia, ib = r.a_index, r.b_index
     ua, ub = sa.unit, sb.unit
     name = ub.motion.name
-    out: list[Change] = []
+    out: list[DiffChange] = []
     if r.tag == "reordered":
-        out.append(Change("reordered", ia, ib, name, f"{ua.describe()} moved from A#{ia} to B#{ib}"))
+        out.append(DiffChange("reordered", ia, ib, name, f"{ua.describe()} moved from A#{ia} to B#{ib}"))
     elif r.tag == "changed":
         fields: list[str] = []
         details: list[str] = []
@@ -362,7 +362,7 @@ def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[Change]:
             fields.append("outputs")
             details.append("outputs " + _multiset_delta(ua.outputs, ub.outputs))
         out.append(
-            Change(
+            DiffChange(
                 "changed",
                 ia,
                 ib,
@@ -375,7 +375,7 @@ def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[Change]:
         )
     if sa.outcome is not None and sb.outcome is not None and sa.outcome != sb.outcome:
         out.append(
-            Change(
+            DiffChange(
                 "outcome",
                 ia,
                 ib,
@@ -387,7 +387,7 @@ def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[Change]:
         )
     if sa.attempts is not None and sb.attempts is not None and sa.attempts != sb.attempts:
         out.append(
-            Change(
+            DiffChange(
                 "attempts",
                 ia,
                 ib,
@@ -400,7 +400,7 @@ def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[Change]:
     da, db = sa.sim_duration_ns, sb.sim_duration_ns
     if da is not None and db is not None and tol.exceeded(da, db):
         out.append(
-            Change(
+            DiffChange(
                 "timing",
                 ia,
                 ib,
@@ -413,7 +413,7 @@ def _pair_changes(r: Row, sa: Step, sb: Step, tol: Tolerance) -> list[Change]:
     return out
 
 
-def _meta_changes(ma: dict[str, Any], mb: dict[str, Any], prefix: str = "") -> list[Change]:
+def _meta_changes(ma: dict[str, Any], mb: dict[str, Any], prefix: str = "") -> list[DiffChange]:
     """One change per differing key present on both sides (nested dicts compared key by key)."""
     out = []
     for key in [k for k in ma if k in mb]:
@@ -428,7 +428,7 @@ def _meta_changes(ma: dict[str, Any], mb: dict[str, Any], prefix: str = "") -> l
                 a_only = {k: va[k] for k in extra if k in va}
                 b_only = {k: vb[k] for k in extra if k in vb}
                 out.append(
-                    Change(
+                    DiffChange(
                         "summary",
                         None,
                         None,
@@ -446,7 +446,7 @@ def _meta_changes(ma: dict[str, Any], mb: dict[str, Any], prefix: str = "") -> l
             detail = f"{name}: " + "; ".join(parts)
         else:
             detail = f"{name}: {_short(va)} -> {_short(vb)}"
-        out.append(Change("summary", None, None, "", detail, (name,), a=va, b=vb))
+        out.append(DiffChange("summary", None, None, "", detail, (name,), a=va, b=vb))
     return out
 
 
@@ -483,7 +483,7 @@ def unit_from_event(ev: dict[str, Any]) -> FunctionalUnit:
 
 
 def side_from_recording(rec: Any, name: str) -> Side:
-    """A :class:`executor.record.read.Recording` as a side: the executed FUs with their outcomes."""
+    """A :class:`executor.read.Recording` as a side: the executed FUs with their outcomes."""
     steps = []
     objects = rec.format != "rrd"
     for fu in rec.fus():
@@ -506,7 +506,7 @@ def side_from_recording(rec: Any, name: str) -> Side:
 
 def load_side(path: str | Path) -> Side:
     """A task tree (``.json`` task-tree JSON, else FOON text), a recording, or a run directory."""
-    from executor.record.read import read_recording, recording_format
+    from executor.read import read_recording, recording_format
 
     p = Path(path)
     if p.is_dir() or recording_format(p) is not None:

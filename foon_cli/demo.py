@@ -8,7 +8,6 @@ run fails is part of the demonstration and shows in the table — 2 on bad input
 from __future__ import annotations
 
 import argparse
-import dataclasses
 from pathlib import Path
 
 DEFAULT_OUT = Path("recordings") / "demo"
@@ -20,7 +19,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="run the bundled example end to end and record it (.rrd for Rerun, .mcap for Foxglove)",
         description=(__doc__ or "").split("\n\n")[0],
     )
-    from executor.commands.run import add_run_options
+    from foon_cli.run import add_run_options
 
     add_run_options(p)
     p.add_argument("--out", "-o", default=str(DEFAULT_OUT), help="where the run directories go")
@@ -31,28 +30,33 @@ def main(args: argparse.Namespace) -> int:
     from rich.markup import escape
     from rich.table import Table
 
-    from executor.commands.run import load_problem, record_run, run_config, slug
-    from foon import examples
-    from foon.commands.common import console, print_json
-    from foon.companions import load_goals
+    import executor
+    import foon
+    from foon.fs import slug
+    from foon_cli.common import console, print_json
+    from foon_cli.run import recordings, run_config
 
     config = run_config(args)
-    base = load_problem([], None, kitchen=None, motions=args.motions, utensils=args.utensils, goals=None)
+    base = foon.load_problem(motions=args.motions, utensils=args.utensils)
     out = Path(args.out)
+    targets = [out / slug(goal.label) for goal in base.goals]
+    for d in targets:  # every output path checked before any work starts
+        if d.exists() and not d.is_dir():
+            raise foon.FoonError("exists and is not a directory", str(d))
     results = []
-    for goal in load_goals(examples.GOALS):
+    for goal, directory in zip(base.goals, targets, strict=True):
         if not args.json:
             console.rule(f"[bold]{escape(goal.describe())}")
-        rec = record_run(
-            dataclasses.replace(base, goal=goal),
-            method=args.method,
-            semantics=args.semantics,
+        problem = base.with_goal(goal)
+        tree = foon.retrieve(problem, args.method, args.semantics)
+        rec = executor.run(
+            tree,
+            problem,
             config=config,
-            out=out / slug(goal.label),
-            rrd=not args.no_rrd,
-            mcap=not args.no_mcap,
-            wall_clock=args.wall_clock,
+            out=directory,
+            record=recordings(args),
             progress=None if args.json else console,
+            wall_clock=args.wall_clock,
         )
         results.append((goal, rec))
     if args.json:
@@ -63,15 +67,13 @@ def main(args: argparse.Namespace) -> int:
         t.add_column(col)
     t.add_column("directory", overflow="fold")
     for goal, rec in results:
-        s = rec.summary
-        r = s.get("result", {})
         color = "green" if rec.status == "succeeded" else "red"
         t.add_row(
             escape(goal.label),
             f"[{color}]{rec.status}[/{color}]",
-            str(r.get("fus_executed", 0)),
-            str(r.get("replans", 0)),
-            f"{r.get('sim_ns', 0) / 1e9:.1f}",
+            str(rec.fus_executed),
+            str(rec.replans),
+            f"{rec.sim_s:.1f}",
             escape(str(rec.directory or "-")),
         )
     console.print(t)

@@ -1,6 +1,6 @@
 """Audit recordings offline: file integrity, truncation, schemas, causal consistency, agreement.
 
-Every check is one :class:`Check` (name, pass/fail, one-line detail). For an MCAP file:
+Every check is one :class:`AuditCheck` (name, pass/fail, one-line detail). For an MCAP file:
 
 ``integrity``
     One sequential read with CRC validation (chunk CRCs and the data-section CRC); the summary
@@ -40,8 +40,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from executor.read import RawMessage, Recording, read_mcap, recording_format, run_recordings
 from executor.record import layout as L
-from executor.record.read import RawMessage, Recording, read_mcap, recording_format, run_recordings
 from foon.errors import FoonError
 from foon.model import FoonObject
 
@@ -49,7 +49,7 @@ MAGIC = b"\x89MCAP0\r\n"
 
 
 @dataclass(frozen=True)
-class Check:
+class AuditCheck:
     name: str
     ok: bool
     detail: str
@@ -61,13 +61,13 @@ class Check:
 
 @dataclass(frozen=True)
 class AuditReport:
-    checks: tuple[Check, ...]
+    checks: tuple[AuditCheck, ...]
 
     @property
     def ok(self) -> bool:
         return bool(self.checks) and all(c.ok for c in self.checks)
 
-    def failed(self) -> list[Check]:
+    def failed(self) -> list[AuditCheck]:
         return [c for c in self.checks if not c.ok]
 
     def to_dict(self) -> dict[str, Any]:
@@ -84,17 +84,19 @@ def _ends_with_magic(path: Path) -> bool:
         return f.read(len(MAGIC)) == MAGIC
 
 
-def check_integrity(rec: Recording, path: Path) -> list[Check]:
+def check_integrity(rec: Recording, path: Path) -> list[AuditCheck]:
     name = str(path)
     tail = _ends_with_magic(path)
-    out: list[Check] = []
+    out: list[AuditCheck] = []
     # truncation: the file ends properly
     if rec.complete:
-        out.append(Check("truncation", True, "footer and closing magic present", name))
+        out.append(AuditCheck("truncation", True, "footer and closing magic present", name))
     elif tail:
-        out.append(Check("truncation", True, "closing magic present (the read stopped earlier)", name))
+        out.append(AuditCheck("truncation", True, "closing magic present (the read stopped earlier)", name))
     else:
-        out.append(Check("truncation", False, f"truncated, {rec.messages} recovered ({rec.error})", name))
+        out.append(
+            AuditCheck("truncation", False, f"truncated, {rec.messages} recovered ({rec.error})", name)
+        )
     # integrity: what was read is intact
     problems: list[str] = []
     if rec.error is not None and (tail or "end of file" not in rec.error):
@@ -112,10 +114,12 @@ def check_integrity(rec: Recording, path: Path) -> list[Check]:
         problems.append(gaps)
     problems.extend(_metadata_problems(rec))
     if problems:
-        out.append(Check("integrity", False, "; ".join(problems), name))
+        out.append(AuditCheck("integrity", False, "; ".join(problems), name))
     else:
         what = "CRCs ok" if rec.complete else "CRCs ok up to the truncation"
-        out.append(Check("integrity", True, f"{what}, {rec.messages} messages, sequences contiguous", name))
+        out.append(
+            AuditCheck("integrity", True, f"{what}, {rec.messages} messages, sequences contiguous", name)
+        )
     return out
 
 
@@ -174,7 +178,7 @@ def _compiled(data: bytes) -> Any:
     return jsonschema_rs.validator_for(data.decode("utf-8"))
 
 
-def check_schemas(rec: Recording) -> Check:
+def check_schemas(rec: Recording) -> AuditCheck:
     """Every message against its channel's schema, in one pass over each schema's messages.
 
     The pass decodes each message and validates it at once (no loop in Python: ``all`` over
@@ -187,7 +191,7 @@ def check_schemas(rec: Recording) -> Check:
     try:
         validators = compiled_validators(rec)
     except FoonError as e:
-        return Check("schema", False, e.message, rec.path)
+        return AuditCheck("schema", False, e.message, rec.path)
     loads = orjson.loads
     groups: dict[str, list[RawMessage]] = defaultdict(list)
     for m in rec.order:
@@ -209,11 +213,11 @@ def check_schemas(rec: Recording) -> Check:
                 if first is None or m.pos < first[0]:
                     first = (m.pos, f"{m.topic} message {m.sequence} ({m.schema}): {err}")
     if first is not None:
-        return Check(
+        return AuditCheck(
             "schema", False, f"{bad} of {len(rec.order)} messages invalid; first: {first[1]}", rec.path
         )
     names = ", ".join(sorted(groups))
-    return Check("schema", True, f"{len(rec.order)} messages valid against {names}", rec.path)
+    return AuditCheck("schema", True, f"{len(rec.order)} messages valid against {names}", rec.path)
 
 
 def _schema_error(v: Any, m: RawMessage, loads: Callable[[bytes], Any]) -> str | None:
@@ -377,17 +381,17 @@ def _channel_time_problems(rec: Recording) -> list[str]:
     return []
 
 
-def check_causal(rec: Recording) -> Check:
+def check_causal(rec: Recording) -> AuditCheck:
     if rec.header is None:
-        return Check("causal", False, "no run header recorded", rec.path)
+        return AuditCheck("causal", False, "no run header recorded", rec.path)
     problems = causal_problems(rec)
     if rec.summary is None and not rec.truncated:
         problems.append("no run summary recorded")
     if problems:
         more = f" (+{len(problems) - 1} more)" if len(problems) > 1 else ""
-        return Check("causal", False, problems[0] + more, rec.path)
+        return AuditCheck("causal", False, problems[0] + more, rec.path)
     n = len(rec.fus())
-    return Check(
+    return AuditCheck(
         "causal",
         True,
         f"{n} FUs, {len(rec.transitions)} state transitions chain; inputs before, outputs after; "
@@ -413,7 +417,7 @@ def summary_sequence(path: Path) -> list[tuple[int, str, str]] | None:
     return [(int(f["index"]), str(f["motion"]), str(f["outcome"])) for f in fus]
 
 
-def check_agreement(recs: Sequence[Recording], summary: Path | None) -> Check:
+def check_agreement(recs: Sequence[Recording], summary: Path | None) -> AuditCheck:
     names = [Path(r.path).name for r in recs]
     seqs = [(Path(r.path).name, fu_sequence(r)) for r in recs]
     if summary is not None:
@@ -432,38 +436,42 @@ def check_agreement(recs: Sequence[Recording], summary: Path | None) -> Check:
                 detail = (
                     f"FU {k}: {ref_name} {ref[k][1]}/{ref[k][2]}, {other_name} {other[k][1]}/{other[k][2]}"
                 )
-            return Check("agreement", False, detail, where)
-    return Check("agreement", True, f"{' = '.join(names)}: {len(ref)} FUs, same sequence and outcomes", where)
+            return AuditCheck("agreement", False, detail, where)
+    return AuditCheck(
+        "agreement", True, f"{' = '.join(names)}: {len(ref)} FUs, same sequence and outcomes", where
+    )
 
 
 # -- entry points ---------------------------------------------------------------------------------
-def audit_mcap(path: Path) -> tuple[Recording | None, list[Check]]:
+def audit_mcap(path: Path) -> tuple[Recording | None, list[AuditCheck]]:
     try:
         rec = read_mcap(path, validate_crcs=True, keep_raw=True)
     except FoonError as e:
-        return None, [Check("integrity", False, e.message, str(path))]
+        return None, [AuditCheck("integrity", False, e.message, str(path))]
     checks = check_integrity(rec, path)
     checks.append(check_schemas(rec))
     checks.append(check_causal(rec))
     return rec, checks
 
 
-def audit_rrd(path: Path) -> tuple[Recording | None, list[Check]]:
-    from executor.record.read import read_rrd, rrd_frames
+def audit_rrd(path: Path) -> tuple[Recording | None, list[AuditCheck]]:
+    from executor.read import read_rrd, rrd_frames
 
     name = str(path)
     try:
         frames = rrd_frames(path)
         rec = read_rrd(path)
     except FoonError as e:
-        return None, [Check("integrity", False, e.message, name)]
-    checks: list[Check] = []
+        return None, [AuditCheck("integrity", False, e.message, name)]
+    checks: list[AuditCheck] = []
     if frames.footer:
-        checks.append(Check("truncation", True, "footer present", name))
+        checks.append(AuditCheck("truncation", True, "footer present", name))
     else:
         n = len(rec.fus())
         checks.append(
-            Check("truncation", False, f"truncated, {rec.messages} recovered ({n} FU rows; no footer)", name)
+            AuditCheck(
+                "truncation", False, f"truncated, {rec.messages} recovered ({n} FU rows; no footer)", name
+            )
         )
     problems: list[str] = []
     if rec.error and frames.footer:
@@ -471,11 +479,13 @@ def audit_rrd(path: Path) -> tuple[Recording | None, list[Check]]:
     if frames.footer:
         problems.extend(_rrd_verify(path))
     if problems:
-        checks.append(Check("integrity", False, "; ".join(problems), name))
+        checks.append(AuditCheck("integrity", False, "; ".join(problems), name))
     else:
         what = "" if frames.footer else " up to the truncation"
         checks.append(
-            Check("integrity", True, f"{frames.messages} messages{what} decode ({rec.messages} chunks)", name)
+            AuditCheck(
+                "integrity", True, f"{frames.messages} messages{what} decode ({rec.messages} chunks)", name
+            )
         )
     checks.append(check_rrd_sequence(rec))
     return rec, checks
@@ -498,7 +508,7 @@ def _rrd_verify(path: Path) -> list[str]:
     return []
 
 
-def check_rrd_sequence(rec: Recording) -> Check:
+def check_rrd_sequence(rec: Recording) -> AuditCheck:
     """What a ``.rrd`` keeps of causality: FU indexes, attempts, times, the summary's count."""
     problems: list[str] = []
     fus = rec.fus()
@@ -520,8 +530,8 @@ def check_rrd_sequence(rec: Recording) -> Check:
     if rec.header is None:
         problems.append("no run header recorded")
     if problems:
-        return Check("causal", False, "; ".join(problems), rec.path)
-    return Check("causal", True, f"{len(fus)} FU rows in order; attempts and times consistent", rec.path)
+        return AuditCheck("causal", False, "; ".join(problems), rec.path)
+    return AuditCheck("causal", True, f"{len(fus)} FU rows in order; attempts and times consistent", rec.path)
 
 
 def expand(paths: Iterable[str | Path]) -> list[Path]:
@@ -539,8 +549,11 @@ def expand(paths: Iterable[str | Path]) -> list[Path]:
     return list(dict.fromkeys(out))
 
 
-def audit_paths(paths: Iterable[str | Path]) -> AuditReport:
-    checks: list[Check] = []
+def audit_paths(paths: str | Path | Iterable[str | Path]) -> AuditReport:
+    """Audit recordings: files, run directories, or a list of them (one report, a line per check)."""
+    if isinstance(paths, (str, Path)):
+        paths = [paths]
+    checks: list[AuditCheck] = []
     by_dir: dict[Path, list[Recording]] = defaultdict(list)
     for p in expand(paths):
         rec, cs = audit_rrd(p) if recording_format(p) == "rrd" else audit_mcap(p)

@@ -33,33 +33,32 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.record.read import read_recording
-    from executor.replay import resim, timeline, to_rrd
+    import executor
     from foon.errors import FoonError
 
     if args.speed <= 0:
         raise FoonError("--speed must be positive")
-    rec = read_recording(args.file, keep_raw=args.resim) if args.resim else read_recording(args.file)
-    tl = timeline(rec)
+    rec = executor.read_recording(args.file, keep_raw=args.resim)
+    tl = executor.replay(rec)
     out: dict[str, Any] = tl.to_dict()
-    code = 1 if rec.truncated or rec.error else 0
+    code = 1 if tl.truncated or tl.error else 0
     if args.to_rrd:
-        out["to_rrd"] = str(to_rrd(rec, args.to_rrd))
+        out["to_rrd"] = str(executor.to_rrd(rec, args.to_rrd))
     res = None
     if args.resim:
-        res = resim(rec)
+        res = executor.resim(rec)
         out["resim"] = res.to_dict()
         if not res.identical:
             code = 1
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json(out)
         return code
     render(tl, follow=args.follow, speed=args.speed)
     from rich.markup import escape
 
-    from foon.commands.common import console
+    from foon_cli.common import console
 
     if args.to_rrd:
         console.print(f"wrote {escape(out['to_rrd'])} (open with: rerun {escape(out['to_rrd'])})")
@@ -81,7 +80,7 @@ def render(tl: Any, *, follow: bool = False, speed: float = 1.0) -> None:
     from rich.table import Table
     from rich.text import Text
 
-    from foon.commands.common import console
+    from foon_cli.common import console
 
     h = tl.header
     title = (

@@ -55,7 +55,7 @@ def run(args: argparse.Namespace) -> int:
         raise FoonError("--top must be zero or more")
     data = summary(args.files, args.strict, args.top)
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json(data)
         return 0
@@ -66,7 +66,7 @@ def run(args: argparse.Namespace) -> int:
 def _print_tables(data: dict[str, Any]) -> None:
     from rich.table import Table
 
-    from foon.commands.common import console, err_console
+    from foon_cli.common import console, err_console
 
     files = Table(title="FOON files", show_lines=False)
     files.add_column("file")

@@ -37,92 +37,38 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.regress import DEFAULT_BASELINES, regress
-    from foon.commands.retrieve import resolve_inputs
-    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
-    from foon.errors import FoonError
-    from foon.loading import load_foon
-    from foon.retrieval import METHODS, SEMANTICS, Planner
+    import executor
+    import foon
+    from foon.retrieval import METHODS, SEMANTICS
 
     methods = _choices(args.methods, METHODS, "--methods")
     semantics = _choices(args.semantics, SEMANTICS, "--semantics")
     if args.files and not args.goals:
-        raise FoonError("give --goals FILE when FOON files are given")
-    inp = resolve_inputs(
-        argparse.Namespace(
-            files=args.files,
-            kitchen=args.kitchen,
-            motions=args.motions,
-            utensils=args.utensils,
-            goals=args.goals,
-            goal=None,
-        )
+        raise foon.FoonError("give --goals FILE when FOON files are given")
+    problem = foon.load_problem(
+        args.files,
+        goals=args.goals,
+        kitchen=args.kitchen,
+        motions=args.motions,
+        utensils=args.utensils,
     )
-    assert inp.goals is not None
-    goals = load_goals(inp.goals)
-    if not goals:
-        raise FoonError("no goals in the goals file", str(inp.goals))
-    foon = load_foon([str(f) for f in inp.files])
-    kitchen = load_kitchen(inp.kitchen)
-    motions = load_motion_table(inp.motions) if inp.motions else None
-    utensils = load_utensils(inp.utensils) if inp.utensils else frozenset()
-    planner = Planner(foon, kitchen, motions, utensils, inp.digests())
-    record = None
-    if args.runs:
-        from executor.commands.run import Problem
-
-        base = Problem(foon, goals[0], tuple(kitchen), dict(motions or {}), utensils, inp.digests())
-        record = run_recorder(base, args.seed)
-    from executor.diff import Tolerance
-
-    rep = regress(
-        planner,
-        goals,
-        args.baseline or DEFAULT_BASELINES,
+    rep = executor.regress(
+        problem,
+        args.baseline,
         methods=methods,
         semantics=semantics,
         update=args.update,
-        record=record,
-        tolerance=Tolerance.parse(args.tolerance),
+        runs=args.runs,
+        seed=args.seed,
+        tolerance=executor.Tolerance.parse(args.tolerance),
     )
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json(rep.to_dict())
     else:
         render(rep)
     return 0 if rep.ok else 1
-
-
-def run_recorder(base: Any, seed: int) -> Any:
-    """A case -> the side of a fresh run of it (MCAP only, in a temporary directory)."""
-    import dataclasses
-    import tempfile
-    from pathlib import Path
-
-    from executor.commands.run import record_run
-    from executor.diff import Side, side_from_recording
-    from executor.record import layout as L
-    from executor.record.read import read_mcap
-    from executor.runner import RunConfig
-
-    def record(case: Any) -> Side:
-        problem = dataclasses.replace(base, goal=case.goal)
-        with tempfile.TemporaryDirectory() as tmp:
-            rec = record_run(
-                problem,
-                method=case.method,
-                semantics=case.semantics,
-                config=RunConfig(seed=seed),
-                out=tmp,
-                rrd=False,
-            )
-            if rec.directory is None:
-                meta = {"status": rec.status, "reason": rec.summary.get("reason")}
-                return Side(case.name, "recording", (), meta)
-            return side_from_recording(read_mcap(Path(tmp) / L.RUN_MCAP), case.name)
-
-    return record
 
 
 def _choices(text: str, allowed: tuple[str, ...], flag: str) -> list[str]:
@@ -142,7 +88,7 @@ def render(rep: Any) -> None:
     from rich.table import Table
     from rich.text import Text
 
-    from foon.commands.common import console
+    from foon_cli.common import console
 
     style = {"same": "green", "unchanged": "green", "updated": "cyan", "new": "yellow", "different": "red"}
     t = Table(title=Text(f"regression against {rep.baseline_dir}"))

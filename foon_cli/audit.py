@@ -21,17 +21,17 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from executor.audit import audit_paths
+    import executor
 
-    rep = audit_paths(args.files)
+    rep = executor.audit(args.files)
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json(rep.to_dict())
     else:
         from rich.markup import escape
 
-        from foon.commands.common import console
+        from foon_cli.common import console
 
         for c in rep.checks:
             mark = "[green]PASS[/green]" if c.ok else "[red]FAIL[/red]"

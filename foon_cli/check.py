@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     result = check_units(units, kitchen, goal)
     leaves = walk_units(units, kitchen, goal).leaves
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json(
             {
@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         from rich.text import Text
 
-        from foon.commands.common import console
+        from foon_cli.common import console
 
         what = f"{path} ({len(units)} FUs" + (f", goal {goal.describe()})" if goal is not None else ")")
         if result.ok:

@@ -1,1 +1,0 @@
-"""``foon`` subcommands that live with the executor (run, replay, diff, audit, regress)."""

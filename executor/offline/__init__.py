@@ -1,0 +1,1 @@
+"""Offline tools over recordings: replay, re-simulation, diff, audit, regression."""

@@ -1,0 +1,137 @@
+"""``executor.run``: execute a task tree on a problem, bare or recorded into a run directory.
+
+>>> import foon, executor
+>>> p = foon.load_problem(goal="salad")
+>>> t = foon.retrieve(p, method="h2")
+>>> r = executor.run(t, p, seed=3, out="runs/salad")   # run.rrd, run.mcap, summary.json, task trees
+>>> r.status
+'succeeded'
+
+Without ``out`` nothing is written (the summary document is still computed). A tree that is not
+executable from the kitchen is not simulated: the result is ``unreachable`` with the check's reason.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Collection, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from executor.events import EventSink
+from executor.record.session import RecordingSession
+from executor.record.summary_sink import SummarySink
+from executor.runner import RunConfig, RunResult, derive_run_id, execute
+from foon.errors import FoonError
+from foon.fs import slug
+from foon.problem import Problem
+from foon.tasktree import TaskTree
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+RECORD_FORMATS = ("rrd", "mcap")
+
+
+def make_run_id(tree: TaskTree, problem: Problem, config: RunConfig) -> str:
+    """``<goal>-<method>-s<seed>-<digest>``: the same inputs, tree and settings give the same id."""
+    digest = derive_run_id(tree, problem.inputs, config)[:12]
+    return f"{slug(tree.goal.label)}-{tree.method}-s{config.seed}-{digest}"
+
+
+def unreachable(tree: TaskTree, run_id: str) -> RunResult:
+    """The result of a tree that cannot run (nothing simulated)."""
+    reason = tree.check.message if not tree.executable else "no FU makes the goal (already present?)"
+    return RunResult(
+        run_id=run_id,
+        status="unreachable",
+        reason=reason,
+        fus=(),
+        fus_executed=0,
+        fus_succeeded=0,
+        attempts=0,
+        replans=0,
+        final_state=(),
+        goal_made=False,
+        sim_ns=0,
+        steps=0,
+        wall_s=0.0,
+        trees=(tree,),
+        summary={"status": "unreachable", "reason": reason, "goal": tree.goal.to_dict()},
+    )
+
+
+def execute_with(
+    tree: TaskTree, problem: Problem, config: RunConfig, sinks: Sequence[EventSink], run_id: str
+) -> RunResult:
+    """Execute ``tree`` on ``problem`` into your own event sinks (the sinks are not closed)."""
+    return execute(
+        tree,
+        foon=problem.foon,
+        kitchen=problem.kitchen,
+        motions=problem.motions or {},
+        utensils=problem.utensils,
+        config=config,
+        sinks=sinks,
+        inputs=problem.inputs,
+        run_id=run_id,
+    )
+
+
+def run(
+    tree: TaskTree,
+    problem: Problem,
+    *,
+    seed: int = 0,
+    config: RunConfig | None = None,
+    out: str | Path | None = None,
+    record: Collection[str] = RECORD_FORMATS,
+    progress: Console | None = None,
+    wall_clock: bool = False,
+    run_id: str | None = None,
+) -> RunResult:
+    """Execute ``tree`` headless on ``problem``; with ``out``, record it into that run directory.
+
+    ``config`` holds every run setting (its seed wins over ``seed`` when both are given);
+    ``record`` names the recordings to write (``"rrd"``, ``"mcap"``; ``summary.json`` and the task
+    trees are always written); ``progress``: a rich console for per-FU progress bars;
+    ``wall_clock`` keeps wall-clock fields (the files are then no longer reproducible).
+    """
+    cfg = config if config is not None else RunConfig(seed=seed)
+    unknown = set(record) - set(RECORD_FORMATS)
+    if unknown:
+        raise FoonError(f"unknown recording format {sorted(unknown)[0]!r} (expected rrd or mcap)", "record")
+    rid = run_id or make_run_id(tree, problem, cfg)
+    if not tree.executable or not tree.units:
+        return unreachable(tree, rid)
+    extra: list[EventSink] = []
+    if progress is not None:
+        from executor.record.progress import ProgressSink
+
+        extra.append(ProgressSink(progress, max_attempts=cfg.max_retries + 1))
+    if out is None:
+        summary_sink = SummarySink(wall_clock=wall_clock)
+        try:
+            result = execute_with(tree, problem, cfg, [summary_sink, *extra], rid)
+        finally:
+            for s in extra:
+                s.close()
+        return dataclasses.replace(result, summary=summary_sink.summary())
+    session = RecordingSession(
+        Path(out),
+        run_id=rid,
+        rrd="rrd" in record,
+        mcap="mcap" in record,
+        camera=cfg.camera,
+        wall_clock=wall_clock,
+    )
+    try:
+        result = execute_with(tree, problem, cfg, [*session.sinks, *extra], rid)
+    except BaseException:
+        session.abandon()  # close what can be closed; nothing is committed
+        raise
+    finally:
+        for s in extra:
+            s.close()
+    summary = session.finish()
+    return dataclasses.replace(result, directory=Path(out), summary=summary)

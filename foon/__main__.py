@@ -1,5 +1,0 @@
-import sys
-
-from foon.cli import main
-
-sys.exit(main())

@@ -1,1 +1,0 @@
-"""One module per ``foon`` subcommand (see ``foon.cli``)."""

@@ -1,0 +1,202 @@
+"""A retrieval problem: the FOON, the goal, the kitchen, motion rates and utensils, loaded and digested.
+
+This is the public entry to the library (re-exported by :mod:`foon`):
+
+>>> import foon
+>>> p = foon.load_problem(goal="salad")            # the bundled example
+>>> tree = foon.retrieve(p, method="h2")
+>>> foon.check(tree, p).ok
+True
+
+Inputs are resolved as the ``foon`` commands resolve them: with no FOON files, the bundled example
+and its kitchen, motion table, utensils and goals are the defaults; with files, a kitchen is
+required. A goal is a label, a full object (``"salad bowl (contains {lettuce})"``) or JSON; a label
+is looked up in the goals file first.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+from foon.errors import FoonError
+from foon.goals import Goal, resolve_goal
+from foon.model import FoonObject
+from foon.retrieval import Planner
+from foon.tasktree import CheckResult, InputDigest, TaskTree, check_units
+from foon.universal import Foon
+
+Paths = str | Path | Sequence[str | Path]
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """The files a problem is read from (defaults: the bundled example's)."""
+
+    files: tuple[Path, ...]
+    kitchen: Path
+    motions: Path | None
+    utensils: Path | None
+    goals: Path | None
+
+    def digests(self) -> tuple[InputDigest, ...]:
+        out = [InputDigest.of("foon", f) for f in self.files]
+        for role, path in (
+            ("kitchen", self.kitchen),
+            ("motions", self.motions),
+            ("utensils", self.utensils),
+            ("goals", self.goals),
+        ):
+            if path is not None:
+                out.append(InputDigest.of(role, path))
+        return tuple(out)
+
+
+def _paths(files: Paths) -> tuple[Path, ...]:
+    if isinstance(files, (str, Path)):
+        return (Path(files),)
+    return tuple(Path(f) for f in files)
+
+
+def resolve_inputs(
+    files: Paths = (),
+    *,
+    kitchen: str | Path | None = None,
+    motions: str | Path | None = None,
+    utensils: str | Path | None = None,
+    goals: str | Path | None = None,
+) -> Inputs:
+    """The input paths; with no FOON files, the bundled example's companions as defaults."""
+    from foon import examples
+
+    paths = _paths(files)
+    bundled = not paths
+    kitchen = kitchen or (examples.KITCHEN if bundled else None)
+    if kitchen is None:
+        raise FoonError("--kitchen is required when FOON files are given")
+    return Inputs(
+        files=paths or (examples.FOON,),
+        kitchen=Path(kitchen),
+        motions=Path(motions) if motions else (examples.MOTIONS if bundled else None),
+        utensils=Path(utensils) if utensils else (examples.UTENSILS if bundled else None),
+        goals=Path(goals) if goals else (examples.GOALS if bundled else None),
+    )
+
+
+@dataclass(frozen=True)
+class Problem:
+    """Everything a retrieval and a run are computed from. ``goal`` is the selected goal (None when
+    none was given and there is no goals file); ``goals`` every goal the goals file lists."""
+
+    foon: Foon
+    goal: FoonObject | None
+    kitchen: tuple[FoonObject, ...]
+    motions: dict[str, float] | None  # None: no motion table was given
+    utensils: frozenset[str]
+    inputs: tuple[InputDigest, ...]
+    goals: tuple[FoonObject, ...] = ()
+
+    @cached_property
+    def planner(self) -> Planner:
+        """The retrieval index over this FOON and kitchen, built on first use and kept."""
+        return Planner(self.foon, self.kitchen, self.motions, self.utensils, self.inputs)
+
+    def with_goal(self, goal: FoonObject | None) -> Problem:
+        """The same inputs with another goal (the retrieval index is shared, not rebuilt)."""
+        import dataclasses
+
+        other = dataclasses.replace(self, goal=goal)
+        if "planner" in self.__dict__:
+            other.__dict__["planner"] = self.__dict__["planner"]
+        return other
+
+
+def load(files: Paths = (), *, strict: bool = False) -> Foon:
+    """Parse and merge FOON files into one universal FOON (the bundled example when none are given).
+
+    ``strict``: the first diagnostic (a line the parser dropped or repaired) raises :class:`FoonError`.
+    """
+    from foon.loading import load_foon
+
+    return load_foon(list(_paths(files)), strict=strict)
+
+
+def load_problem(
+    files: Paths = (),
+    *,
+    goal: str | FoonObject | None = None,
+    goals: str | Path | None = None,
+    kitchen: str | Path | None = None,
+    motions: str | Path | None = None,
+    utensils: str | Path | None = None,
+    strict: bool = False,
+) -> Problem:
+    """Load and digest the inputs and select the goal.
+
+    ``goal`` is a label, a full object or JSON (:func:`foon.goals.resolve_goal`; labels are looked up
+    in the goals file first), or a :class:`FoonObject`; without one, the first goal of the goals file
+    (None when there is none: give the goal to :func:`retrieve` then).
+    """
+    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
+
+    paths = _paths(files)
+    inp = resolve_inputs(paths, kitchen=kitchen, motions=motions, utensils=utensils, goals=goals)
+    universal = load(inp.files, strict=strict)
+    known = load_goals(inp.goals) if inp.goals else ()
+    if isinstance(goal, FoonObject):
+        target = goal
+    elif goal is None:
+        target = known[0] if known else None
+    else:
+        found = resolve_goal(goal, universal, known)
+        if len(found) != 1:
+            listed = "; ".join(g.obj.describe() for g in found)
+            raise FoonError(f"--goal names {len(found)} goals ({listed}); give exactly one", "--goal")
+        target = found[0].obj
+    return Problem(
+        foon=universal,
+        goal=target,
+        kitchen=load_kitchen(inp.kitchen),
+        motions=load_motion_table(inp.motions) if inp.motions else None,
+        utensils=load_utensils(inp.utensils) if inp.utensils else frozenset(),
+        inputs=inp.digests(),
+        goals=known,
+    )
+
+
+def retrieve(
+    problem: Problem,
+    method: str = "h2",
+    semantics: str = "strict",
+    *,
+    goal: FoonObject | None = None,
+    objective: str = "rate",
+    max_depth: int | None = None,
+    **options: Any,
+) -> TaskTree:
+    """The task tree for ``problem``'s goal (or ``goal``) by ``method`` under ``semantics``.
+
+    Methods and semantics: :data:`foon.METHODS`, :data:`foon.SEMANTICS`; ``objective`` (``rate`` or
+    ``steps``) applies to ``optimal``, ``max_depth`` bounds ``ids``; ``exclude`` (FUs) is passed on.
+    """
+    target = goal if goal is not None else problem.goal
+    if target is None:
+        raise FoonError("no goal: give --goal G or --goals FILE", "--goal")
+    return problem.planner.retrieve(target, method, semantics, objective, max_depth, **options)
+
+
+def resolve_goals(problem: Problem, specs: Sequence[str]) -> tuple[Goal, ...]:
+    """Every goal the specs name (a label may name several), each with how it was found; no specs:
+    every goal of the goals file."""
+    if not specs:
+        return tuple(Goal(g, "from the goals file") for g in problem.goals)
+    return tuple(g for spec in specs for g in resolve_goal(spec, problem.foon, problem.goals))
+
+
+def check(tree: TaskTree, problem: Problem) -> CheckResult:
+    """Walk ``tree`` from the problem's kitchen (``retrieval.md``, "The task tree"); the result names
+    the first FU that cannot run and its missing input."""
+    return check_units(tree.units, frozenset(problem.kitchen), tree.goal)

@@ -1,0 +1,75 @@
+"""The ``foon`` command line: one dispatcher, one module per subcommand.
+
+Each module in :data:`COMMANDS` has ``register(subparsers)``, which adds its parser and sets ``func``
+(``args -> int`` exit code). A command parses its arguments, makes one call into the public API
+(:mod:`foon`, :mod:`executor`) and prints. Only the command being run is imported (every one for
+``--help``), so ``foon info`` does not load the simulator. Exit codes: 0 ok, 1 unreachable / check
+failed / different, 2 bad input (one line on stderr, no traceback), 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from foon import __version__
+from foon.errors import FoonError
+
+# command name -> the module that registers it, in the order ``foon --help`` lists them
+COMMANDS: dict[str, str] = {
+    "info": "foon_cli.info",
+    "retrieve": "foon_cli.retrieve",
+    "check": "foon_cli.check",
+    "run": "foon_cli.run",
+    "demo": "foon_cli.demo",
+    "replay": "foon_cli.replay",
+    "diff": "foon_cli.diff",
+    "audit": "foon_cli.audit",
+    "regress": "foon_cli.regress",
+}
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser with every command, or with just ``only`` (the one a command line names)."""
+    p = argparse.ArgumentParser(
+        prog="foon",
+        description="Retrieve FOON task trees, run them in headless MuJoCo, record and audit the runs.",
+    )
+    p.add_argument("--version", action="version", version=f"foon {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    for name, module in COMMANDS.items():
+        if only is None or name == only:
+            importlib.import_module(module).register(sub)
+    return p
+
+
+def _command_of(argv: list[str]) -> str | None:
+    first = next((a for a in argv if not a.startswith("-")), None)
+    return first if first in COMMANDS else None
+
+
+def main(argv: list[str] | None = None) -> int:
+    args_list = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(_command_of(args_list))
+    args = parser.parse_args(args_list)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except FoonError as e:
+        print(f"foon: error: {e}", file=sys.stderr)
+        return 2
+    except (IsADirectoryError, NotADirectoryError, FileNotFoundError, PermissionError) as e:
+        print(f"foon: error: {e.filename}: {e.strerror}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("foon: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

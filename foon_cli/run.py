@@ -1,0 +1,146 @@
+"""``foon run``: retrieve a task tree, execute it headless and record it into a run directory.
+
+``foon run [FILES…] --goal G --method M --kitchen K [--motions R] [--utensils U] [--semantics S]
+[--seed N] [--success MODEL] [--max-retries N] [--max-replans N] [--camera]
+[--no-rrd|--no-mcap] [--wall-clock] [--out DIR] [--json]``
+
+Writes ``recordings/runs/<run-id>/`` (or ``--out DIR``): ``run.rrd``, ``run.mcap``,
+``summary.json`` and the task tree as FOON text and JSON, each under a temporary name until it is
+complete. With no FILES the bundled example is used, with its kitchen, motions, utensils and
+goals as defaults. Exit 0: the run succeeded; 1: it failed, was aborted, or the goal is
+unreachable; 2: bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from foon.errors import FoonError
+from foon.retrieval import METHODS, SEMANTICS
+
+if TYPE_CHECKING:
+    from executor.runner import RunConfig, RunResult
+
+DEFAULT_ROOT = Path("recordings") / "runs"
+
+
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    p = sub.add_parser(
+        "run",
+        help="retrieve a task tree, execute it in headless MuJoCo and record it (.rrd, .mcap, summary)",
+        description=(__doc__ or "").split("\n\n")[0],
+    )
+    p.add_argument("files", nargs="*", metavar="FILE", help="FOON files (default: the bundled example)")
+    p.add_argument("--goal", "-g", help="goal: a label, a JSON object, or a label from --goals")
+    p.add_argument("--goals", help="goals JSON to resolve --goal against (bundled example: its goals)")
+    p.add_argument("--kitchen", "-k", help="kitchen JSON (required with FILES)")
+    add_run_options(p)
+    p.add_argument("--out", "-o", help="run directory (default: recordings/runs/<run-id>)")
+    p.set_defaults(func=main)
+
+
+def add_run_options(p: argparse.ArgumentParser) -> None:
+    """Options shared by ``foon run`` and ``foon demo`` (choices from the registries)."""
+    from executor.success import MODES
+
+    p.add_argument("--method", "-m", choices=METHODS, default="h1")
+    p.add_argument("--semantics", "-s", choices=SEMANTICS, default="strict")
+    p.add_argument("--motions", help="motion success-rate table")
+    p.add_argument("--utensils", help="utensil list")
+    p.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
+    p.add_argument("--success", choices=MODES, default=MODES[0], help="success model")
+    p.add_argument("--max-retries", type=int, default=2, help="retries of a failed FU (default 2)")
+    p.add_argument("--max-replans", type=int, default=2, help="replans after a failed FU (default 2)")
+    p.add_argument("--camera", action="store_true", help="render camera frames into the recordings")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--no-rrd", action="store_true", help="do not write run.rrd")
+    g.add_argument("--no-mcap", action="store_true", help="do not write run.mcap")
+    p.add_argument(
+        "--wall-clock", action="store_true", help="keep wall-clock fields (files no longer reproducible)"
+    )
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+
+
+def run_config(args: argparse.Namespace) -> RunConfig:
+    from executor.runner import RunConfig
+
+    if args.max_retries < 0 or args.max_replans < 0:
+        raise FoonError("--max-retries and --max-replans must be zero or more")
+    return RunConfig(
+        seed=args.seed,
+        success=args.success,
+        max_retries=args.max_retries,
+        max_replans=args.max_replans,
+        camera=args.camera,
+    )
+
+
+def recordings(args: argparse.Namespace) -> tuple[str, ...]:
+    return tuple(f for f, off in (("rrd", args.no_rrd), ("mcap", args.no_mcap)) if not off)
+
+
+def print_result(r: RunResult, console: Any) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    if r.status == "unreachable":
+        console.print(f"[red]unreachable[/red]: {escape(r.reason)}")
+        return
+    t = Table(title=f"run {escape(r.run_id)}", show_lines=False)
+    for col in ("#", "plan", "motion", "family", "outcome", "attempts", "sim s", "steps"):
+        t.add_column(col, justify="right" if col in ("#", "attempts", "sim s", "steps") else "left")
+    for f in r.fus:
+        color = "green" if f.outcome == "succeeded" else "red"
+        t.add_row(
+            str(f.index),
+            f"{f.revision}.{f.plan_index}",
+            escape(f.motion),
+            f.family,
+            f"[{color}]{f.outcome}[/{color}]",
+            str(f.attempts),
+            f"{(f.sim_ns_end - f.sim_ns_start) / 1e9:.2f}",
+            str(f.steps),
+        )
+    console.print(t)
+    color = "green" if r.status == "succeeded" else "red"
+    console.print(
+        f"[{color}]{r.status}[/{color}]: {escape(r.reason)} — {r.fus_executed} FUs, "
+        f"{r.attempts} attempts, {r.replans} replans, {r.sim_s:.2f} s sim"
+    )
+    for name, path in r.summary.get("files", {}).items():
+        console.print(f"  {escape(name):<18} {escape(path)}")
+
+
+def main(args: argparse.Namespace) -> int:
+    import executor
+    import foon
+    from foon_cli.common import console, print_json
+
+    problem = foon.load_problem(
+        args.files,
+        goal=args.goal,
+        goals=args.goals,
+        kitchen=args.kitchen,
+        motions=args.motions,
+        utensils=args.utensils,
+    )
+    config = run_config(args)
+    tree = foon.retrieve(problem, args.method, args.semantics)
+    from executor.runs import make_run_id
+
+    result = executor.run(
+        tree,
+        problem,
+        config=config,
+        out=args.out or DEFAULT_ROOT / make_run_id(tree, problem, config),
+        record=recordings(args),
+        progress=None if args.json else console,
+        wall_clock=args.wall_clock,
+    )
+    if args.json:
+        print_json(result.summary)
+    else:
+        print_result(result, console)
+    return 0 if result.status == "succeeded" else 1
