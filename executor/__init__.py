@@ -18,7 +18,12 @@ readers Rerun: ``foon replay`` should not pay for the simulator, nor ``foon run`
 from __future__ import annotations
 
 import importlib
+import os
 from typing import TYPE_CHECKING, Any
+
+# Headless rendering, never a window: the one place MUJOCO_GL is defaulted. A package's __init__ runs
+# before any of its modules, so this precedes every ``import mujoco`` below executor/.
+os.environ.setdefault("MUJOCO_GL", "egl")
 
 # public name -> (module, attribute)
 _API: dict[str, tuple[str, str]] = {

@@ -1,19 +1,16 @@
 """Optional offscreen camera frames (``RunConfig.camera``), JPEG-encoded with Pillow.
 
-Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set in ``executor.scene`` before MuJoCo is
-imported; ``osmesa`` works too). Debian packages: ``libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1`` for
-EGL, ``libosmesa6`` for OSMesa. When no GL context can be made, :func:`open_camera` returns the reason
-instead of a camera and the run goes on without frames. Shadows and MSAA are off (about 20× cheaper
+Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set in ``executor/__init__.py``, before any
+module of the package imports MuJoCo; ``osmesa`` works too). Debian packages: ``libegl1 libegl-mesa0
+libgl1-mesa-dri libgbm1`` for EGL, ``libosmesa6`` for OSMesa. When no GL context can be made,
+:func:`open_camera` returns the reason instead of a camera and the run goes on without frames. Shadows and MSAA are off (about 20× cheaper
 on a CPU).
 """
 
 from __future__ import annotations
 
-import os
-
-os.environ.setdefault("MUJOCO_GL", "egl")  # headless: must precede the first mujoco import
-
 import io
+import os
 from dataclasses import dataclass
 
 import mujoco

@@ -31,6 +31,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+import mujoco
 import numpy as np
 
 from executor.camera import open_camera
@@ -55,7 +56,9 @@ from executor.primitives import Driver, family_of, resolve_roles, run_primitive
 from executor.scene import Scene, build_scene, scene_labels
 from executor.success import SuccessModel
 from executor.world import World
+from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit
+from foon.retrieval import retrieve
 from foon.tasktree import InputDigest, TaskTree
 from foon.universal import Foon
 
@@ -143,7 +146,6 @@ def derive_run_id(tree: TaskTree, inputs: Sequence[InputDigest], config: RunConf
 
 
 def versions() -> dict[str, str]:
-    import mujoco
 
     try:
         foon_v = metadata.version("foon")
@@ -234,8 +236,6 @@ class _Run:
     def run(self) -> RunResult:
         cfg = self.config
         if cfg.max_retries < 0 or cfg.max_replans < 0:
-            from foon.errors import FoonError
-
             raise FoonError("max_retries and max_replans must be ≥ 0")
         self.emit(
             RunStarted(
@@ -391,7 +391,6 @@ class _Run:
         )
 
     def _replan(self, goal: FoonObject, world: World, excluded: Sequence[FunctionalUnit]) -> TaskTree:
-        from foon.retrieval import retrieve
 
         return retrieve(
             self.foon,

@@ -24,8 +24,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from foon.companions import load_goals
 from foon.errors import FoonError
 from foon.model import FoonObject, State, norm, parse_state_text
+from foon.retrieval.analysis import nearest_labels
 from foon.universal import Foon
 
 
@@ -117,7 +119,6 @@ def resolve_label(label: str, foon: Foon, known: Sequence[FoonObject] = ()) -> G
             made[o] = prods[0]
     if not made:
         labels = {o.label for o in foon.objects()} | {o.label for o in known}
-        from foon.retrieval.analysis import nearest_labels
 
         near = nearest_labels(lab, labels)
         hint = f"; nearest known labels: {', '.join(near)}" if near else ""
@@ -136,6 +137,5 @@ def resolve_label(label: str, foon: Foon, known: Sequence[FoonObject] = ()) -> G
 
 
 def goals_from_file(path: str | Path) -> tuple[Goal, ...]:
-    from foon.companions import load_goals
 
     return tuple(Goal(o, f"from {path}") for o in load_goals(path))

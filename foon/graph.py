@@ -5,9 +5,9 @@ from __future__ import annotations
 from collections import Counter
 from typing import TYPE_CHECKING
 
-if TYPE_CHECKING:
-    import networkx as nx
+import networkx as nx
 
+if TYPE_CHECKING:
     from foon.universal import Foon
 
 OBJECT, UNIT = 0, 1
@@ -26,8 +26,6 @@ def to_networkx(foon: Foon) -> nx.DiGraph:
     Object nodes carry ``label`` and ``text`` (:meth:`FoonObject.describe`); FU nodes carry
     ``index``, ``motion`` (the name as written) and ``label`` (the motion base name).
     """
-    import networkx as nx
-
     g = nx.DiGraph()
     for i, u in enumerate(foon.units):
         fu = unit_node(i)

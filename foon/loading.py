@@ -7,6 +7,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from foon.errors import Diagnostic, FoonError
+from foon.examples import FOON
 from foon.gc_pause import paused_gc
 from foon.parser import ParseResult, parse_file, read_bytes
 from foon.universal import Foon
@@ -19,7 +20,6 @@ def file_digest(path: str | Path) -> str:
 
 def default_paths() -> tuple[Path, ...]:
     """The bundled example FOON, used when no files are given."""
-    from foon.examples import FOON
 
     return (FOON,)
 

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from foon.errors import Diagnostic, FoonError
+from foon.examples import display_path
 from foon.gc_pause import paused_gc
 from foon.model import (
     FoonObject,
@@ -774,7 +775,6 @@ def _nonempty(res: ParseResult) -> ParseResult:
 
 def parse_file(path: str | Path) -> ParseResult:
     """Parse one FOON file. ``FoonError`` for a directory, a missing/unreadable or empty file, binary data."""
-    from foon.examples import display_path
 
     name = display_path(path)
     # the file's bytes are freed once decoded (a large file is not held twice while parsing)

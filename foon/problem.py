@@ -16,14 +16,18 @@ is looked up in the goals file first.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from typing import Any
 
+from foon import examples
+from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
 from foon.errors import FoonError
 from foon.goals import Goal, resolve_goal
+from foon.loading import load_foon
 from foon.model import FoonObject
 from foon.retrieval import Planner
 from foon.tasktree import CheckResult, InputDigest, TaskTree, check_units
@@ -70,7 +74,6 @@ def resolve_inputs(
     goals: str | Path | None = None,
 ) -> Inputs:
     """The input paths; with no FOON files, the bundled example's companions as defaults."""
-    from foon import examples
 
     paths = _paths(files)
     bundled = not paths
@@ -106,7 +109,6 @@ class Problem:
 
     def with_goal(self, goal: FoonObject | None) -> Problem:
         """The same inputs with another goal (the retrieval index is shared, not rebuilt)."""
-        import dataclasses
 
         other = dataclasses.replace(self, goal=goal)
         if "planner" in self.__dict__:
@@ -119,7 +121,6 @@ def load(files: Paths = (), *, strict: bool = False) -> Foon:
 
     ``strict``: the first diagnostic (a line the parser dropped or repaired) raises :class:`FoonError`.
     """
-    from foon.loading import load_foon
 
     return load_foon(list(_paths(files)), strict=strict)
 
@@ -140,7 +141,6 @@ def load_problem(
     in the goals file first), or a :class:`FoonObject`; without one, the first goal of the goals file
     (None when there is none: give the goal to :func:`retrieve` then).
     """
-    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
 
     paths = _paths(files)
     inp = resolve_inputs(paths, kitchen=kitchen, motions=motions, utensils=utensils, goals=goals)

@@ -16,7 +16,9 @@ from pathlib import Path
 from typing import Any, Generic, TypeVar
 
 from foon.errors import FoonError
+from foon.examples import display_path
 from foon.model import FoonObject, FunctionalUnit, Motion
+from foon.writer import dumps_units
 
 TREE_FORMAT = "foon-task-tree"
 TREE_VERSION = 1
@@ -32,7 +34,6 @@ class InputDigest:
     def of(cls, role: str, path: str | Path) -> InputDigest:
         """Digest of ``path``. A bundled-example file is recorded as ``foon/examples/<name>``, so
         that trees and recordings of the example are the same bytes in every checkout."""
-        from foon.examples import display_path
 
         return cls(role, display_path(path), hashlib.sha256(Path(path).read_bytes()).hexdigest())
 
@@ -190,7 +191,6 @@ class TaskTree:
 
     def to_foon_text(self, dialect: str = "course") -> str:
         """The tree's FUs, in execution order, as FOON text (:func:`foon.writer.dumps_units`)."""
-        from foon.writer import dumps_units
 
         return dumps_units(self.units, dialect)
 

@@ -18,6 +18,7 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from foon.errors import FoonError
+from foon.fs import atomic_write_text
 from foon.model import FoonObject, FunctionalUnit, Motion, State
 
 DIALECTS = ("course", "seed", "lab")
@@ -100,6 +101,5 @@ def dumps_units(units: Iterable[FunctionalUnit], dialect: str = "course") -> str
 
 def write_units(path: str | Path, units: Iterable[FunctionalUnit], dialect: str = "course") -> None:
     """Write ``units`` to ``path`` atomically (nothing is written if a unit cannot be written)."""
-    from foon.fs import atomic_write_text
 
     atomic_write_text(path, dumps_units(units, dialect))

@@ -8,6 +8,11 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from rich.markup import escape
+
+import executor
+from foon_cli.common import console, print_json
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser(
@@ -21,18 +26,10 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import executor
-
     rep = executor.audit(args.files)
     if args.json:
-        from foon_cli.common import print_json
-
         print_json(rep.to_dict())
     else:
-        from rich.markup import escape
-
-        from foon_cli.common import console
-
         for c in rep.checks:
             mark = "[green]PASS[/green]" if c.ok else "[red]FAIL[/red]"
             console.print(f"{mark} {c.name:<10} {escape(c.file)}: {escape(c.detail)}", soft_wrap=True)

@@ -14,7 +14,16 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from rich.text import Text
+
+from foon import examples
+from foon.companions import load_json, load_kitchen
 from foon.errors import FoonError
+from foon.goals import resolve_goal
+from foon.parser import parse_file, read_text
+from foon.tasktree import TaskTree, check_units, walk_units
+from foon.universal import Foon
+from foon_cli.common import console, print_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -32,13 +41,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def load_tree_units(path: Path) -> tuple[Any, tuple[Any, ...]]:
     """(goal or None, units) from a JSON task tree or a FOON-text file."""
-    from foon.parser import parse_file, read_text
-    from foon.tasktree import TaskTree
-
     text = read_text(path)
     if text.lstrip().startswith("{"):
-        from foon.companions import load_json
-
         tree = TaskTree.from_json(load_json(path), str(path))
         return tree.goal, tree.units
     res = parse_file(path)
@@ -50,12 +54,6 @@ def load_tree_units(path: Path) -> tuple[Any, tuple[Any, ...]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from foon import examples
-    from foon.companions import load_kitchen
-    from foon.goals import resolve_goal
-    from foon.tasktree import check_units, walk_units
-    from foon.universal import Foon
-
     path = Path(args.tree)
     goal, units = load_tree_units(path)
     kitchen_path = Path(args.kitchen) if args.kitchen else examples.KITCHEN
@@ -65,8 +63,6 @@ def run(args: argparse.Namespace) -> int:
     result = check_units(units, kitchen, goal)
     leaves = walk_units(units, kitchen, goal).leaves
     if args.json:
-        from foon_cli.common import print_json
-
         print_json(
             {
                 "tree": str(path),
@@ -79,10 +75,6 @@ def run(args: argparse.Namespace) -> int:
             }
         )
     else:
-        from rich.text import Text
-
-        from foon_cli.common import console
-
         what = f"{path} ({len(units)} FUs" + (f", goal {goal.describe()})" if goal is not None else ")")
         if result.ok:
             console.print(Text(f"executable: {what}", style="bold green"))

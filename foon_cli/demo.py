@@ -10,6 +10,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from rich.markup import escape
+from rich.table import Table
+
+import executor
+import foon
+from foon.fs import slug
+from foon_cli.common import console, print_json
+from foon_cli.run import add_run_options, recordings, run_config
+
 DEFAULT_OUT = Path("recordings") / "demo"
 
 
@@ -19,7 +28,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
         help="run the bundled example end to end and record it (.rrd for Rerun, .mcap for Foxglove)",
         description=(__doc__ or "").split("\n\n")[0],
     )
-    from foon_cli.run import add_run_options
 
     add_run_options(p)
     p.add_argument("--out", "-o", default=str(DEFAULT_OUT), help="where the run directories go")
@@ -27,15 +35,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def main(args: argparse.Namespace) -> int:
-    from rich.markup import escape
-    from rich.table import Table
-
-    import executor
-    import foon
-    from foon.fs import slug
-    from foon_cli.common import console, print_json
-    from foon_cli.run import recordings, run_config
-
     config = run_config(args)
     base = foon.load_problem(motions=args.motions, utensils=args.utensils)
     out = Path(args.out)

@@ -8,6 +8,13 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from rich.markup import escape
+from rich.table import Table
+from rich.text import Text
+
+import executor
+from foon_cli.common import console, print_json
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser(
@@ -27,12 +34,8 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import executor
-
     res = executor.diff(args.a, args.b, executor.Tolerance.parse(args.tolerance))
     if args.json:
-        from foon_cli.common import print_json
-
         print_json(res.to_dict())
     else:
         render(res)
@@ -40,12 +43,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def render(res: Any) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-    from rich.text import Text
-
-    from foon_cli.common import console
-
     a, b = res.a, res.b
     by_row: dict[tuple[Any, Any], list[str]] = {}
     for c in res.changes:

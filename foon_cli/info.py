@@ -5,7 +5,12 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from rich.table import Table
+
 from foon.errors import FoonError
+from foon.gc_pause import paused_gc
+from foon.loading import default_paths, merge_results, parse_all
+from foon_cli.common import console, err_console, print_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -23,9 +28,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def summary(files: list[str], strict: bool, top: int = 10) -> dict[str, Any]:
     """The facts ``foon info`` prints, as JSON-ready data."""
-    from foon.gc_pause import paused_gc
-    from foon.loading import default_paths, merge_results, parse_all
-
     with paused_gc():
         results = parse_all(files, strict=strict)
         foon = merge_results(results)
@@ -55,8 +57,6 @@ def run(args: argparse.Namespace) -> int:
         raise FoonError("--top must be zero or more")
     data = summary(args.files, args.strict, args.top)
     if args.json:
-        from foon_cli.common import print_json
-
         print_json(data)
         return 0
     _print_tables(data)
@@ -64,10 +64,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _print_tables(data: dict[str, Any]) -> None:
-    from rich.table import Table
-
-    from foon_cli.common import console, err_console
-
     files = Table(title="FOON files", show_lines=False)
     files.add_column("file")
     files.add_column("dialect")

@@ -9,6 +9,16 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from rich.markup import escape
+from rich.table import Table
+from rich.text import Text
+
+import executor
+import foon
+from foon.errors import FoonError
+from foon.retrieval import METHODS, SEMANTICS
+from foon_cli.common import console, print_json
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser(
@@ -37,10 +47,6 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import executor
-    import foon
-    from foon.retrieval import METHODS, SEMANTICS
-
     methods = _choices(args.methods, METHODS, "--methods")
     semantics = _choices(args.semantics, SEMANTICS, "--semantics")
     if args.files and not args.goals:
@@ -63,8 +69,6 @@ def run(args: argparse.Namespace) -> int:
         tolerance=executor.Tolerance.parse(args.tolerance),
     )
     if args.json:
-        from foon_cli.common import print_json
-
         print_json(rep.to_dict())
     else:
         render(rep)
@@ -72,8 +76,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _choices(text: str, allowed: tuple[str, ...], flag: str) -> list[str]:
-    from foon.errors import FoonError
-
     items = [x.strip() for x in text.split(",") if x.strip()]
     bad = [x for x in items if x not in allowed]
     if bad or not items:
@@ -84,12 +86,6 @@ def _choices(text: str, allowed: tuple[str, ...], flag: str) -> list[str]:
 
 
 def render(rep: Any) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-    from rich.text import Text
-
-    from foon_cli.common import console
-
     style = {"same": "green", "unchanged": "green", "updated": "cyan", "new": "yellow", "different": "red"}
     t = Table(title=Text(f"regression against {rep.baseline_dir}"))
     for col in ("goal", "method", "semantics", "status", "differences"):

@@ -10,6 +10,14 @@ import argparse
 import time
 from typing import Any
 
+from rich.markup import escape
+from rich.table import Table
+from rich.text import Text
+
+import executor
+from foon.errors import FoonError
+from foon_cli.common import console, print_json
+
 
 def register(sub: Any) -> None:
     p = sub.add_parser(
@@ -33,9 +41,6 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    import executor
-    from foon.errors import FoonError
-
     if args.speed <= 0:
         raise FoonError("--speed must be positive")
     rec = executor.read_recording(args.file, keep_raw=args.resim)
@@ -51,14 +56,9 @@ def run(args: argparse.Namespace) -> int:
         if not res.identical:
             code = 1
     if args.json:
-        from foon_cli.common import print_json
-
         print_json(out)
         return code
     render(tl, follow=args.follow, speed=args.speed)
-    from rich.markup import escape
-
-    from foon_cli.common import console
 
     if args.to_rrd:
         console.print(f"wrote {escape(out['to_rrd'])} (open with: rerun {escape(out['to_rrd'])})")
@@ -76,12 +76,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def render(tl: Any, *, follow: bool = False, speed: float = 1.0) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-    from rich.text import Text
-
-    from foon_cli.common import console
-
     h = tl.header
     title = (
         f"{h.get('run_id', tl.path)} — {h.get('goal', '?')} "

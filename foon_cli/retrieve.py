@@ -14,11 +14,19 @@ format instead of the table; ``--json`` prints every tree's JSON (a list) for sc
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from rich.table import Table
+from rich.text import Text
+
+import foon
 from foon.errors import FoonError
+from foon.fs import atomic_write_text, slug
+from foon.problem import resolve_goals
 from foon.retrieval import METHODS, OBJECTIVES, SEMANTICS
+from foon_cli.common import console, print_json
 
 if TYPE_CHECKING:
     from foon.goals import Goal
@@ -53,9 +61,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 
 def run(args: argparse.Namespace) -> int:
-    import foon
-    from foon.problem import resolve_goals
-
     if args.max_depth is not None and args.max_depth < 0:
         raise FoonError("--max-depth must be zero or more")
     if args.files and not args.goal and not args.goals:
@@ -84,12 +89,8 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         _write(Path(args.out), trees, fmt or "text")
     if args.json:
-        from foon_cli.common import print_json
-
         print_json([t.to_json() for t in trees])
     elif fmt and not args.out:
-        import sys
-
         for t in trees:
             sys.stdout.write(render(t, fmt))
     else:
@@ -97,10 +98,6 @@ def run(args: argparse.Namespace) -> int:
         for g, t in zip(goals, trees, strict=True):
             print_tree(t, g, planner.rates.rate, planner.index.unit_id)
         if args.out:
-            from rich.text import Text
-
-            from foon_cli.common import console
-
             console.print(Text(f"wrote {args.out}"))
     return 0 if all(t.check.ok for t in trees) else 1
 
@@ -119,8 +116,6 @@ def render(tree: TaskTree, fmt: str) -> str:
 
 
 def _write(out: Path, trees: list[TaskTree], fmt: str) -> None:
-    from foon.fs import atomic_write_text, slug
-
     texts = [render(t, fmt) for t in trees]  # render everything before writing anything
     if len(trees) == 1 and not out.is_dir():
         atomic_write_text(out, texts[0])
@@ -134,10 +129,6 @@ def _write(out: Path, trees: list[TaskTree], fmt: str) -> None:
 
 def print_tree(tree: TaskTree, goal: Goal | None, rates: tuple[float, ...], unit_id: dict) -> None:  # type: ignore[type-arg]
     """The terminal view: a table of the steps, then leaves, missing objects and the verdict."""
-    from rich.table import Table
-    from rich.text import Text
-
-    from foon_cli.common import console
 
     title = f"{tree.goal.describe()}  [{tree.method}, {tree.semantics}"
     title += f", {tree.objective}]" if tree.objective else "]"

@@ -15,13 +15,19 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
+from rich.markup import escape
+from rich.table import Table
+
+import executor
+import foon
+from executor.runner import RunConfig, RunResult
+from executor.runs import make_run_id
+from executor.success import MODES
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
-
-if TYPE_CHECKING:
-    from executor.runner import RunConfig, RunResult
+from foon_cli.common import console, print_json
 
 DEFAULT_ROOT = Path("recordings") / "runs"
 
@@ -43,8 +49,6 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def add_run_options(p: argparse.ArgumentParser) -> None:
     """Options shared by ``foon run`` and ``foon demo`` (choices from the registries)."""
-    from executor.success import MODES
-
     p.add_argument("--method", "-m", choices=METHODS, default="h1")
     p.add_argument("--semantics", "-s", choices=SEMANTICS, default="strict")
     p.add_argument("--motions", help="motion success-rate table")
@@ -64,8 +68,6 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
 
 
 def run_config(args: argparse.Namespace) -> RunConfig:
-    from executor.runner import RunConfig
-
     if args.max_retries < 0 or args.max_replans < 0:
         raise FoonError("--max-retries and --max-replans must be zero or more")
     return RunConfig(
@@ -82,9 +84,6 @@ def recordings(args: argparse.Namespace) -> tuple[str, ...]:
 
 
 def print_result(r: RunResult, console: Any) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-
     if r.status == "unreachable":
         console.print(f"[red]unreachable[/red]: {escape(r.reason)}")
         return
@@ -114,10 +113,6 @@ def print_result(r: RunResult, console: Any) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    import executor
-    import foon
-    from foon_cli.common import console, print_json
-
     problem = foon.load_problem(
         args.files,
         goal=args.goal,
@@ -128,7 +123,6 @@ def main(args: argparse.Namespace) -> int:
     )
     config = run_config(args)
     tree = foon.retrieve(problem, args.method, args.semantics)
-    from executor.runs import make_run_id
 
     result = executor.run(
         tree,

@@ -8,4 +8,5 @@ bash scripts/setup.sh
 export FOON_DATA_DIR="${FOON_DATA_DIR:-../shared/foon-data}"
 .venv/bin/ruff check .
 .venv/bin/ruff format --check .
+.venv/bin/lint-imports
 exec .venv/bin/python -m pytest -q "$@"

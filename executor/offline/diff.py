@@ -31,8 +31,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from executor.read import read_recording, recording_format
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion
+from foon.parser import parse_file
 from foon.tasktree import TaskTree, unit_from_json, unit_to_json
 
 
@@ -506,7 +508,6 @@ def side_from_recording(rec: Any, name: str) -> Side:
 
 def load_side(path: str | Path) -> Side:
     """A task tree (``.json`` task-tree JSON, else FOON text), a recording, or a run directory."""
-    from executor.read import read_recording, recording_format
 
     p = Path(path)
     if p.is_dir() or recording_format(p) is not None:
@@ -522,7 +523,6 @@ def load_side(path: str | Path) -> Side:
             line = getattr(e, "lineno", 0)
             raise FoonError(f"not JSON: {e}", str(p), line) from None
         return side_from_tree(TaskTree.from_json(data, str(p)), str(p))
-    from foon.parser import parse_file
 
     units = parse_file(p).units
     if not units:

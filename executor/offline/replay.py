@@ -18,6 +18,7 @@ root::
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -179,9 +180,8 @@ def replay(recording: Recording | str | Path) -> Timeline:
 def to_rrd(recording: Recording | str | Path, out: str | Path) -> Path:
     """Write an MCAP recording as a ``.rrd`` through the Rerun sink (temporary name, renamed when
     complete)."""
-    import os
 
-    from executor.record.rerun_sink import RerunSink, recording_id_for
+    from executor.record.rerun_sink import RerunSink, recording_id_for  # Rerun: ~0.6 s, --to-rrd only
 
     rec = recording if isinstance(recording, Recording) else read_recording(recording)
     if rec.format != "mcap":

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 import orjson
+from PIL import Image
 
 from executor import events as E
 from executor.read.recording import LEVEL_NAMES, RawMessage, Recording
@@ -113,8 +114,6 @@ def _camera(m: RawMessage, step: int) -> E.CameraFrame:
     jpeg = base64.b64decode(d["data"])
     width = height = 0
     try:
-        from PIL import Image
-
         with Image.open(io.BytesIO(jpeg)) as im:
             width, height = im.size
     except Exception:  # a damaged frame keeps size 0

@@ -105,7 +105,7 @@ def blockage(
     FU order); collect the dead leaves, and the cycles (strongly connected groups, a self-loop
     included) of the unreachable objects met on the way, each listed from the goal's side.
     """
-    import networkx as nx
+    import networkx as nx  # heavy and only for this report: not loaded by a plain retrieval
 
     seen = {goal}
     queue = [goal]
