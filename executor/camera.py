@@ -3,8 +3,8 @@
 Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set in ``executor/__init__.py``, before any
 module of the package imports MuJoCo; ``osmesa`` works too). Debian packages: ``libegl1 libegl-mesa0
 libgl1-mesa-dri libgbm1`` for EGL, ``libosmesa6`` for OSMesa. When no GL context can be made,
-:func:`open_camera` returns the reason instead of a camera and the run goes on without frames. Shadows and MSAA are off (about 20× cheaper
-on a CPU).
+:func:`open_camera` returns the reason instead of a camera and the run goes on without frames.
+Shadows and MSAA are off (about 20× cheaper on a CPU).
 """
 
 from __future__ import annotations
