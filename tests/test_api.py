@@ -1,0 +1,86 @@
+"""The public API as a new user meets it: flat names on ``foon`` and ``executor``, the README's script."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import executor
+import foon
+
+REPO = Path(__file__).resolve().parents[1]
+README_SCRIPT = (
+    "import foon, executor; p = foon.load_problem(goal='salad'); t = foon.retrieve(p, method='h2'); "
+    "r = executor.run(t, p, seed=3, out='runs/salad'); print(r.status)"
+)
+
+
+def test_the_readme_script_runs_in_a_fresh_directory(tmp_path: Path) -> None:
+    assert README_SCRIPT.replace("'", '"') in (REPO / "README.md").read_text(encoding="utf-8")
+    r = subprocess.run(
+        [sys.executable, "-c", README_SCRIPT], cwd=tmp_path, capture_output=True, text=True, timeout=300
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert r.stdout.strip() == "succeeded"
+    names = {p.name for p in (tmp_path / "runs" / "salad").iterdir()}
+    assert {"run.rrd", "run.mcap", "summary.json", "task_tree.json", "task_tree.foon"} <= names
+
+
+def test_every_public_name_resolves() -> None:
+    for name in foon.__all__:
+        assert getattr(foon, name) is not None, name
+    for name in executor.__all__:
+        assert getattr(executor, name) is not None, name
+    with pytest.raises(AttributeError):
+        executor.no_such_name  # noqa: B018
+
+
+def test_load_problem_defaults_to_the_bundled_example() -> None:
+    p = foon.load_problem()
+    assert [g.label for g in p.goals] == ["smoothie", "salad", "whipped cream"]
+    assert p.goal == p.goals[0]
+    assert {d.role for d in p.inputs} == {"foon", "kitchen", "motions", "utensils", "goals"}
+    assert p.motions and p.kitchen and p.utensils
+
+
+def test_retrieve_and_check_agree_and_share_the_index() -> None:
+    p = foon.load_problem(goal="salad")
+    tree = foon.retrieve(p, method="h2")
+    assert tree.goal == p.goal and tree.method == "h2" and tree.semantics == "strict"
+    assert foon.check(tree, p).ok
+    other = p.with_goal(p.goals[0])
+    assert other.planner is p.planner  # another goal, the same retrieval index
+    assert foon.retrieve(other, method="ids").goal.label == "smoothie"
+
+
+def test_a_bare_run_writes_nothing_and_still_summarises(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    p = foon.load_problem(goal="smoothie")
+    r = executor.run(foon.retrieve(p, method="h1"), p, seed=1)
+    assert r.directory is None and list(tmp_path.iterdir()) == []
+    assert r.status in ("succeeded", "failed") and r.fus_executed == len(r.fus) > 0
+    assert r.summary["status"] == r.status and len(r.summary["fus"]) == r.fus_executed
+
+
+def test_an_unexecutable_tree_is_not_simulated(tmp_path: Path) -> None:
+    p = foon.load_problem(goal="salad")
+    tree = foon.retrieve(p, method="h1", semantics="classic")
+    bare = foon.Problem(p.foon, p.goal, (), p.motions, p.utensils, p.inputs)  # an empty kitchen
+    assert not foon.check(tree, bare).ok
+    import dataclasses
+
+    broken = dataclasses.replace(tree, check=foon.check(tree, bare))
+    r = executor.run(broken, p, out=tmp_path / "never")
+    assert r.status == "unreachable" and r.reason == broken.check.message
+    assert not (tmp_path / "never").exists()
+
+
+def test_an_unknown_recording_format_is_bad_input() -> None:
+    p = foon.load_problem(goal="salad")
+    with pytest.raises(foon.FoonError, match="unknown recording format"):
+        executor.run(foon.retrieve(p), p, record=("avi",))
