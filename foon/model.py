@@ -48,14 +48,17 @@ def motion_base(name: str) -> str:
     return n
 
 
-def _draft(cls: type) -> Any:
-    """A plain class with the slot layout of the frozen class ``cls``: how instances are built.
+def same_layout_draft(cls: type) -> Any:
+    """The one construction shortcut of this module: a plain class with the slot layout of the
+    frozen dataclass ``cls``.
 
-    The constructors below fill a draft with ordinary attribute stores (specialised by the
-    interpreter: a few ns each, where ``object.__setattr__`` or a slot descriptor's ``__set__``
-    costs 50-70 ns) and then turn it into an instance of ``cls`` by assigning ``__class__``
-    (allowed between classes of the same layout). The result is an ordinary frozen ``cls``
-    instance; the draft never escapes. Construction is the hot path of parsing a large FOON.
+    The ``build_*`` functions below fill a draft with ordinary attribute stores and then turn it
+    into an instance of ``cls`` by assigning ``__class__`` (allowed between classes of the same
+    layout), instead of ``object.__setattr__`` per field in a ``__post_init__``. The result is an
+    ordinary frozen ``cls`` instance (``dataclasses.replace`` and ``fields`` work; tests check it);
+    the draft never escapes. Kept because construction is the hot path of parsing a large FOON:
+    the plain form (``__post_init__`` with ``object.__setattr__``) loads the course FOON markedly
+    slower (the README's benchmark section gives the measured figures and how to repeat them).
     """
     return type(f"_{cls.__name__}Draft", (), {"__slots__": cls.__slots__, "__module__": __name__})
 
@@ -92,7 +95,7 @@ class State:
         return self.name
 
 
-_StateDraft = _draft(State)
+_StateDraft = same_layout_draft(State)
 
 
 def build_state(name: str, bracket: str | None, args: tuple[str, ...], id: int | None) -> State:
@@ -265,7 +268,7 @@ class FoonObject:
         return f"FoonObject({self.describe()!r})"
 
 
-_ObjectDraft = _draft(FoonObject)
+_ObjectDraft = same_layout_draft(FoonObject)
 
 
 def build_object(
@@ -351,7 +354,7 @@ class SourceRef:
         return r  # type: ignore[no-any-return]
 
 
-_SourceDraft = _draft(SourceRef)
+_SourceDraft = same_layout_draft(SourceRef)
 
 
 _hash_of = attrgetter("_hash")
@@ -408,7 +411,7 @@ class FunctionalUnit:
         return f"FunctionalUnit({self.describe()!r})"
 
 
-_UnitDraft = _draft(FunctionalUnit)
+_UnitDraft = same_layout_draft(FunctionalUnit)
 
 
 def build_unit(

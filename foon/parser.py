@@ -34,6 +34,7 @@ import re
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 from foon.errors import Diagnostic, FoonError
 from foon.examples import display_path
@@ -82,7 +83,15 @@ class ParseResult:
 
 
 # A problem found inside a cached block or line: (line offset, message, text, severity).
-_Problem = tuple[int, str, str, str]
+class Problem(NamedTuple):
+    """A problem found inside a cached block or line."""
+
+    offset: int  # lines after the block's O line (0: the O line itself)
+    message: str
+    text: str
+    severity: str
+
+
 _ERROR, _WARNING = "error", "warning"
 
 
@@ -106,25 +115,38 @@ def _parse_flag(text: str) -> bool | None:
     return None
 
 
-# Cached parse of one O line: label (normalised), moving, id, marker, goal mark, problems (message,
-# severity), dialect level, fatal.
-_Head = tuple[str, bool, int | None, int | None, bool, tuple[tuple[str, str], ...], int, bool]
-# Cached parse of one S line (raw text): state or None, problems, dialect level. A blank or
-# comment line gives (None, (), 0).
-_StateHit = tuple[State | None, tuple[tuple[str, str], ...], int]
+class Head(NamedTuple):
+    """The cached parse of one ``O`` line."""
+
+    label: str  # normalised
+    moving: bool
+    id: int | None
+    marker: int | None
+    goal: bool
+    problems: tuple[tuple[str, str], ...]  # (message, severity)
+    level: int  # dialect level
+    fatal: bool
 
 
-def _parse_head(head: str, norm: Callable[[str], str] = norm) -> _Head:
+class StateHit(NamedTuple):
+    """The cached parse of one ``S`` line (raw text); a blank or comment line gives (None, (), 0)."""
+
+    state: State | None
+    problems: tuple[tuple[str, str], ...]  # (message, severity)
+    level: int  # dialect level
+
+
+def _parse_head(head: str, norm: Callable[[str], str] = norm) -> Head:
     """Parse an ``O`` line (see the module docstring for what is an error)."""
     if head[:2] == "O\t" and "\t" not in head[2:] and "!" not in head:  # the course form
         label = head[2:].strip()
         if label:
-            return (norm(label), False, None, None, False, (), 0, False)
+            return Head(norm(label), False, None, None, False, (), 0, False)
     problems: list[tuple[str, str]] = []
     fields = _split(head)
     ok, oid = _node_id(fields[0], "O")
     if not ok:
-        return (
+        return Head(
             "",
             False,
             None,
@@ -172,35 +194,41 @@ def _parse_head(head: str, norm: Callable[[str], str] = norm) -> _Head:
         else:
             problems.append((f"bad category marker {m!r} (expected a number)", _ERROR))
             fatal = True
-    return (norm(label), moving, oid, marker, goal, tuple(problems), level, fatal)
+    return Head(norm(label), moving, oid, marker, goal, tuple(problems), level, fatal)
 
 
 # Cached parse of the S lines of a block (their text): states, their identity part, problems
 # (offset from the O line, message, text, severity), fatal. (The dialect level is noted when
 # each S line is first parsed.)
-_Body = tuple[tuple[State, ...], StatesIdentity, tuple[_Problem, ...], bool]
+class Body(NamedTuple):
+    """The cached parse of the ``S`` lines of a block."""
+
+    states: tuple[State, ...]
+    identity: StatesIdentity
+    problems: tuple[Problem, ...]
+    fatal: bool
 
 
-def _parse_body(lines: list[str], state_of: Callable[[str], _StateHit]) -> _Body:
+def _parse_body(lines: list[str], state_of: Callable[[str], StateHit]) -> Body:
     """Parse the lines of a block after its ``O`` line (``state_of``: the cached line parse)."""
-    problems: list[_Problem] = []
+    problems: list[Problem] = []
     states: list[State] = []
     fatal = False
     for off, line in enumerate(lines, 1):
         st, found, _ = state_of(line)
         if found:
             for msg, sev in found:
-                problems.append((off, msg, line.strip(), sev))
+                problems.append(Problem(off, msg, line.strip(), sev))
         if st is None:
             fatal = fatal or bool(found)
             continue
         states.append(st)
     sts = tuple(states)
-    return sts, state_identity(sts), tuple(problems), fatal
+    return Body(sts, state_identity(sts), tuple(problems), fatal)
 
 
-_NO_BODY: _Body = ((), state_identity(()), (), False)
-_NO_PROBLEMS: tuple[_Problem, ...] = ()
+_NO_BODY = Body((), state_identity(()), (), False)
+_NO_PROBLEMS: tuple[Problem, ...] = ()
 
 
 # The common S line forms in one match: "S TAB name", "S TAB name TAB {a,b}", "S TAB name TAB [x]"
@@ -211,7 +239,7 @@ _S_LINE = re.compile(
 ).fullmatch
 
 
-def _parse_state(line: str, norm: Callable[[str], str] = norm) -> _StateHit:
+def _parse_state(line: str, norm: Callable[[str], str] = norm) -> StateHit:
     """One line of an object block → (state or None, problems, dialect level); cacheable.
 
     ``norm`` normalises names (a parser passes its per-file cache)."""
@@ -223,13 +251,13 @@ def _parse_state(line: str, norm: Callable[[str], str] = norm) -> _StateHit:
             if items is not None:
                 args = items.split(",")
                 if "" not in map(str.strip, args):
-                    return build_state(norm(name), "{", tuple(map(norm, args)), None), (), 0
+                    return StateHit(build_state(norm(name), "{", tuple(map(norm, args)), None), (), 0)
             elif one is None:
-                return build_state(norm(name), None, (), None), (), 0
+                return StateHit(build_state(norm(name), None, (), None), (), 0)
             elif one.strip():
-                return build_state(norm(name), "[", (norm(one),), None), (), 0
+                return StateHit(build_state(norm(name), "[", (norm(one),), None), (), 0)
     st, problems = _parse_state_line(line.strip())
-    return st, problems, 2 if st is not None and st.id is not None else 0
+    return StateHit(st, problems, 2 if st is not None and st.id is not None else 0)
 
 
 def _parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], ...]]:
@@ -284,6 +312,14 @@ def _parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], .
     return None, tuple(problems)
 
 
+class MotionHit(NamedTuple):
+    """The cached parse of one ``M`` line."""
+
+    motion: Motion | None
+    problems: list[Problem]
+    level: int  # dialect level
+
+
 def _parse_time(text: str) -> tuple[str, bool]:
     """Normalise a timestamp. Returns (value, ok); a value that is not ok is kept as written."""
     low = text.lower()
@@ -294,43 +330,47 @@ def _parse_time(text: str) -> tuple[str, bool]:
     return text, False
 
 
-def _parse_motion(line: str) -> tuple[Motion | None, list[_Problem], int]:
-    problems: list[_Problem] = []
+def _parse_motion(line: str) -> MotionHit:
+    problems: list[Problem] = []
     fields = _split(line)
     ok, mid = _node_id(fields[0], "M")
     if not ok:
-        return None, [(0, "unrecognised line (expected 'M[ID] TAB motion ...')", line, _ERROR)], 0
+        return MotionHit(
+            None, [Problem(0, "unrecognised line (expected 'M[ID] TAB motion ...')", line, _ERROR)], 0
+        )
     level = 2 if mid is not None else 0
     if len(fields) < 2 or not fields[1] or not fields[1].rstrip("*").strip():
-        return None, [(0, "motion line without a motion name", line, _ERROR)], level
+        return MotionHit(None, [Problem(0, "motion line without a motion name", line, _ERROR)], level)
     name = fields[1]
     rest = fields[2:]
     start = end = None
     if rest and rest[0].startswith("<"):
         one = rest.pop(0)
         if not one.endswith(">"):
-            return None, [(0, "unclosed '<start,end>' field", line, _ERROR)], level
+            return MotionHit(None, [Problem(0, "unclosed '<start,end>' field", line, _ERROR)], level)
         parts = [p.strip() for p in one[1:-1].split(",")]
         if len(parts) == 1 and parts[0].lower() in ("assumed", "assume"):
             parts = [parts[0], parts[0]]
         if len(parts) != 2:
-            return None, [(0, "expected '<start,end>' or '<Assumed>'", line, _ERROR)], level
+            return MotionHit(None, [Problem(0, "expected '<start,end>' or '<Assumed>'", line, _ERROR)], level)
         start, end = parts
     elif rest:
         if len(rest) < 2:
-            return None, [(0, "motion line has a start time but no end time", line, _ERROR)], level
+            return MotionHit(
+                None, [Problem(0, "motion line has a start time but no end time", line, _ERROR)], level
+            )
         start, end = rest[0], rest[1]
         rest = rest[2:]
     agent = None
     rate = None
     if rest:
         if len(rest) != 2:
-            return None, [(0, "motion tail must be 'agent TAB rate'", line, _ERROR)], level
+            return MotionHit(None, [Problem(0, "motion tail must be 'agent TAB rate'", line, _ERROR)], level)
         agent_text, rate_text = rest
         agent = AGENTS.get(agent_text.lower())
         if agent is None:
             problems.append(
-                (0, f"unknown agent {agent_text!r} (expected Robot or Human; kept)", line, _WARNING)
+                Problem(0, f"unknown agent {agent_text!r} (expected Robot or Human; kept)", line, _WARNING)
             )
             agent = agent_text
         try:
@@ -338,9 +378,9 @@ def _parse_motion(line: str) -> tuple[Motion | None, list[_Problem], int]:
         except ValueError:
             rate = None
         if rate is None or not 0.0 <= rate <= 1.0:
-            return (
+            return MotionHit(
                 None,
-                [(0, f"bad success rate {rate_text!r} (expected a number in [0, 1])", line, _ERROR)],
+                [Problem(0, f"bad success rate {rate_text!r} (expected a number in [0, 1])", line, _ERROR)],
                 level,
             )
     if start is not None and end is not None:
@@ -350,14 +390,14 @@ def _parse_motion(line: str) -> tuple[Motion | None, list[_Problem], int]:
         for value, good in ((start, ok_s), (end, ok_e)):
             if not good:
                 problems.append(
-                    (
+                    Problem(
                         0,
                         f"ambiguous timestamp {value!r} (expected m:ss, h:mm:ss or Assumed; kept as written)",
                         line,
                         _WARNING,
                     )
                 )
-    return Motion(name, id=mid, start=start, end=end, agent=agent, rate=rate), problems, level
+    return MotionHit(Motion(name, id=mid, start=start, end=end, agent=agent, rate=rate), problems, level)
 
 
 class _Names(dict[str, str]):
@@ -396,13 +436,13 @@ class _Parser:
         self.path = path
         self.units: list[FunctionalUnit] = []
         self.diags: list[Diagnostic] = []
-        self.bad: dict[str, tuple[FoonObject | None, list[_Problem]]] = {}  # blocks with problems
-        self.motions: dict[str, tuple[Motion | None, list[_Problem], int]] = {}
+        self.bad: dict[str, tuple[FoonObject | None, list[Problem]]] = {}  # blocks with problems
+        self.motions: dict[str, MotionHit] = {}
         self.good_states: dict[str, State] = {}  # S lines without problems
         self.norm = _Names().__getitem__
-        self.bad_states: dict[str, _StateHit] = {}  # other lines inside blocks (problems, comments)
-        self.heads: dict[str, _Head] = {}
-        self.bodies: dict[str, _Body] = {}
+        self.bad_states: dict[str, StateHit] = {}  # other lines inside blocks (problems, comments)
+        self.heads: dict[str, Head] = {}
+        self.bodies: dict[str, Body] = {}
         self.good: dict[str, FoonObject] = {}  # blocks without problems (the fast path's cache)
         self.marked: set[str] = set()  # keys of good blocks with a category marker (not for inputs)
         self.good_motions: dict[str, Motion] = {}  # M lines without problems, by text after "M"
@@ -433,18 +473,20 @@ class _Parser:
                     st = None
             if st is not None:
                 sts = (st,)
-                b = (sts, state_identity(sts), _NO_PROBLEMS, False)
+                b = Body(sts, state_identity(sts), _NO_PROBLEMS, False)
             else:
                 b = self.bodies.get(body) or self.body(body)
-        if not h[5] and not b[2]:  # neither part has a problem
-            obj = self.good[key] = build_object(h[0], b[0], h[1], h[2], h[3], h[4], b[1])
-            if h[3] is not None:
+        if not h.problems and not b.problems:  # neither part has a problem
+            obj = self.good[key] = build_object(
+                h.label, b.states, h.moving, h.id, h.marker, h.goal, b.identity
+            )
+            if h.marker is not None:
                 self.marked.add(key)
             return obj
         if key not in self.bad:
             label, moving, oid, marker, goal, found, _, fatal = h
             states, identity, body_problems, body_fatal = b
-            problems: list[_Problem] = [(0, msg, "O" + head, sev) for msg, sev in found]
+            problems: list[Problem] = [Problem(0, msg, "O" + head, sev) for msg, sev in found]
             problems.extend(body_problems)
             kept = (
                 None
@@ -454,14 +496,14 @@ class _Parser:
             self.bad[key] = (kept, problems)
         return None
 
-    def head(self, head: str) -> _Head:
+    def head(self, head: str) -> Head:
         """Parse and cache an ``O`` line (given without its ``O``)."""
         h = self.heads[head] = _parse_head("O" + head, self.norm)
-        if h[6] > self.level:
-            self.level = h[6]
+        if h.level > self.level:
+            self.level = h.level
         return h
 
-    def body(self, body: str) -> _Body:
+    def body(self, body: str) -> Body:
         """Parse and cache the ``S`` lines of a block."""
         lines = body.split("\n")
         good = self.good_states.get
@@ -471,28 +513,28 @@ class _Parser:
                 self.state(line)
             states = tuple(map(good, lines))
         if all(states):
-            b = self.bodies[body] = (states, state_identity(states), _NO_PROBLEMS, False)
+            b = self.bodies[body] = Body(states, state_identity(states), _NO_PROBLEMS, False)
         else:
             b = self.bodies[body] = _parse_body(lines, self.state)
         return b
 
-    def state(self, line: str) -> _StateHit:
+    def state(self, line: str) -> StateHit:
         """Parse and cache an ``S`` line (or any line inside a block)."""
         st = self.good_states.get(line)
         if st is not None:
-            return st, (), 0  # (its level was noted when it was parsed)
+            return StateHit(st, (), 0)  # (its level was noted when it was parsed)
         hit = self.bad_states.get(line)
         if hit is None:
             hit = _parse_state(line, self.norm)
-            if hit[2] > self.level:
-                self.level = hit[2]
-            if hit[0] is not None and not hit[1]:
-                self.good_states[line] = hit[0]
+            if hit.level > self.level:
+                self.level = hit.level
+            if hit.state is not None and not hit.problems:
+                self.good_states[line] = hit.state
             else:
                 self.bad_states[line] = hit
         return hit
 
-    def block(self, key: str) -> tuple[FoonObject | None, Sequence[_Problem]]:
+    def block(self, key: str) -> tuple[FoonObject | None, Sequence[Problem]]:
         """(object or None, problems) of block ``key``."""
         obj = self.good_block(key)
         if obj is not None:
@@ -509,15 +551,15 @@ class _Parser:
             self.good_motions[tail] = m
         return m
 
-    def motion(self, line: str) -> tuple[Motion | None, list[_Problem], int]:
+    def motion(self, line: str) -> MotionHit:
         hit = self.motions.get(line)
         if hit is None:
             hit = self.motions[line] = _parse_motion(line)
-            if hit[2] > self.level:
-                self.level = hit[2]
+            if hit.level > self.level:
+                self.level = hit.level
         return hit
 
-    def report(self, lineno: int, problems: Sequence[_Problem]) -> bool:
+    def report(self, lineno: int, problems: Sequence[Problem]) -> bool:
         """Emit problems at ``lineno`` + offset; True if one is an error (the unit is dropped)."""
         bad = False
         for off, msg, txt, sev in problems:
