@@ -109,13 +109,11 @@ def main() -> None:
     if args.json:
         print(json.dumps(res))
         return
-    print(
-        f"course FOON: {res['objects']:,} object and {res['units']:,} unit constructions (best of {args.repeat})"
-    )
+    n_o, n_u = res["objects"], res["units"]
+    print(f"course FOON: {n_o:,} object and {n_u:,} unit constructions (best of {args.repeat})")
     print(f"  same-layout drafts (foon.model)   {res['drafts_ms']:8.2f} ms CPU")
-    print(
-        f"  plain frozen dataclasses          {res['plain_ms']:8.2f} ms CPU  ({res['plain_over_drafts']:.2f}x)"
-    )
+    ratio = res["plain_over_drafts"]
+    print(f"  plain frozen dataclasses          {res['plain_ms']:8.2f} ms CPU  ({ratio:.2f}x)")
 
 
 if __name__ == "__main__":
