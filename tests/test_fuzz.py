@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from foon.errors import FoonError
 from foon.examples import FOON
@@ -44,7 +45,7 @@ SEED_LINES = EXAMPLE_LINES + LAB_LINES
 
 ALPHABET = "OSM/#!*<>,:{}[]\t\r\n 0123456789abcxyz.-éß\u00a0\ufeff"
 FUZZ = settings(
-    max_examples=2000,
+    max_examples=examples(2000),
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )

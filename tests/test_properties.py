@@ -15,6 +15,7 @@ from itertools import permutations
 
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from foon.model import FoonObject, FunctionalUnit, Motion
 from foon.retrieval import retrieve
@@ -25,7 +26,7 @@ LABELS = ["a", "b", "c", "d"]  # few labels and states: shared objects, cycles a
 STATES = ["s0", "s1"]
 MOTIONS = {"m0": 0.2, "m1": 0.5, "m2": 0.9, "m3": 1.0}
 OBJECTS = [FoonObject.make(label, [state]) for label in LABELS for state in STATES]
-SETTINGS = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SETTINGS = settings(max_examples=examples(300), deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
 @st.composite
