@@ -32,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from foon.gc_pause import paused_gc
 from foon.loading import load_foon
 from foon.model import SourceRef, build_object, build_state, build_unit
-from foon.parser import _Parser, parse_text, read_text
+from foon.parser import Parser, parse_text, read_text
 from foon.universal import Foon
 
 REPO = Path(__file__).resolve().parents[1]
@@ -90,7 +90,7 @@ def floor(path: Path, repeats: int) -> list[tuple[str, float]]:
     on warm caches, no construction), the full parse, and merge + index."""
     text = read_text(path)
     name = str(path)
-    warm = _Parser(name)
+    warm = Parser(name)
     warm.text(text)
     states = [(s.name, s.bracket, s.args, s.id) for s in warm.good_states.values()]
     objects = [

@@ -239,7 +239,7 @@ _S_LINE = re.compile(
 ).fullmatch
 
 
-def _parse_state(line: str, norm: Callable[[str], str] = norm) -> StateHit:
+def parse_state(line: str, norm: Callable[[str], str] = norm) -> StateHit:
     """One line of an object block → (state or None, problems, dialect level); cacheable.
 
     ``norm`` normalises names (a parser passes its per-file cache)."""
@@ -256,11 +256,11 @@ def _parse_state(line: str, norm: Callable[[str], str] = norm) -> StateHit:
                 return StateHit(build_state(norm(name), None, (), None), (), 0)
             elif one.strip():
                 return StateHit(build_state(norm(name), "[", (norm(one),), None), (), 0)
-    st, problems = _parse_state_line(line.strip())
+    st, problems = parse_state_line(line.strip())
     return StateHit(st, problems, 2 if st is not None and st.id is not None else 0)
 
 
-def _parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], ...]]:
+def parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], ...]]:
     problems: list[tuple[str, str]] = []
     if not line or line[0] == "#":
         return None, ()
@@ -423,7 +423,7 @@ class _Unit:
         self.outputs: list[FoonObject] = []
 
 
-class _Parser:
+class Parser:
     """One file's parse: caches, the units kept and the diagnostics.
 
     :meth:`text` reads a unit that has only ``O``/``S``/``M`` lines with C-level string
@@ -525,7 +525,7 @@ class _Parser:
             return StateHit(st, (), 0)  # (its level was noted when it was parsed)
         hit = self.bad_states.get(line)
         if hit is None:
-            hit = _parse_state(line, self.norm)
+            hit = parse_state(line, self.norm)
             if hit.level > self.level:
                 self.level = hit.level
             if hit.state is not None and not hit.problems:
@@ -753,7 +753,7 @@ class _Parser:
 
 def parse_text(text: str, path: str = "<string>") -> ParseResult:
     """Parse FOON text. Never raises for bad content: every defect is a diagnostic."""
-    p = _Parser(path)
+    p = Parser(path)
     with paused_gc():
         p.text(text)
     diags = sorted(p.diags, key=lambda d: d.line)
@@ -762,7 +762,7 @@ def parse_text(text: str, path: str = "<string>") -> ParseResult:
 
 def parse_text_slow(text: str, path: str = "<string>") -> ParseResult:
     """The line-by-line reader alone (the reference the fast path is tested against)."""
-    p = _Parser(path)
+    p = Parser(path)
     p.lines_slow(text.replace("\r\n", "\n").replace("\r", "\n").split("\n"), 1)
     diags = sorted(p.diags, key=lambda d: d.line)
     return ParseResult(path, tuple(p.units), tuple(diags), _DIALECTS[p.level])

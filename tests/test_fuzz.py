@@ -14,7 +14,7 @@ from profiles import examples
 
 from foon.errors import FoonError
 from foon.examples import FOON
-from foon.parser import ParseResult, _parse_state, _parse_state_line, parse_bytes, parse_text, parse_text_slow
+from foon.parser import ParseResult, parse_bytes, parse_state, parse_state_line, parse_text, parse_text_slow
 from foon.writer import dumps_units
 
 EXAMPLE_LINES = FOON.read_text().splitlines()
@@ -159,8 +159,8 @@ state_line = st.builds(
 @given(state_line)
 @FUZZ
 def test_state_shortcut_matches_general_reader(line: str) -> None:
-    st_fast, problems_fast, _ = _parse_state(line)
-    st_general, problems_general = _parse_state_line(line.strip())
+    st_fast, problems_fast, _ = parse_state(line)
+    st_general, problems_general = parse_state_line(line.strip())
     assert st_fast == st_general and problems_fast == problems_general
     if st_fast is not None and st_general is not None:
         assert st_fast.key == st_general.key and st_fast.id == st_general.id

@@ -7,14 +7,14 @@ from pathlib import Path
 import pytest
 
 from foon.examples import FOON
-from foon.parser import ParseResult, _Parser, parse_text, parse_text_slow
+from foon.parser import Parser, ParseResult, parse_text, parse_text_slow
 
 # chunk sizes from "cut at every separator" to "one chunk"
 SIZES = (1, 7, 60, 400, 5_000)
 
 
 def chunked(text: str, chunk: int, path: str = "t.txt") -> ParseResult:
-    p = _Parser(path)
+    p = Parser(path)
     p.text(text, chunk)
     diags = sorted(p.diags, key=lambda d: d.line)
     return ParseResult(path, tuple(p.units), tuple(diags), ("course", "seed", "lab")[p.level])
