@@ -30,26 +30,36 @@ Unambiguous variants are normalised silently: ``assumed``/``Assume`` → ``Assum
 
 from __future__ import annotations
 
-import re
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple
 
 from foon.errors import Diagnostic, FoonError
 from foon.examples import display_path
 from foon.gc_pause import paused_gc
+from foon.lines import (
+    ERROR,
+    NO_BODY,
+    NO_PROBLEMS,
+    WARNING,
+    Body,
+    Head,
+    MotionHit,
+    Problem,
+    StateHit,
+    parse_body,
+    parse_head,
+    parse_motion,
+    parse_state,
+)
 from foon.model import (
     FoonObject,
     FunctionalUnit,
     Motion,
     SourceRef,
     State,
-    StatesIdentity,
     build_object,
-    build_state,
     build_unit,
-    norm,
     norm_text,
     state_identity,
 )
@@ -57,19 +67,11 @@ from foon.model import (
 COURSE, SEED, LAB = "course", "seed", "lab"
 _DIALECTS = (COURSE, SEED, LAB)
 
-AGENTS = {"robot": "Robot", "human": "Human"}
-ASSUMED = "Assumed"
 _FAST = frozenset("OSM#/")
 _CHUNK = 1 << 20  # characters of text split into units at a time
 
 
-def _no_brackets(text: str) -> bool:
-    """No ``{ } [ ]`` in ``text`` (four C-level scans: much cheaper than a set test per character)."""
-    return not ("{" in text or "}" in text or "[" in text or "]" in text)
-
-
 _BROKEN = Motion("?")
-_TIME = re.compile(r"\d+:[0-5]\d(?::[0-5]\d)?")
 
 
 @dataclass(frozen=True, slots=True)
@@ -80,324 +82,6 @@ class ParseResult:
     units: tuple[FunctionalUnit, ...]
     diagnostics: tuple[Diagnostic, ...]
     dialect: str
-
-
-# A problem found inside a cached block or line: (line offset, message, text, severity).
-class Problem(NamedTuple):
-    """A problem found inside a cached block or line."""
-
-    offset: int  # lines after the block's O line (0: the O line itself)
-    message: str
-    text: str
-    severity: str
-
-
-_ERROR, _WARNING = "error", "warning"
-
-
-def _node_id(head: str, letter: str) -> tuple[bool, int | None]:
-    """``"O278"`` → (True, 278); ``"O"`` → (True, None); anything else → (False, None)."""
-    if head == letter:
-        return True, None
-    rest = head[1:]
-    if head[:1] == letter and rest.isascii() and rest.isdigit():
-        return True, int(rest)
-    return False, None
-
-
-def _split(line: str) -> list[str]:
-    return [f.strip() for f in line.split("\t")]
-
-
-def _parse_flag(text: str) -> bool | None:
-    if text.isascii() and text.isdigit() and int(text) in (0, 1):
-        return text.lstrip("0") == "1"
-    return None
-
-
-class Head(NamedTuple):
-    """The cached parse of one ``O`` line."""
-
-    label: str  # normalised
-    moving: bool
-    id: int | None
-    marker: int | None
-    goal: bool
-    problems: tuple[tuple[str, str], ...]  # (message, severity)
-    level: int  # dialect level
-    fatal: bool
-
-
-class StateHit(NamedTuple):
-    """The cached parse of one ``S`` line (raw text); a blank or comment line gives (None, (), 0)."""
-
-    state: State | None
-    problems: tuple[tuple[str, str], ...]  # (message, severity)
-    level: int  # dialect level
-
-
-def _parse_head(head: str, norm: Callable[[str], str] = norm) -> Head:
-    """Parse an ``O`` line (see the module docstring for what is an error)."""
-    if head[:2] == "O\t" and "\t" not in head[2:] and "!" not in head:  # the course form
-        label = head[2:].strip()
-        if label:
-            return Head(norm(label), False, None, None, False, (), 0, False)
-    problems: list[tuple[str, str]] = []
-    fields = _split(head)
-    ok, oid = _node_id(fields[0], "O")
-    if not ok:
-        return Head(
-            "",
-            False,
-            None,
-            None,
-            False,
-            (("unrecognised line (expected 'O[ID] TAB label')", _ERROR),),
-            0,
-            True,
-        )
-    level = 2 if oid is not None else 0
-    goal = False
-    if "!" in head:
-        if "!" in fields[2:]:
-            goal = True
-            fields = [f for i, f in enumerate(fields) if i < 2 or f != "!"]
-        if len(fields) > 1 and (fields[1].startswith("!") or fields[1].endswith("!")):
-            goal = True
-            fields[1] = fields[1].strip("!").strip()
-        if goal:
-            level = max(level, 1)
-    label = fields[1] if len(fields) > 1 else ""
-    moving = False
-    marker: int | None = None
-    fatal = False
-    if not label:
-        problems.append(("object line without a label", _ERROR))
-        fatal = True
-    if len(fields) > 4:
-        problems.append(
-            ("object line has too many fields (expected 'O[ID] TAB label [TAB flag [TAB marker]]')", _ERROR)
-        )
-        fatal = True
-    if len(fields) >= 3:
-        level = max(level, 1)
-        flag = _parse_flag(fields[2])
-        if flag is None:
-            problems.append((f"bad motion flag {fields[2]!r} (expected 0 or 1)", _ERROR))
-            fatal = True
-        else:
-            moving = flag
-    if len(fields) == 4:
-        m = fields[3]
-        if m.isascii() and m.isdigit():
-            marker = int(m)
-        else:
-            problems.append((f"bad category marker {m!r} (expected a number)", _ERROR))
-            fatal = True
-    return Head(norm(label), moving, oid, marker, goal, tuple(problems), level, fatal)
-
-
-# Cached parse of the S lines of a block (their text): states, their identity part, problems
-# (offset from the O line, message, text, severity), fatal. (The dialect level is noted when
-# each S line is first parsed.)
-class Body(NamedTuple):
-    """The cached parse of the ``S`` lines of a block."""
-
-    states: tuple[State, ...]
-    identity: StatesIdentity
-    problems: tuple[Problem, ...]
-    fatal: bool
-
-
-def _parse_body(lines: list[str], state_of: Callable[[str], StateHit]) -> Body:
-    """Parse the lines of a block after its ``O`` line (``state_of``: the cached line parse)."""
-    problems: list[Problem] = []
-    states: list[State] = []
-    fatal = False
-    for off, line in enumerate(lines, 1):
-        st, found, _ = state_of(line)
-        if found:
-            for msg, sev in found:
-                problems.append(Problem(off, msg, line.strip(), sev))
-        if st is None:
-            fatal = fatal or bool(found)
-            continue
-        states.append(st)
-    sts = tuple(states)
-    return Body(sts, state_identity(sts), tuple(problems), fatal)
-
-
-_NO_BODY = Body((), state_identity(()), (), False)
-_NO_PROBLEMS: tuple[Problem, ...] = ()
-
-
-# The common S line forms in one match: "S TAB name", "S TAB name TAB {a,b}", "S TAB name TAB [x]"
-# (spaces around the argument allowed, no brackets or extra tabs); anything else is read field by field.
-_S_LINE = re.compile(
-    r"S\t([^\t{}\[\]]*)"  # the name
-    r"(?:\t[^\S\t]*(?:\{([^\t{}\[\]]*)\}|\[([^\t{}\[\]]*)\])[^\S\t]*)?"  # TAB {list} or TAB [object]
-).fullmatch
-
-
-def parse_state(line: str, norm: Callable[[str], str] = norm) -> StateHit:
-    """One line of an object block → (state or None, problems, dialect level); cacheable.
-
-    ``norm`` normalises names (a parser passes its per-file cache)."""
-    m = _S_LINE(line)
-    if m is not None:
-        name, items, one = m.groups()
-        name = name.strip()
-        if name:
-            if items is not None:
-                args = items.split(",")
-                if "" not in map(str.strip, args):
-                    return StateHit(build_state(norm(name), "{", tuple(map(norm, args)), None), (), 0)
-            elif one is None:
-                return StateHit(build_state(norm(name), None, (), None), (), 0)
-            elif one.strip():
-                return StateHit(build_state(norm(name), "[", (norm(one),), None), (), 0)
-    st, problems = parse_state_line(line.strip())
-    return StateHit(st, problems, 2 if st is not None and st.id is not None else 0)
-
-
-def parse_state_line(line: str) -> tuple[State | None, tuple[tuple[str, str], ...]]:
-    problems: list[tuple[str, str]] = []
-    if not line or line[0] == "#":
-        return None, ()
-    fields = _split(line)
-    ok, sid = _node_id(fields[0], "S")
-    if not ok:
-        problems.append(("unrecognised line (expected 'S[ID] TAB state [TAB {a,b} | TAB [x]]')", _ERROR))
-        return None, tuple(problems)
-    if len(fields) < 2 or not fields[1]:
-        problems.append(("state line without a state", _ERROR))
-        return None, tuple(problems)
-    name = fields[1]
-    if len(fields) == 2 and name[-1:] in "}]" and ("{" in name or "[" in name):
-        # ``S TAB under [pan]``: the argument written in the name's field, split it off
-        cut = min(i for i in (name.find("{"), name.find("[")) if i >= 0)
-        fields = [fields[0], name[:cut].strip(), name[cut:]]
-        name = fields[1]
-    if not name or not _no_brackets(name):
-        problems.append(("brackets in a state name (the argument goes in its own TAB field)", _ERROR))
-        return None, tuple(problems)
-    if len(fields) == 2:
-        return State(name, None, (), sid), tuple(problems)
-    if len(fields) > 3:
-        problems.append(("state line has too many fields", _ERROR))
-        return None, tuple(problems)
-    arg = fields[2]
-    if len(arg) >= 2 and arg[0] == "{" and arg[-1] == "}":
-        inner = arg[1:-1]
-        if not _no_brackets(inner):
-            problems.append(("malformed ingredient list", _ERROR))
-            return None, tuple(problems)
-        items = list(map(str.strip, inner.split(","))) if inner.strip() else []
-        if len(items) > 1 and not items[-1]:
-            items.pop()  # a trailing comma: ``{a,b,}``
-        if "" in items:
-            problems.append(("empty item in an ingredient list (ignored)", _WARNING))
-            items = [a for a in items if a]
-        return State(name, "{", tuple(items), sid), tuple(problems)
-    if len(arg) >= 2 and arg[0] == "[" and arg[-1] == "]":
-        inner = arg[1:-1].strip()
-        if not _no_brackets(inner):
-            problems.append(("malformed related object", _ERROR))
-            return None, tuple(problems)
-        if not inner:
-            problems.append(("empty related object '[]'", _WARNING))
-            return State(name, "[", (), sid), tuple(problems)
-        return State(name, "[", (inner,), sid), tuple(problems)
-    problems.append(("state argument must be '{a,b,...}' or '[x]'", _ERROR))
-    return None, tuple(problems)
-
-
-class MotionHit(NamedTuple):
-    """The cached parse of one ``M`` line."""
-
-    motion: Motion | None
-    problems: list[Problem]
-    level: int  # dialect level
-
-
-def _parse_time(text: str) -> tuple[str, bool]:
-    """Normalise a timestamp. Returns (value, ok); a value that is not ok is kept as written."""
-    low = text.lower()
-    if low in ("assumed", "assume"):
-        return ASSUMED, True
-    if _TIME.fullmatch(text):
-        return text, True
-    return text, False
-
-
-def _parse_motion(line: str) -> MotionHit:
-    problems: list[Problem] = []
-    fields = _split(line)
-    ok, mid = _node_id(fields[0], "M")
-    if not ok:
-        return MotionHit(
-            None, [Problem(0, "unrecognised line (expected 'M[ID] TAB motion ...')", line, _ERROR)], 0
-        )
-    level = 2 if mid is not None else 0
-    if len(fields) < 2 or not fields[1] or not fields[1].rstrip("*").strip():
-        return MotionHit(None, [Problem(0, "motion line without a motion name", line, _ERROR)], level)
-    name = fields[1]
-    rest = fields[2:]
-    start = end = None
-    if rest and rest[0].startswith("<"):
-        one = rest.pop(0)
-        if not one.endswith(">"):
-            return MotionHit(None, [Problem(0, "unclosed '<start,end>' field", line, _ERROR)], level)
-        parts = [p.strip() for p in one[1:-1].split(",")]
-        if len(parts) == 1 and parts[0].lower() in ("assumed", "assume"):
-            parts = [parts[0], parts[0]]
-        if len(parts) != 2:
-            return MotionHit(None, [Problem(0, "expected '<start,end>' or '<Assumed>'", line, _ERROR)], level)
-        start, end = parts
-    elif rest:
-        if len(rest) < 2:
-            return MotionHit(
-                None, [Problem(0, "motion line has a start time but no end time", line, _ERROR)], level
-            )
-        start, end = rest[0], rest[1]
-        rest = rest[2:]
-    agent = None
-    rate = None
-    if rest:
-        if len(rest) != 2:
-            return MotionHit(None, [Problem(0, "motion tail must be 'agent TAB rate'", line, _ERROR)], level)
-        agent_text, rate_text = rest
-        agent = AGENTS.get(agent_text.lower())
-        if agent is None:
-            problems.append(
-                Problem(0, f"unknown agent {agent_text!r} (expected Robot or Human; kept)", line, _WARNING)
-            )
-            agent = agent_text
-        try:
-            rate = float(rate_text)
-        except ValueError:
-            rate = None
-        if rate is None or not 0.0 <= rate <= 1.0:
-            return MotionHit(
-                None,
-                [Problem(0, f"bad success rate {rate_text!r} (expected a number in [0, 1])", line, _ERROR)],
-                level,
-            )
-    if start is not None and end is not None:
-        level = max(level, 1)
-        start, ok_s = _parse_time(start)
-        end, ok_e = _parse_time(end)
-        for value, good in ((start, ok_s), (end, ok_e)):
-            if not good:
-                problems.append(
-                    Problem(
-                        0,
-                        f"ambiguous timestamp {value!r} (expected m:ss, h:mm:ss or Assumed; kept as written)",
-                        line,
-                        _WARNING,
-                    )
-                )
-    return MotionHit(Motion(name, id=mid, start=start, end=end, agent=agent, rate=rate), problems, level)
 
 
 class _Names(dict[str, str]):
@@ -462,7 +146,7 @@ class Parser:
         head, nl, body = key.partition("\n")
         h = self.heads.get(head) or self.head(head)
         if not nl:
-            b = _NO_BODY
+            b = NO_BODY
         elif "\n" in body:
             b = self.bodies.get(body) or self.body(body)
         else:  # one S line, the usual block: its clean parse is not cached a second time as a body
@@ -473,7 +157,7 @@ class Parser:
                     st = None
             if st is not None:
                 sts = (st,)
-                b = Body(sts, state_identity(sts), _NO_PROBLEMS, False)
+                b = Body(sts, state_identity(sts), NO_PROBLEMS, False)
             else:
                 b = self.bodies.get(body) or self.body(body)
         if not h.problems and not b.problems:  # neither part has a problem
@@ -498,7 +182,7 @@ class Parser:
 
     def head(self, head: str) -> Head:
         """Parse and cache an ``O`` line (given without its ``O``)."""
-        h = self.heads[head] = _parse_head("O" + head, self.norm)
+        h = self.heads[head] = parse_head("O" + head, self.norm)
         if h.level > self.level:
             self.level = h.level
         return h
@@ -513,9 +197,9 @@ class Parser:
                 self.state(line)
             states = tuple(map(good, lines))
         if all(states):
-            b = self.bodies[body] = Body(states, state_identity(states), _NO_PROBLEMS, False)
+            b = self.bodies[body] = Body(states, state_identity(states), NO_PROBLEMS, False)
         else:
-            b = self.bodies[body] = _parse_body(lines, self.state)
+            b = self.bodies[body] = parse_body(lines, self.state)
         return b
 
     def state(self, line: str) -> StateHit:
@@ -538,7 +222,7 @@ class Parser:
         """(object or None, problems) of block ``key``."""
         obj = self.good_block(key)
         if obj is not None:
-            return obj, _NO_PROBLEMS
+            return obj, NO_PROBLEMS
         return self.bad[key]
 
     def good_motion(self, tail: str) -> Motion | None:
@@ -554,7 +238,7 @@ class Parser:
     def motion(self, line: str) -> MotionHit:
         hit = self.motions.get(line)
         if hit is None:
-            hit = self.motions[line] = _parse_motion(line)
+            hit = self.motions[line] = parse_motion(line)
             if hit.level > self.level:
                 self.level = hit.level
         return hit
@@ -564,7 +248,7 @@ class Parser:
         bad = False
         for off, msg, txt, sev in problems:
             self.diags.append(Diagnostic(self.path, lineno + off, msg, txt, sev))
-            bad = bad or sev == _ERROR
+            bad = bad or sev == ERROR
         return bad
 
     # -- whole text ---------------------------------------------------------------------------
@@ -672,7 +356,7 @@ class Parser:
                 if u.motion is None:
                     if obj.marker is not None:
                         msg = "category marker on an input object (markers belong to outputs; kept)"
-                        diags.append(Diagnostic(path, first + block_start, msg, lines[block_start], _WARNING))
+                        diags.append(Diagnostic(path, first + block_start, msg, lines[block_start], WARNING))
                     u.inputs.append(obj)
                 else:
                     u.outputs.append(obj)
@@ -683,14 +367,14 @@ class Parser:
             if u.open and not u.defective:
                 if u.motion is None:
                     diags.append(
-                        Diagnostic(path, u.line, "unit has no motion ('M' line); dropped", "", _ERROR)
+                        Diagnostic(path, u.line, "unit has no motion ('M' line); dropped", "", ERROR)
                     )
                 elif not u.inputs:
-                    diags.append(Diagnostic(path, u.line, "unit has no input objects; dropped", "", _ERROR))
+                    diags.append(Diagnostic(path, u.line, "unit has no input objects; dropped", "", ERROR))
                 else:
                     if not u.outputs:
                         msg = "unit has no output objects (kept; it produces nothing)"
-                        diags.append(Diagnostic(path, u.line, msg, "", _WARNING))
+                        diags.append(Diagnostic(path, u.line, msg, "", WARNING))
                     ref = SourceRef(path, u.line)
                     self.units.append(FunctionalUnit(tuple(u.inputs), u.motion, tuple(u.outputs), ref))
             u = _Unit()
@@ -714,7 +398,7 @@ class Parser:
                 if block_start < 0:
                     open_unit(lineno)
                     u.defective = True
-                    diags.append(Diagnostic(path, lineno, "state line outside an object block", line, _ERROR))
+                    diags.append(Diagnostic(path, lineno, "state line outside an object block", line, ERROR))
                 continue
             if c == "O":
                 close_block(i)
@@ -726,7 +410,7 @@ class Parser:
                 open_unit(lineno)
                 if u.motion is not None:
                     u.defective = True
-                    diags.append(Diagnostic(path, lineno, "second motion line in one unit", line, _ERROR))
+                    diags.append(Diagnostic(path, lineno, "second motion line in one unit", line, ERROR))
                     continue
                 motion, problems, _ = self.motion(line)
                 if problems and self.report(lineno, problems):
@@ -746,7 +430,7 @@ class Parser:
                 continue  # inside a block: the block parser reports it with its line number
             open_unit(lineno)
             u.defective = True
-            diags.append(Diagnostic(path, lineno, "unrecognised line", line, _ERROR))
+            diags.append(Diagnostic(path, lineno, "unrecognised line", line, ERROR))
         close_block(len(lines))
         finish_unit()
 

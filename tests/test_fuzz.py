@@ -14,7 +14,8 @@ from profiles import examples
 
 from foon.errors import FoonError
 from foon.examples import FOON
-from foon.parser import ParseResult, parse_bytes, parse_state, parse_state_line, parse_text, parse_text_slow
+from foon.lines import parse_state, parse_state_line
+from foon.parser import ParseResult, parse_bytes, parse_text, parse_text_slow
 from foon.writer import dumps_units
 
 EXAMPLE_LINES = FOON.read_text().splitlines()
