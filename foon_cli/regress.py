@@ -32,8 +32,8 @@ def register(sub: Any) -> None:
     p.add_argument("--motions", help="motion success-rate table")
     p.add_argument("--utensils", help="utensil list")
     p.add_argument("--baseline", help="baseline directory (default: recordings/baselines)")
-    p.add_argument("--methods", default="ids,h1,h2,optimal", help="comma-separated (default: all four)")
-    p.add_argument("--semantics", default="strict,classic", help="comma-separated (default: both)")
+    p.add_argument("--methods", default=",".join(METHODS), help="comma-separated (default: every method)")
+    p.add_argument("--semantics", default=",".join(SEMANTICS), help="comma-separated (default: both)")
     p.add_argument(
         "--runs",
         action="store_true",
