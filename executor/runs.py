@@ -19,7 +19,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from executor.events import EventSink
-from executor.record.progress import ProgressSink
 from executor.record.session import RecordingSession
 from executor.record.summary_sink import SummarySink
 from executor.runner import RunConfig, RunResult, derive_run_id, execute
@@ -107,6 +106,8 @@ def run(
         return unreachable(tree, rid)
     extra: list[EventSink] = []
     if progress is not None:
+        from executor.record.progress import ProgressSink  # rich: loaded only when bars are asked for
+
         extra.append(ProgressSink(progress, max_attempts=cfg.max_retries + 1))
     if out is None:
         summary_sink = SummarySink(wall_clock=wall_clock)
