@@ -12,16 +12,20 @@ import executor
 import foon
 
 REPO = Path(__file__).resolve().parents[1]
-README_SCRIPT = (
-    "import foon, executor; p = foon.load_problem(goal='salad'); t = foon.retrieve(p, method='h2'); "
-    "r = executor.run(t, p, seed=3, out='runs/salad'); print(r.status)"
-)
+
+
+def readme_script() -> str:
+    """The README's first Python block: the script a new user copies."""
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    return text.split("```python\n", 1)[1].split("```", 1)[0]
 
 
 def test_the_readme_script_runs_in_a_fresh_directory(tmp_path: Path) -> None:
-    assert README_SCRIPT.replace("'", '"') in (REPO / "README.md").read_text(encoding="utf-8")
+    script = readme_script()
+    for step in ('foon.load_problem(goal="salad")', 'foon.retrieve(p, method="h2")', "executor.run(t, p,"):
+        assert step in script
     r = subprocess.run(
-        [sys.executable, "-c", README_SCRIPT], cwd=tmp_path, capture_output=True, text=True, timeout=300
+        [sys.executable, "-c", script], cwd=tmp_path, capture_output=True, text=True, timeout=300
     )
     assert r.returncode == 0, r.stderr[-2000:]
     assert r.stdout.strip() == "succeeded"
