@@ -255,6 +255,7 @@ class _Run:
         self.emit(SceneBuilt(scene.bodies, cfg.timestep, scene.model_sha256, scene.unknown_labels))
         self.sampler = _Sampler(scene, max(1, round(1.0 / (cfg.pose_hz * cfg.timestep))))
         self.drv = Driver(scene, [self.sampler])
+        self.sampler(self.drv)  # step 0: the poses at t = 0 open the first batch (bodies placed at once)
         if scene.unknown_labels:
             self.log("warning", f"unknown labels placed as generic boxes: {', '.join(scene.unknown_labels)}")
         camera = None

@@ -4,9 +4,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# Debian packages for headless OpenGL (camera frames through EGL or OSMesa). The executor runs
-# without them (no frames, one warning), so a machine where apt-get is unavailable still works.
-APT_PACKAGES=(libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 libosmesa6)
+# Debian packages for headless OpenGL (camera frames through EGL or OSMesa), and chromium for the
+# browser test of the Rerun web viewer (tests/test_viewer_browser.py; it skips without chromium).
+# The executor runs without them (no frames, one warning), so a machine where apt-get is
+# unavailable still works.
+APT_PACKAGES=(libegl1 libegl-mesa0 libgl1-mesa-dri libgbm1 libosmesa6 chromium)
 if command -v dpkg-query >/dev/null 2>&1; then
   missing=()
   for p in "${APT_PACKAGES[@]}"; do

@@ -60,11 +60,15 @@ def test_rrd_verifies(recorded) -> None:
 def test_one_fu_row_per_executed_fu_in_order(recorded) -> None:
     path, events = recorded
     fu = rows(path, L.ENTITY_FU)
-    assert [(r["index"][0], r["motion"][0], r["outcome"][0]) for r in fu] == finished_motions(events)
+    got = [
+        (r["foon.FUFinished:index"][0], r["foon.FUFinished:motion"][0], r["foon.FUFinished:outcome"][0])
+        for r in fu
+    ]
+    assert got == finished_motions(events)
     fins = [e for e in events if e.kind == "fu_finished"]
     assert [r["sim_time"] for r in fu] == [e.sim_ns for e in fins]
-    assert all(r["TextLog:text"][0].startswith(f"FU {r['index'][0]} ") for r in fu)
-    assert "wall_s" not in fu[0]
+    assert all(r["TextLog:text"][0].startswith(f"FU {r['foon.FUFinished:index'][0]} ") for r in fu)
+    assert "foon.FUFinished:wall_s" not in fu[0]
 
 
 def test_timelines_and_no_log_time(recorded) -> None:
@@ -89,8 +93,9 @@ def test_pose_columns_scene_shapes_graph_and_camera(recorded) -> None:
     graph = rows(path, L.ENTITY_TREE_GRAPH)
     trees = [e for e in events if e.kind == "task_tree"]
     assert len(graph) == len(trees)
-    ids, _, _, edges = tree_graph(trees[0].tree)
-    assert graph[0]["GraphNodes:node_ids"] == ids and len(graph[0]["GraphEdges:edges"]) == len(edges)
+    g = tree_graph(trees[0].tree)
+    assert graph[0]["GraphNodes:node_ids"] == g.ids and len(graph[0]["GraphEdges:edges"]) == len(g.edges)
+    assert len(graph[0]["GraphNodes:positions"]) == len(g.ids)
     doc = rows(path, L.ENTITY_TREE_DOC)
     assert "**pour and blend**" in doc[0]["TextDocument:text"][0]
     cam = rows(path, L.ENTITY_CAMERA)
@@ -102,13 +107,19 @@ def test_state_lines_lanes_timing_and_run_summary(recorded) -> None:
     trans = [e for e in events if e.kind == "state_transition"]
     assert len(rows(path, L.ENTITY_STATE)) == len(trans)
     lane = rows(path, f"{L.ENTITY_STATE}/banana")
-    assert [r["StateChange:state"][0] for r in lane] == ["cut"]
-    timing = rows(path, f"{L.ENTITY_TIMING}/sim_duration_s")
+    assert next((r["sim_time"], r["StateChange:state"][0]) for r in lane) == (0, "whole")  # from t = 0
+    assert [r["StateChange:state"][0] for r in lane] == ["whole", "cut"]
+    timing = [r for r in rows(path, f"{L.ENTITY_TIMING}/sim_duration_s") if r.get("Scalars:scalars")]
     fins = [e for e in events if e.kind == "fu_finished"]
     assert [r["Scalars:scalars"][0] for r in timing] == pytest.approx([e.sim_duration_ns / 1e9 for e in fins])
     run = rows(path, L.ENTITY_RUN)
-    assert run[-1]["status"] == ["succeeded"] and "# Run succeeded" in run[-1]["TextDocument:text"][0]
-    current = [r["StateChange:state"][0] for r in rows(path, L.ENTITY_FU_CURRENT)]
+    assert (
+        run[-1]["foon.RunFinished:status"] == ["succeeded"]
+        and "# Run succeeded" in run[-1]["TextDocument:text"][0]
+    )
+    current = [
+        r["StateChange:state"][0] for r in rows(path, L.ENTITY_FU_CURRENT) if r.get("StateChange:state")
+    ]
     starts = [e for e in events if e.kind == "fu_started"]
     assert current == [x for e in starts for x in (f"{e.index}: {e.motion}", "")]  # "" resets the lane
 

@@ -1,30 +1,44 @@
 """Read a ``.rrd`` written by the Rerun sink back into a :class:`~executor.read.recording.Recording`.
 
-It keeps less than an MCAP: the sink's FU rows (index, motion, outcome, attempts, timing), attempt and
-state-transition lines and the run header/summary values, not the FUs' objects or the poses as events.
+Events are read from their structured components (one row of the archetype ``foon.<EventClass>``
+per event, see :mod:`executor.record.event_columns`), never from the TextLog lines, so they are the
+same dicts as an MCAP's event messages: run header, scene, task trees, FU start/attempt/finish, state
+transitions, replans and summary. Poses and camera frames are not read back as events.
 A file without footer (a killed run) is cut after its last complete message and read with
 ``RrdReader(...).stream()``.
 """
 
 from __future__ import annotations
 
-import re
 import struct
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from executor.events import LogMessage
 from executor.read.recording import Recording
+from executor.record import event_columns as EC
 from executor.record import layout as L
 from foon.errors import FoonError
 
 RRD_FILE_HEADER = 12  # "RRF2", version, options
 _RRD_FRAME = struct.Struct("<QQ")  # message kind, payload length
 RRD_KIND_END = 0  # the footer (manifest) frame
-_FU_TEXT = re.compile(r"^FU (\d+) (.*): (\w+) after (\d+) attempts? \((.*)\)$", re.S)
-_ATTEMPT_TEXT = re.compile(r"^FU (\d+) (.*) attempt (\d+): (\w+) \((.*)\)$", re.S)
-_STATE_TEXT = re.compile(r"^\[FU (\d+)\] (.*?): (.*) → (.*)$", re.S)
-RRD_ENTITIES = {f"/{L.ENTITY_RUN}", f"/{L.ENTITY_FU}", f"/{L.ENTITY_FU_ATTEMPTS}", f"/{L.ENTITY_STATE}"}
+TIME_INDEX = "sim_time"  # the timeline whose value is each event's time
+# the entities where the Rerun sink records events (executor.record.rerun_sink)
+RRD_ENTITIES = frozenset(
+    f"/{e}"
+    for e in (
+        L.ENTITY_RUN,
+        L.ENTITY_SCENE,
+        L.ENTITY_TREE_DOC,
+        L.ENTITY_FU_CURRENT,
+        L.ENTITY_FU_ATTEMPTS,
+        L.ENTITY_FU,
+        L.ENTITY_STATE,
+        L.ENTITY_LOG,
+    )
+)
 
 
 @dataclass(frozen=True)
@@ -57,11 +71,11 @@ def rrd_frames(path: Path) -> RrdFrames:
 
 
 def read_rrd(path: str | Path) -> Recording:
-    """Read a ``.rrd`` written by the Rerun sink: FU rows, attempts, state lines, run header/summary.
+    """Read a ``.rrd`` written by the Rerun sink: its events, in recorded order, each at its sim time.
 
     A file without footer (a killed run) is cut after its last complete message and read with
-    ``RrdReader(...).stream()``, which needs no footer. The result is *partial* compared with an MCAP:
-    FU rows carry index, motion, outcome, attempts, why and timing, not the FU's objects.
+    ``RrdReader(...).stream()``, which needs no footer. Compared with an MCAP it has no ``/tf``,
+    log or camera messages.
     """
     import shutil
     import tempfile
@@ -74,7 +88,7 @@ def read_rrd(path: str | Path) -> Recording:
     if not p.is_file():
         raise FoonError("no such file" if not p.exists() else "not a file", name)
     frames = rrd_frames(p)
-    rows: list[tuple[bytes, str, dict[str, Any]]] = []
+    rows: list[tuple[int, int, dict[str, Any]]] = []
     chunks = 0
     error = None if frames.footer else f"no footer; {frames.size - frames.end} bytes after the last message"
     with tempfile.TemporaryDirectory() as tmp:
@@ -89,14 +103,11 @@ def read_rrd(path: str | Path) -> Recording:
                 reader = RrdReader(src)
             for chunk in reader.stream().to_chunks():
                 chunks += 1
-                ent = chunk.entity_path
-                if ent not in RRD_ENTITIES or chunk.is_static:
+                if chunk.is_static or chunk.entity_path not in RRD_ENTITIES:
                     continue
-                for r in _plain_batch(chunk.to_record_batch()).to_pylist():
-                    rows.append((r.pop("rerun.controls.RowId"), ent, r))
+                rows.extend(_chunk_events(chunk.to_record_batch()))
         except (RuntimeError, OSError, ValueError) as e:
             error = f"{type(e).__name__}: {e}"
-    rows.sort(key=lambda x: x[0])
     try:
         events, times = _rrd_events(rows)
     except (KeyError, TypeError, ValueError) as e:
@@ -128,10 +139,6 @@ class _Limited:
         return data
 
 
-def _one(v: Any) -> Any:
-    return v[0] if isinstance(v, list) and v else v
-
-
 def _plain_batch(rb: Any) -> Any:
     """Time columns as integer nanoseconds (exact; a wall-clock timeline would not even convert to
     Python datetimes)."""
@@ -144,109 +151,58 @@ def _plain_batch(rb: Any) -> Any:
     return pa.RecordBatch.from_arrays(cols, names=rb.schema.names)
 
 
-def _ns(v: Any) -> int:
-    return 0 if v is None else int(v)
+def _event_columns(rb: Any) -> dict[str, list[tuple[str, int]]]:
+    """``{archetype: [(field name, column index)]}`` for the event archetypes of a record batch."""
+    out: dict[str, list[tuple[str, int]]] = {}
+    for k, f in enumerate(rb.schema):
+        meta = f.metadata or {}
+        arch = meta.get(b"rerun:archetype", b"").decode()
+        if arch not in EC.KIND_OF_ARCHETYPE:
+            continue
+        comp = meta.get(b"rerun:component", f.name.encode()).decode()
+        out.setdefault(arch, []).append((comp[len(arch) + 1 :] if comp.startswith(arch + ":") else comp, k))
+    return out
 
 
-def _rrd_events(rows: list[tuple[bytes, str, dict[str, Any]]]) -> tuple[list[dict[str, Any]], list[int]]:
-    """Event dicts (the recoverable fields of each ``Event.to_dict()``) from the sink's rows."""
-    header: dict[str, Any] | None = None
-    summary: dict[str, Any] | None = None
-    per_fu: dict[int, dict[str, Any]] = {}
-    order: list[int] = []
+def _chunk_events(rb: Any) -> list[tuple[int, int, dict[str, Any]]]:
+    """``(event_number, sim_ns, event)`` for each event row of one chunk."""
+    groups = _event_columns(rb)
+    if not groups:
+        return []
+    rb = _plain_batch(rb)
+    names = rb.schema.names
+    times = rb.column(names.index(TIME_INDEX)).to_pylist() if TIME_INDEX in names else None
+    out = []
+    for arch, cols in groups.items():
+        values = {name: rb.column(k).to_pylist() for name, k in cols}
+        for row in range(rb.num_rows):
+            comps = {}
+            for name, col in values.items():
+                v = col[row]
+                if v is None:  # this archetype has no value in this row
+                    continue
+                if not isinstance(v, list) or len(v) != 1:
+                    raise ValueError(f"{arch}:{name} holds {len(v) if isinstance(v, list) else v!r} values")
+                comps[name] = v[0]
+            if not comps:
+                continue
+            decoded = EC.decode(arch, comps)
+            if decoded is None:
+                continue
+            number, body = decoded
+            if number < 0:
+                raise ValueError(f"{arch} row without {EC.ORDER}")
+            t = times[row] if times is not None and times[row] is not None else 0
+            out.append((number, int(t), body))
+    return out
 
-    def fu(i: int) -> dict[str, Any]:
-        if i not in per_fu:
-            per_fu[i] = {"attempts": [], "transitions": [], "finished": None}
-            order.append(i)
-        return per_fu[i]
 
-    for _, ent, r in rows:
-        t_ns, step = _ns(r.get("sim_time")), int(r.get("step") or 0)
-        text = str(_one(r.get("TextLog:text")) or "")
-        if ent == f"/{L.ENTITY_RUN}":
-            if r.get("run_id") is not None:
-                header = {
-                    "type": "run_started",
-                    "run_id": _one(r["run_id"]),
-                    "goal": _one(r.get("goal")),
-                    "method": _one(r.get("method")),
-                    "semantics": _one(r.get("semantics")),
-                    "seed": _one(r.get("seed")),
-                }
-            elif r.get("status") is not None:
-                summary = {
-                    "type": "run_finished",
-                    "status": _one(r["status"]),
-                    "fus_executed": _one(r.get("fus_executed")),
-                    "goal_made": _one(r.get("goal_made")),
-                    "sim_ns": t_ns,
-                    "steps": step,
-                }
-        elif ent == f"/{L.ENTITY_FU}":
-            m = _FU_TEXT.match(text)
-            idx = int(_one(r.get("index")))
-            fu(idx)["finished"] = {
-                "type": "fu_finished",
-                "index": idx,
-                "motion": _one(r.get("motion")),
-                "outcome": _one(r.get("outcome")),
-                "attempts": int(_one(r.get("attempts"))),
-                "why": m.group(5) if m else "",
-                "sim_ns": t_ns,
-                "sim_duration_ns": int(_one(r.get("sim_duration_ns"))),
-                "steps": int(_one(r.get("steps"))),
-            }
-        elif ent == f"/{L.ENTITY_FU_ATTEMPTS}":
-            m = _ATTEMPT_TEXT.match(text)
-            if m:
-                idx = int(m.group(1))
-                fu(idx)["attempts"].append(
-                    {
-                        "type": "fu_attempt",
-                        "index": idx,
-                        "attempt": int(m.group(3)) - 1,
-                        "motion": m.group(2),
-                        "outcome": m.group(4),
-                        "why": m.group(5),
-                        "sim_ns_end": t_ns,
-                    }
-                )
-        elif ent == f"/{L.ENTITY_STATE}":
-            m = _STATE_TEXT.match(text)
-            if m:
-                idx = int(m.group(1))
-                fu(idx)["transitions"].append(
-                    {
-                        "type": "state_transition",
-                        "index": idx,
-                        "label": m.group(2),
-                        "before_text": m.group(3),
-                        "after_text": m.group(4),
-                        "sim_ns": t_ns,
-                        "step": step,
-                    }
-                )
-    events: list[dict[str, Any]] = []
-    times: list[int] = []
-    if header is not None:
-        events.append(header)
-        times.append(0)
-    for i in order:
-        part = per_fu[i]
-        fin = part["finished"]
-        first = part["attempts"][0] if part["attempts"] else None
-        motion = fin["motion"] if fin else first["motion"] if first else ""
-        t0 = fin["sim_ns"] - fin["sim_duration_ns"] if fin else 0
-        events.append({"type": "fu_started", "index": i, "motion": motion, "sim_ns": t0})
-        times.append(t0)
-        for e in part["attempts"] + part["transitions"]:
-            events.append(e)
-            times.append(e.get("sim_ns", e.get("sim_ns_end", t0)))
-        if fin:
-            events.append(fin)
-            times.append(fin["sim_ns"])
-    if summary is not None:
-        events.append(summary)
-        times.append(summary["sim_ns"])
+def _rrd_events(rows: list[tuple[int, int, dict[str, Any]]]) -> tuple[list[dict[str, Any]], list[int]]:
+    """The recorded events in recording order (by ``event_number``), and the time of each."""
+    rows.sort(key=lambda r: r[0])
+    numbers = [r[0] for r in rows]
+    if len(set(numbers)) != len(numbers):
+        raise ValueError("two events share one event_number")
+    events = [r[2] for r in rows if r[2]["type"] != LogMessage.kind]
+    times = [r[1] for r in rows if r[2]["type"] != LogMessage.kind]
     return events, times

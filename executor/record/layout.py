@@ -12,7 +12,9 @@ runs with the same seed give byte-identical files.
 
 Rerun
 -----
-Timelines ``step`` (sequence) and ``sim_time`` (duration); the log-time timeline is disabled.
+Timelines ``step`` (sequence) and ``sim_time`` (duration, the blueprint's default); the log-time
+timeline is disabled. Events are rows of the custom archetypes ``foon.<EventClass>``
+(:mod:`executor.record.event_columns`); readers use those, never the TextLog lines.
 """
 
 from __future__ import annotations
@@ -56,7 +58,9 @@ ATTACHMENT_TREE: Final = "task_tree.foon"  # media type text/plain
 # --- Rerun entity paths ---------------------------------------------------------------------
 ENTITY_TREE_GRAPH: Final = "task_tree/graph"  # GraphNodes + GraphEdges
 ENTITY_TREE_DOC: Final = "task_tree/markdown"  # TextDocument (markdown)
-ENTITY_FU: Final = "fu"  # one row per executed FU (at FUFinished): TextLog + AnyValues
+# Every event but pose batches and camera frames is also one row of the archetype foon.<EventClass>
+# (executor.record.event_columns) on the entity named here with it.
+ENTITY_FU: Final = "fu"  # one row per executed FU (at FUFinished): TextLog + foon.FUFinished
 ENTITY_FU_CURRENT: Final = (
     "fu_current"  # StateChange lane: the FU running ("<index>: <motion>"), null between
 )
@@ -64,9 +68,11 @@ ENTITY_FU_ATTEMPTS: Final = "fu_attempts"  # TextLog: one line per FUAttempt
 ENTITY_STATE: Final = "state"  # state transitions: TextLog per transition (+ state lanes)
 ENTITY_LOG: Final = "log"  # TextLog of LogMessage
 ENTITY_TIMING: Final = "timing"  # Scalars: timing/sim_duration_s, timing/steps, timing/attempts
+ENTITY_TIMING_BARS: Final = "timing/per_fu_s"  # BarChart: simulated seconds of each finished FU
+ENTITY_ATTEMPT_BARS: Final = "timing/per_fu_attempts"  # BarChart: attempts of each finished FU
 ENTITY_SCENE: Final = "scene"  # scene/<body name>: Boxes3D etc. + Transform3D
 ENTITY_CAMERA: Final = "camera"  # EncodedImage
-ENTITY_RUN: Final = "run"  # run header / summary as TextDocument + AnyValues
+ENTITY_RUN: Final = "run"  # run header / summary as TextDocument + foon.RunStarted / foon.RunFinished
 
 # The files of one run directory (``foon run`` writes these).
 RUN_RRD: Final = "run.rrd"

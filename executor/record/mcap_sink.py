@@ -37,6 +37,7 @@ from executor.events import (
     StateTransition,
     TaskTreeReady,
 )
+from executor.record import drawing as D
 from executor.record import layout as L
 from executor.record.base import Recorder, foxglove_time, pose_changes
 from executor.record.schemas import SCHEMA_ENCODING, schema_bytes
@@ -175,10 +176,11 @@ class McapSink(Recorder):
     def on_pose_batch(self, ev: PoseBatch) -> None:
         """One ``foxglove.FrameTransforms`` per pose sample, holding the bodies whose pose changed.
 
-        The first sample of the run and the first after each FU start hold every body (a key
-        frame); a body left out of a sample rests where the last message put it, which is how
-        a transform tree reads ``/tf``. A sample where nothing moved is an empty message, so every
-        sample keeps its time.
+        Key frames hold every body: the run's first sample (t = 0), the first after each FU start,
+        and then at least one each simulated second (:data:`KEY_FRAME_NS`), so a viewer that seeks
+        anywhere without preloading has the whole scene within 1 s. A body left out of a sample
+        rests where the last message put it, which is how a transform tree reads ``/tf``. A sample
+        where nothing moved is an empty message, so every sample keeps its time.
         """
         if len(ev.sim_ns) == 0:
             return
@@ -261,12 +263,16 @@ def frame_transforms(
     }
 
 
+KEY_FRAME_NS = 1_000_000_000  # the longest stretch of simulated time between two /tf key frames
+
+
 class TfEncoder:
     """Encodes pose samples as ``/tf`` JSON bytes: per sample, the bodies whose pose changed.
 
     ``/tf`` is nearly all of a recording's messages, and most bodies rest during most samples.
     A body is written when its pose bits differ from its previous sample's, and every body in
-    the first sample after construction or :meth:`key_frame`. The floats of a whole batch are
+    a key frame: the first sample after construction or :meth:`key_frame`, and the first sample
+    at least ``key_every_ns`` after the previous key frame. The floats of a whole batch are
     formatted by one ``orjson.dumps`` of the array (shortest round-trip form) and put into fixed
     templates (names JSON-escaped once), so the output is byte-identical to
     ``orjson.dumps(frame_transforms(..., only=changed))`` (tested). Poses must be finite.
@@ -274,8 +280,10 @@ class TfEncoder:
 
     _POSE = b'"translation":{"x":%b,"y":%b,"z":%b},"rotation":{"x":%b,"y":%b,"z":%b,"w":%b}}'
 
-    def __init__(self, names: Sequence[str]) -> None:
+    def __init__(self, names: Sequence[str], key_every_ns: int = KEY_FRAME_NS) -> None:
         self.names = tuple(names)
+        self.key_every_ns = int(key_every_ns)
+        self._key_due: int | None = None  # sim time of the next key frame (None: the next sample)
         self._names_json = [orjson.dumps(n) + b"," for n in self.names]
         self._prefix = (
             b'{"timestamp":{"sec":%d,"nsec":%d},"parent_frame_id":'
@@ -287,10 +295,17 @@ class TfEncoder:
     def key_frame(self) -> None:
         """Write every body in the next sample."""
         self._last = None
+        self._key_due = None
 
     def encode(self, sim_ns: np.ndarray, positions: np.ndarray, quats_xyzw: np.ndarray) -> list[bytes]:
         """One message per sample of a batch (``positions`` (T, N, 3), ``quats_xyzw`` (T, N, 4))."""
         vals, changed, self._last = pose_changes(self._last, positions, quats_xyzw)
+        due = self._key_due
+        for k, t in enumerate(sim_ns.tolist()):
+            if due is None or t >= due:
+                changed[k] = True
+                due = t + self.key_every_ns
+        self._key_due = due
         ks_arr, bodies_arr = np.nonzero(changed)  # (sample, body) pairs that moved, sample-major
         fresh = np.ascontiguousarray(vals[ks_arr, bodies_arr], dtype=np.float64).ravel()
         nums = orjson.dumps(fresh, option=orjson.OPT_SERIALIZE_NUMPY)[1:-1].split(b",") if len(fresh) else []
@@ -337,38 +352,69 @@ def timing(ev: FUFinished, wall_clock: bool) -> dict[str, Any]:
     return d
 
 
-_IDENTITY_POSE = {
-    "position": {"x": 0.0, "y": 0.0, "z": 0.0},
-    "orientation": {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0},
-}
+_IDENTITY_ORIENTATION = {"x": 0.0, "y": 0.0, "z": 0.0, "w": 1.0}
+LABEL_FONT_PX = 14.0  # scale-invariant text primitives: pixels
+
+
+def _pose(x: float = 0.0, y: float = 0.0, z: float = 0.0) -> dict[str, Any]:
+    return {"position": {"x": x, "y": y, "z": z}, "orientation": _IDENTITY_ORIENTATION}
+
+
+def _color(rgba: Sequence[float]) -> dict[str, float]:
+    return {"r": float(rgba[0]), "g": float(rgba[1]), "b": float(rgba[2]), "a": float(rgba[3])}
 
 
 def scene_update(ev: SceneBuilt, t_ns: int) -> dict[str, Any]:
-    """One Foxglove entity per body, drawn at the origin of the body's frame (``/tf`` moves it)."""
+    """One Foxglove entity per body, drawn in the body's frame (``/tf`` moves it): containers open
+    (floor and four walls, translucent), and a text primitive with the body's label above it (the
+    particles of one label are labelled once), see :mod:`executor.record.drawing`."""
     ts = foxglove_time(t_ns)
     entities = []
-    for b in ev.bodies:
-        r, g, bl, a = b.rgba
-        prim: dict[str, Any] = {"pose": _IDENTITY_POSE, "color": {"r": r, "g": g, "b": bl, "a": a}}
+    for b, with_label in zip(ev.bodies, D.labelled(ev.bodies), strict=True):
+        color = _color(D.body_rgba(b))
         cubes: list[dict[str, Any]] = []
         spheres: list[dict[str, Any]] = []
         cylinders: list[dict[str, Any]] = []
-        if b.shape == "box":
+        if D.is_open(b):
+            for p in D.open_box(b.size):
+                hx, hy, hz = p.half
+                cubes.append(
+                    {
+                        "pose": _pose(*p.center),
+                        "size": {"x": 2 * hx, "y": 2 * hy, "z": 2 * hz},
+                        "color": color,
+                    }
+                )
+        elif b.shape == "box":
             hx, hy, hz = b.size
-            cubes.append({**prim, "size": {"x": 2 * hx, "y": 2 * hy, "z": 2 * hz}})
+            cubes.append({"pose": _pose(), "size": {"x": 2 * hx, "y": 2 * hy, "z": 2 * hz}, "color": color})
         elif b.shape == "cylinder":
             rad, half = b.size
             cylinders.append(
                 {
-                    **prim,
+                    "pose": _pose(),
                     "size": {"x": 2 * rad, "y": 2 * rad, "z": 2 * half},
+                    "color": color,
                     "bottom_scale": 1.0,
                     "top_scale": 1.0,
                 }
             )
         else:
             d = 2 * b.size[0]
-            spheres.append({**prim, "size": {"x": d, "y": d, "z": d}})
+            spheres.append({"pose": _pose(), "size": {"x": d, "y": d, "z": d}, "color": color})
+        label = D.body_label(b)
+        texts = []
+        if with_label:
+            texts.append(
+                {
+                    "pose": _pose(*D.label_anchor(b)),
+                    "billboard": True,
+                    "font_size": LABEL_FONT_PX,
+                    "scale_invariant": True,
+                    "color": _color((*D.label_rgb(b.rgba), 1.0)),
+                    "text": label,
+                }
+            )
         entities.append(
             {
                 "timestamp": ts,
@@ -376,14 +422,14 @@ def scene_update(ev: SceneBuilt, t_ns: int) -> dict[str, Any]:
                 "id": b.name,
                 "lifetime": {"sec": 0, "nsec": 0},
                 "frame_locked": True,
-                "metadata": [{"key": "label", "value": b.label}, {"key": "kind", "value": b.kind}],
+                "metadata": [{"key": "label", "value": label}, {"key": "kind", "value": b.kind}],
                 "arrows": [],
                 "cubes": cubes,
                 "spheres": spheres,
                 "cylinders": cylinders,
                 "lines": [],
                 "triangles": [],
-                "texts": [],
+                "texts": texts,
                 "models": [],
             }
         )
@@ -391,6 +437,7 @@ def scene_update(ev: SceneBuilt, t_ns: int) -> dict[str, Any]:
 
 
 __all__ = [
+    "KEY_FRAME_NS",
     "McapSink",
     "TfEncoder",
     "frame_transforms",

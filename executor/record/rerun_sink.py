@@ -1,40 +1,48 @@
-"""Rerun sink: one run as a headless ``.rrd`` file.
+"""Rerun sink: one run as a headless ``.rrd`` file, readable at first open.
 
 Timelines are ``step`` (physics steps) and ``sim_time`` (simulation duration); the log-time
 timeline is disabled unless the run asks for wall clock, so two runs with the same seed compare
-equal with ``rerun rrd compare --unordered``. Entity paths are :mod:`executor.record.layout`:
+equal with ``rerun rrd compare --unordered``. The stored blueprint opens on ``sim_time`` at 1×
+playback speed, the state lanes and per-FU charts show the whole run. Entity paths are
+:mod:`executor.record.layout`:
 
-* ``task_tree/graph`` (GraphNodes + GraphEdges: objects and FUs) and ``task_tree/markdown``,
+* every event except pose batches and camera frames is one row of the custom archetype
+  ``foon.<EventClass>`` (:mod:`executor.record.event_columns`), on the entity that shows it
+  (``run``, ``scene``, ``task_tree/markdown``, ``fu_current``, ``fu_attempts``, ``fu``, ``state``,
+  ``log``); the readers use those components, the TextLog lines are for people;
+* ``task_tree/graph`` (GraphNodes with layered positions + GraphEdges) and ``task_tree/markdown``,
   re-logged for each replan;
-* ``fu``: one row per executed FU (TextLog + AnyValues) at its FUFinished; ``fu_current``: a state
-  lane with the FU running (``""`` between FUs); ``fu_attempts``: one TextLog line per attempt;
-* ``state``: one TextLog line per state transition, ``state/<label>``: a state lane per object;
-* ``timing/*``: Scalars per finished FU; ``log``: LogMessage lines;
-* ``scene/<body>``: Boxes3D / Cylinders3D / Ellipsoids3D (static) moved by Transform3D columns
-  holding the samples where the body moved (the viewer shows the latest transform);
-  ``camera``: EncodedImage;
-* ``run``: run header and summary (TextDocument + AnyValues).
+* ``fu_current``: a state lane with the FU running (``""`` between FUs); ``state/<label>``: a
+  state lane per object that changes, starting at t = 0 with its state before its first change;
+* ``timing/*``: Scalars per finished FU (named with units), and the bar charts of each finished
+  FU's simulated seconds and attempts (x: FU index); ``log``: LogMessage and replan lines;
+* ``scene/<body>``: Boxes3D / Cylinders3D / Ellipsoids3D (static; containers open and
+  translucent, see :mod:`executor.record.drawing`) and a labelled point above each body, moved by
+  Transform3D columns holding the samples where the body moved (the viewer shows the latest
+  transform; the first sample is at t = 0); ``camera``: EncodedImage.
 
-The per-FU rows (FU rows, current FU, attempts, state lines and lanes, timings) and the poses
-are buffered and sent when the FU finishes, one ``send_columns`` per entity (a ``log`` call
-costs ~0.2 ms, several per FU), and flushed to the file: a killed run leaves a ``.rrd`` without
-footer that still holds every finished FU. The scene, the task tree, log lines, camera frames
-and the run header/summary are logged as they happen.
+The per-FU rows and the poses are buffered and sent when the FU finishes, one ``send_columns``
+per entity and row shape (a ``log`` call costs ~0.2 ms, several per FU), and flushed to the file:
+a killed run leaves a ``.rrd`` without footer that still holds every finished FU. The scene, the
+task tree, log lines, camera frames and the run header/summary are logged as they happen.
 """
 
 from __future__ import annotations
 
+import re
 import uuid
 from datetime import timedelta
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+import rerun.blueprint.archetypes as rrba
 
 from executor.events import (
     CameraFrame,
+    Event,
     FUAttempt,
     FUFinished,
     FUStarted,
@@ -47,6 +55,8 @@ from executor.events import (
     StateTransition,
     TaskTreeReady,
 )
+from executor.record import drawing as D
+from executor.record import event_columns as EC
 from executor.record import layout as L
 from executor.record.base import Recorder, pose_changes
 
@@ -57,6 +67,14 @@ LEVELS = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR",
 FU_NODE_COLOR = (230, 160, 40, 255)
 OBJ_NODE_COLOR = (90, 150, 220, 255)
 GOAL_NODE_COLOR = (60, 180, 90, 255)
+LABEL_POINT_RADIUS = 0.002  # m: the (nearly invisible) point that carries a body's label
+TIMING_POINTS = {  # timing/<key>: series name (with unit) of the per-FU points
+    "sim_duration_s": "FU sim time [s]",
+    "wall_s": "FU wall time [s]",
+    "steps": "FU physics steps",
+    "attempts": "FU attempts",
+}
+_BUILTIN: dict[str, Any] = {"TextLog": rr.TextLog, "StateChange": rr.StateChange, "Scalars": rr.Scalars}
 
 
 def recording_id_for(run_id: str) -> str:
@@ -64,8 +82,14 @@ def recording_id_for(run_id: str) -> str:
     return str(uuid.uuid5(uuid.NAMESPACE_URL, f"foon-run:{run_id}"))
 
 
+def _whole_run() -> rrb.VisibleTimeRange:
+    inf = rrb.TimeRangeBoundary.infinite()
+    return rrb.VisibleTimeRange(TIMELINE_SIM, start=inf, end=inf)
+
+
 def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
-    """3D scene, task tree (graph + markdown), FU / state / log lines and timing series."""
+    """3D scene, task tree (laid-out graph + markdown), log lines, state lanes and per-FU timing;
+    the time panel on ``sim_time`` at 1× playback, the lanes and charts over the whole run."""
     left: list[Any] = [rrb.Spatial3DView(origin=f"/{L.ENTITY_SCENE}", name="Scene")]
     if camera:
         left.append(rrb.Spatial2DView(origin=f"/{L.ENTITY_CAMERA}", name="Camera"))
@@ -73,8 +97,18 @@ def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
         rrb.Horizontal(
             rrb.Vertical(*left),
             rrb.Vertical(
-                rrb.GraphView(origin=f"/{L.ENTITY_TREE_GRAPH}", name="Task tree"),
+                rrb.GraphView(
+                    origin=f"/{L.ENTITY_TREE_GRAPH}",
+                    name="Task tree",
+                    # the nodes carry their positions: no force moves them
+                    force_link=rrba.ForceLink(enabled=False),
+                    force_many_body=rrba.ForceManyBody(enabled=False),
+                    force_position=rrba.ForcePosition(enabled=False),
+                    force_collision_radius=rrba.ForceCollisionRadius(enabled=False),
+                    force_center=rrba.ForceCenter(enabled=False),
+                ),
                 rrb.TextDocumentView(origin=f"/{L.ENTITY_TREE_DOC}", name="Plan"),
+                row_shares=[4, 1],
             ),
             rrb.Vertical(
                 rrb.TextLogView(
@@ -88,12 +122,22 @@ def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
                     name="Log",
                 ),
                 rrb.StateTimelineView(
-                    origin="/", contents=[f"/{L.ENTITY_FU_CURRENT}", f"/{L.ENTITY_STATE}/**"], name="States"
+                    origin="/",
+                    contents=[f"/{L.ENTITY_FU_CURRENT}", f"/{L.ENTITY_STATE}/**"],
+                    name="States",
+                    time_ranges=_whole_run(),
                 ),
-                rrb.TimeSeriesView(origin=f"/{L.ENTITY_TIMING}", name="Timing"),
+                rrb.Horizontal(
+                    rrb.BarChartView(origin=f"/{L.ENTITY_TIMING_BARS}", name="Sim time per FU [s] (x: FU)"),
+                    rrb.BarChartView(origin=f"/{L.ENTITY_ATTEMPT_BARS}", name="Attempts per FU (x: FU)"),
+                ),
+                row_shares=[2, 3, 2],
             ),
             column_shares=[2, 2, 2],
         ),
+        rrb.TimePanel(timeline=TIMELINE_SIM, playback_speed=1.0, state="expanded"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.BlueprintPanel(state="collapsed"),
         collapse_panels=False,
     )
 
@@ -111,6 +155,15 @@ def deterministic_batcher() -> rr.ChunkBatcherConfig:
 
 def entity_part(text: str) -> str:
     return rr.escape_entity_path_part(text)
+
+
+def readable_part(text: str) -> str:
+    """An entity path part that needs no escaping (the viewer titles lanes with the raw path):
+    runs of other characters become ``_``."""
+    return re.sub(r"[^A-Za-z0-9_\-]+", "_", text).strip("_") or "object"
+
+
+Rows = dict[str, dict[str, Any]]  # archetype name -> fields of one row
 
 
 class RerunSink(Recorder):
@@ -133,13 +186,22 @@ class RerunSink(Recorder):
         )
         self.rec.set_log_time_enabled(wall_clock)
         self.rec.save(str(path), default_blueprint=default_blueprint(camera=camera))
+        for key, name in TIMING_POINTS.items():
+            self.rec.log(
+                f"{L.ENTITY_TIMING}/{key}", rr.SeriesPoints(names=[name], markers=["circle"]), static=True
+            )
         self.step = 0
+        self._events = 0
         self._bodies: tuple[str, ...] = ()
         self._started_step: dict[int, int] = {}
         self._attempt_steps: dict[int, int] = {}
         self._last_pose: np.ndarray | None = None
         self._poses: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
-        self._later: dict[str, list[tuple[int, int, tuple[tuple[Any, dict[str, Any]], ...]]]] = {}
+        self._later: dict[str, list[tuple[int, int, Rows]]] = {}
+        self._lanes: dict[str, str] = {}  # object label -> its lane's entity path
+        self._fu_seconds: list[float] = []
+        self._fu_attempts: list[int] = []
+        self._fu_indexes: list[int] = []
         self._closed = False
 
     # -- helpers ----------------------------------------------------------------------------
@@ -149,6 +211,17 @@ class RerunSink(Recorder):
             self.step = max(self.step, int(step))
         self.rec.set_time(TIMELINE_STEP, sequence=self.step if step is None else int(step))
         self.rec.set_time(TIMELINE_SIM, duration=np.timedelta64(int(sim_ns), "ns"))
+
+    def event_fields(self, ev: Event) -> tuple[str, dict[str, Any]]:
+        """The event's archetype name and components (numbered in recording order)."""
+        n = self._events
+        self._events += 1
+        return EC.archetype(ev.kind), EC.encode(ev.kind, self.body(ev), n)
+
+    def event_row(self, ev: Event) -> rr.DynamicArchetype:
+        """The event as a custom archetype, for ``rec.log``."""
+        name, fields = self.event_fields(ev)
+        return rr.DynamicArchetype(archetype=name, components={k: [v] for k, v in fields.items()})
 
     # -- events -----------------------------------------------------------------------------
     def on_run_started(self, ev: RunStarted) -> None:
@@ -165,43 +238,73 @@ class RerunSink(Recorder):
         self.rec.log(
             L.ENTITY_RUN,
             rr.TextDocument("\n".join(lines), media_type=rr.MediaType.MARKDOWN),
-            rr.AnyValues(run_id=ev.run_id, goal=goal, method=ev.method, semantics=ev.semantics, seed=ev.seed),
+            self.event_row(ev),
         )
 
     def on_scene_built(self, ev: SceneBuilt) -> None:
-        """Each body's shape, static, labelled with its FOON label (kind for table and gripper)."""
+        """Each body's shape (static; containers open and translucent) and a labelled point above it."""
         self._bodies = tuple(b.name for b in ev.bodies)
-        for b in ev.bodies:
-            style: dict[str, Any] = {"colors": [[round(c * 255) for c in b.rgba]], "fill_mode": "solid"}
-            style["labels"] = [b.label or b.kind]
-            if b.shape == "box":
-                shape: Any = rr.Boxes3D(half_sizes=[b.size], **style)
+        for b, with_label in zip(ev.bodies, D.labelled(ev.bodies), strict=True):
+            color = [round(c * 255) for c in D.body_rgba(b)]
+            style: dict[str, Any] = {"fill_mode": "solid", "show_labels": False}
+            if D.is_open(b):
+                parts = D.open_box(b.size)
+                shape: Any = rr.Boxes3D(
+                    centers=[p.center for p in parts],
+                    half_sizes=[p.half for p in parts],
+                    colors=[color] * len(parts),
+                    **style,
+                )
+            elif b.shape == "box":
+                shape = rr.Boxes3D(half_sizes=[b.size], colors=[color], **style)
             elif b.shape == "cylinder":
-                shape = rr.Cylinders3D(lengths=[2 * b.size[1]], radii=[b.size[0]], **style)
+                shape = rr.Cylinders3D(lengths=[2 * b.size[1]], radii=[b.size[0]], colors=[color], **style)
             else:
                 r = b.size[0]
-                shape = rr.Ellipsoids3D(half_sizes=[[r, r, r]], **style)
-            self.rec.log(self._body_path(b.name), shape, static=True)
+                shape = rr.Ellipsoids3D(half_sizes=[[r, r, r]], colors=[color], **style)
+            parts_: list[Any] = [shape]
+            if with_label:
+                parts_.append(
+                    rr.Points3D(
+                        [D.label_anchor(b)],
+                        radii=[LABEL_POINT_RADIUS],
+                        colors=[[round(c * 255) for c in D.label_rgb(b.rgba)]],
+                        labels=[D.body_label(b)],
+                        show_labels=True,
+                    )
+                )
+            self.rec.log(self._body_path(b.name), *parts_, static=True)
         self.rec.log(L.ENTITY_SCENE, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        self.at(self.now_ns)
+        self.rec.log(L.ENTITY_SCENE, self.event_row(ev))
 
     def _body_path(self, name: str) -> str:
         return f"{L.ENTITY_SCENE}/{entity_part(name)}"
 
     def on_task_tree(self, ev: TaskTreeReady) -> None:
         self.at(self.now_ns)
-        ids, labels, colors, edges = tree_graph(ev.tree)
+        g = tree_graph(ev.tree)
+        positions = D.layered_positions(g.ids, g.labels, g.layers, g.edges)
         self.rec.log(
             L.ENTITY_TREE_GRAPH,
-            rr.GraphNodes(ids, labels=labels, colors=colors),
-            rr.GraphEdges(edges, graph_type="directed"),
+            rr.GraphNodes(g.ids, labels=g.labels, colors=g.colors, positions=positions, show_labels=True),
+            rr.GraphEdges(g.edges, graph_type="directed"),
         )
-        self.rec.log(L.ENTITY_TREE_DOC, rr.TextDocument(tree_markdown(ev), media_type=rr.MediaType.MARKDOWN))
+        self.rec.log(
+            L.ENTITY_TREE_DOC,
+            rr.TextDocument(tree_markdown(ev), media_type=rr.MediaType.MARKDOWN),
+            self.event_row(ev),
+        )
 
     def on_fu_started(self, ev: FUStarted) -> None:
         self._started_step[ev.index] = ev.step
         self.step = max(self.step, ev.step)
+        name, fields = self.event_fields(ev)
         self.later(
-            L.ENTITY_FU_CURRENT, ev.step, ev.sim_ns, (rr.StateChange, {"state": f"{ev.index}: {ev.motion}"})
+            L.ENTITY_FU_CURRENT,
+            ev.step,
+            ev.sim_ns,
+            {"StateChange": {"state": f"{ev.index}: {ev.motion}"}, name: fields},
         )
 
     def on_fu_attempt(self, ev: FUAttempt) -> None:
@@ -210,33 +313,41 @@ class RerunSink(Recorder):
         step = self._started_step.get(ev.index, self.step) + self._attempt_steps[ev.index]
         text = f"FU {ev.index} {ev.motion} attempt {ev.attempt + 1}: {ev.outcome} ({ev.why})"
         level = "INFO" if ev.outcome == "succeeded" else "WARN"
-        self.later(L.ENTITY_FU_ATTEMPTS, step, ev.sim_ns_end, (rr.TextLog, {"text": text, "level": level}))
+        name, fields = self.event_fields(ev)
+        self.later(
+            L.ENTITY_FU_ATTEMPTS,
+            step,
+            ev.sim_ns_end,
+            {"TextLog": {"text": text, "level": level}, name: fields},
+        )
 
     def on_fu_finished(self, ev: FUFinished) -> None:
         step = self._started_step.get(ev.index, self.step) + ev.steps
         self.step = max(self.step, step)
         tries = "attempt" if ev.attempts == 1 else "attempts"
-        values: dict[str, Any] = {
-            "index": ev.index,
-            "motion": ev.motion,
-            "outcome": ev.outcome,
-            "attempts": ev.attempts,
-            "sim_duration_ns": ev.sim_duration_ns,
-            "steps": ev.steps,
-        }
-        if self.wall_clock:
-            values["wall_s"] = ev.wall_s
         line = {
             "text": f"FU {ev.index} {ev.motion}: {ev.outcome} after {ev.attempts} {tries} ({ev.why})",
             "level": "INFO" if ev.outcome == "succeeded" else "WARN",
         }
-        self.later(L.ENTITY_FU, step, ev.sim_ns, (rr.TextLog, line), (rr.AnyValues, values))
-        self.later(L.ENTITY_FU_CURRENT, step, ev.sim_ns, (rr.StateChange, {"state": ""}))  # "" = no FU
+        name, fields = self.event_fields(ev)
+        self.later(L.ENTITY_FU, step, ev.sim_ns, {"TextLog": line, name: fields})
+        self.later(L.ENTITY_FU_CURRENT, step, ev.sim_ns, {"StateChange": {"state": ""}})  # "" = no FU
         timing = {"sim_duration_s": ev.sim_duration_ns / 1e9, "steps": ev.steps, "attempts": ev.attempts}
         if self.wall_clock:
             timing["wall_s"] = ev.wall_s
         for key, value in timing.items():
-            self.later(f"{L.ENTITY_TIMING}/{key}", step, ev.sim_ns, (rr.Scalars, {"scalars": float(value)}))
+            self.later(f"{L.ENTITY_TIMING}/{key}", step, ev.sim_ns, {"Scalars": {"scalars": float(value)}})
+        self._fu_indexes.append(ev.index)
+        self._fu_seconds.append(ev.sim_duration_ns / 1e9)
+        self._fu_attempts.append(ev.attempts)
+        self.at(ev.sim_ns, step)
+        fus = np.asarray(self._fu_indexes, dtype=np.int64)
+        for entity, values in (
+            (L.ENTITY_TIMING_BARS, self._fu_seconds),
+            (L.ENTITY_ATTEMPT_BARS, self._fu_attempts),
+        ):
+            bars = rr.BarChart(np.asarray(values, dtype=np.float64), abscissa=fus, color=FU_NODE_COLOR)
+            self.rec.log(entity, bars)
         self._send_buffered()
         self.rec.flush()  # the FU is in the file: a killed run keeps every finished FU
 
@@ -245,10 +356,27 @@ class RerunSink(Recorder):
         before = _describe(ev.before) if ev.before else "∅"
         after = _describe(ev.after) if ev.after else "consumed"
         line = f"[FU {ev.index}] {ev.label}: {before} → {after}"
-        self.later(L.ENTITY_STATE, ev.step, ev.sim_ns, (rr.TextLog, {"text": line, "level": "INFO"}))
-        lane = f"{L.ENTITY_STATE}/{entity_part(ev.label)}"
+        name, fields = self.event_fields(ev)
+        self.later(
+            L.ENTITY_STATE, ev.step, ev.sim_ns, {"TextLog": {"text": line, "level": "INFO"}, name: fields}
+        )
+        lane = self._lanes.get(ev.label)
+        if lane is None:
+            lane = self._lane_path(ev.label)
+            if ev.before:  # the state it had from the start: the lane begins at t = 0
+                self.later(lane, 0, 0, {"StateChange": {"state": _state_text(ev.before)}})
         state = _state_text(ev.after) if ev.after else "consumed"
-        self.later(lane, ev.step, ev.sim_ns, (rr.StateChange, {"state": state}))
+        self.later(lane, ev.step, ev.sim_ns, {"StateChange": {"state": state}})
+
+    def _lane_path(self, label: str) -> str:
+        """``state/<label>`` with a readable, unique part (``salad bowl`` -> ``state/salad_bowl``)."""
+        base = f"{L.ENTITY_STATE}/{readable_part(label)}"
+        path, k = base, 2
+        taken = set(self._lanes.values())
+        while path in taken:
+            path, k = f"{base}_{k}", k + 1
+        self._lanes[label] = path
+        return path
 
     def on_replan(self, ev: Replanned) -> None:
         self.at(ev.sim_ns)
@@ -259,6 +387,7 @@ class RerunSink(Recorder):
                 f"replan {ev.number} after FU {ev.failed_index} {ev.failed_motion}: {verdict} ({ev.reason})",
                 level="WARN",
             ),
+            self.event_row(ev),
         )
 
     def on_pose_batch(self, ev: PoseBatch) -> None:
@@ -279,13 +408,13 @@ class RerunSink(Recorder):
         self.step = max(self.step, int(steps[-1]))
         self.now_ns = max(self.now_ns, int(sim[-1]))
 
-    def later(self, entity: str, step: int, sim_ns: int, *parts: tuple[Any, dict[str, Any]]) -> None:
-        """Buffer one row at ``entity`` — ``(archetype, fields)`` parts, the same archetypes for
-        every row of an entity — to be sent with the others when the FU finishes."""
-        self._later.setdefault(entity, []).append((int(step), int(sim_ns), parts))
+    def later(self, entity: str, step: int, sim_ns: int, row: Rows) -> None:
+        """Buffer one row at ``entity`` — ``{archetype name: fields}`` — to be sent with the others
+        when the FU finishes (one ``send_columns`` per entity and set of archetypes)."""
+        self._later.setdefault(entity, []).append((int(step), int(sim_ns), row))
 
     def _send_buffered(self) -> None:
-        """The buffered rows, one ``send_columns`` per entity."""
+        """The buffered rows, one ``send_columns`` per entity and row shape."""
         for i, parts in sorted(self._poses.items()):
             steps, sim, vals = (np.concatenate(x) for x in zip(*parts, strict=True))
             self.rec.send_columns(
@@ -295,13 +424,21 @@ class RerunSink(Recorder):
             )
         self._poses.clear()
         for entity, rows in self._later.items():
-            steps = np.array([r[0] for r in rows], dtype=np.int64)
-            sim = np.array([r[1] for r in rows], dtype=np.int64)
-            columns: list[Any] = []
-            for k, (archetype, fields) in enumerate(rows[0][2]):
-                values = {f: [r[2][k][1][f] for r in rows] for f in fields}
-                columns.extend(archetype.columns(**values))
-            self.rec.send_columns(entity, indexes=_time_columns(steps, sim), columns=columns)
+            shapes: dict[tuple[tuple[str, tuple[str, ...]], ...], list[tuple[int, int, Rows]]] = {}
+            for r in rows:
+                shape = tuple((a, tuple(f)) for a, f in r[2].items())
+                shapes.setdefault(shape, []).append(r)
+            for shape, group in shapes.items():
+                steps = np.array([r[0] for r in group], dtype=np.int64)
+                sim = np.array([r[1] for r in group], dtype=np.int64)
+                columns: list[Any] = []
+                for arch, fields in shape:
+                    values = {f: [r[2][arch][f] for r in group] for f in fields}
+                    if arch in _BUILTIN:
+                        columns.extend(_BUILTIN[arch].columns(**values))
+                    else:
+                        columns.extend(rr.DynamicArchetype.columns(archetype=arch, components=values))
+                self.rec.send_columns(entity, indexes=_time_columns(steps, sim), columns=columns)
         self._later.clear()
 
     def on_camera_frame(self, ev: CameraFrame) -> None:
@@ -310,7 +447,9 @@ class RerunSink(Recorder):
 
     def on_log(self, ev: LogMessage) -> None:
         self.at(ev.sim_ns, ev.step)
-        self.rec.log(L.ENTITY_LOG, rr.TextLog(ev.message, level=LEVELS.get(ev.level, "INFO")))
+        self.rec.log(
+            L.ENTITY_LOG, rr.TextLog(ev.message, level=LEVELS.get(ev.level, "INFO")), self.event_row(ev)
+        )
 
     def on_run_finished(self, ev: RunFinished) -> None:
         self.at(ev.sim_ns, ev.steps)
@@ -329,7 +468,7 @@ class RerunSink(Recorder):
         self.rec.log(
             L.ENTITY_RUN,
             rr.TextDocument("\n".join(lines), media_type=rr.MediaType.MARKDOWN),
-            rr.AnyValues(status=ev.status, fus_executed=ev.fus_executed, goal_made=ev.goal_made),
+            self.event_row(ev),
         )
         self.rec.log(
             L.ENTITY_LOG,
@@ -370,19 +509,43 @@ def _state_text(o: dict[str, Any]) -> str:
     return d[len(o["label"]) :].strip(" ()") or "present"
 
 
-def tree_graph(
-    tree: dict[str, Any],
-) -> tuple[list[str], list[str], list[tuple[int, ...]], list[tuple[str, str]]]:
-    """Nodes (objects and FUs) and directed edges (input → FU → output) of a task tree JSON."""
+class TreeGraph(NamedTuple):
+    """The task-tree graph: nodes (objects and FUs), their layers and directed edges."""
+
+    ids: list[str]
+    labels: list[str]
+    colors: list[tuple[int, ...]]
+    edges: list[tuple[str, str]]
+    layers: list[int]  # row of each node, top to bottom: objects even, FUs odd
+
+
+def node_label(o: dict[str, Any]) -> str:
+    """A graph node's label: the object's label, then its states, contents and container on lines
+    of their own (the full description is the node id and the plan's text)."""
+    parts = []
+    if o.get("states"):
+        parts.append(", ".join(o["states"]))
+    if o.get("ingredients"):
+        parts.append("contains " + ", ".join(o["ingredients"]))
+    if o.get("container"):
+        parts.append(f"in {o['container']}")
+    return D.wrap_label(o["label"], parts)
+
+
+def tree_graph(tree: dict[str, Any]) -> TreeGraph:
+    """Nodes and directed edges (input → FU → output) of a task tree JSON, layered by dependency
+    depth: an FU one layer (odd) after its deepest input made by an earlier FU (layer 1 when
+    none is), an object it makes in the layer after it, and an object from the kitchen in the
+    layer just above the first FU that uses it; objects and FUs alternate."""
     ids: list[str] = []
     labels: list[str] = []
     colors: list[tuple[int, ...]] = []
-    seen: set[str] = set()
+    layer_of: dict[str, int] = {}
     goal = _describe(tree["goal"])
 
-    def node(nid: str, label: str, color: tuple[int, ...]) -> None:
-        if nid not in seen:
-            seen.add(nid)
+    def node(nid: str, label: str, color: tuple[int, ...], layer: int) -> None:
+        if nid not in layer_of:
+            layer_of[nid] = layer
             ids.append(nid)
             labels.append(label)
             colors.append(color)
@@ -390,16 +553,18 @@ def tree_graph(
     edges: list[tuple[str, str]] = []
     for k, u in enumerate(tree["units"]):
         fu = f"fu{k}"
-        node(fu, f"{k}: {u['motion']}", FU_NODE_COLOR)
-        for o in u["inputs"]:
-            d = _describe(o)
-            node(d, d, GOAL_NODE_COLOR if d == goal else OBJ_NODE_COLOR)
-            edges.append((d, fu))
+        ins = [(_describe(o), o) for o in u["inputs"]]
+        depth = max((layer_of[d] for d, _ in ins if d in layer_of), default=0)
+        fu_layer = depth + 1 if depth % 2 == 0 else depth + 2
+        for d, o in ins:
+            node(d, node_label(o), GOAL_NODE_COLOR if d == goal else OBJ_NODE_COLOR, fu_layer - 1)
+        node(fu, f"{k}: {u['motion']}", FU_NODE_COLOR, fu_layer)
+        edges.extend((d, fu) for d, _ in ins)
         for o in u["outputs"]:
             d = _describe(o)
-            node(d, d, GOAL_NODE_COLOR if d == goal else OBJ_NODE_COLOR)
+            node(d, node_label(o), GOAL_NODE_COLOR if d == goal else OBJ_NODE_COLOR, fu_layer + 1)
             edges.append((fu, d))
-    return ids, labels, colors, edges
+    return TreeGraph(ids, labels, colors, edges, [layer_of[i] for i in ids])
 
 
 def tree_markdown(ev: TaskTreeReady) -> str:
