@@ -135,8 +135,9 @@ class DevTools:
 
         if min(r_chrome, w_chrome) <= 4:
             raise RuntimeError("pipe fds collide with DevTools' fds 3 and 4")
-        # the shell puts the pipe ends on fds 3 (chrome reads) and 4 (chrome writes), then execs
-        wrapper = ["/bin/sh", "-c", f'exec "$0" "$@" 3<&{r_chrome} 4>&{w_chrome}']
+        # bash (dash takes one-digit fds only) puts the pipe ends on fds 3 (chrome reads) and 4
+        # (chrome writes), then execs chromium
+        wrapper = [shutil.which("bash") or "/bin/bash", "-c", f'exec "$0" "$@" 3<&{r_chrome} 4>&{w_chrome}']
         self.proc = subprocess.Popen(
             [*wrapper, *args],
             pass_fds=(r_chrome, w_chrome),

@@ -487,7 +487,9 @@ def unit_from_event(ev: dict[str, Any]) -> FunctionalUnit:
 def side_from_recording(rec: Any, name: str) -> Side:
     """A :class:`executor.read.Recording` as a side: the executed FUs with their outcomes."""
     steps = []
-    objects = rec.format != "rrd"
+    # every recording of the current sinks has the FUs' objects (an .rrd from before issue 12 had
+    # motions only)
+    objects = all("inputs" in fu.started and "outputs" in fu.started for fu in rec.fus())
     for fu in rec.fus():
         fin = fu.finished or {}
         unit = (

@@ -1,0 +1,146 @@
+"""What a person sees at first open: the task-tree layout, the golden files' scene at t = 0,
+``/tf`` key frames, open containers and labels (the browser test looks at the Rerun view itself)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+
+from executor.record import drawing as D
+from executor.record import layout as L
+from executor.record.mcap_sink import KEY_FRAME_NS, TfEncoder
+from executor.record.rerun_sink import tree_graph
+from foon.tasktree import TaskTree
+
+GOLDEN = Path(__file__).resolve().parents[1] / "recordings" / "golden"
+
+
+def check_layout(tree: dict) -> None:
+    g = tree_graph(tree)
+    pos = D.layered_positions(g.ids, g.labels, g.layers, g.edges)
+    assert len(pos) == len(g.ids) == len(set(g.ids))
+    assert D.overlaps(g.labels, pos) == []
+    fus = {i for i in g.ids if i.startswith("fu")}
+    layer = dict(zip(g.ids, g.layers, strict=True))
+    assert all(layer[i] % 2 == 1 for i in fus) and all(layer[i] % 2 == 0 for i in g.ids if i not in fus)
+    for a, b in g.edges:  # inputs above their FU; an output below it, or above for a tool it gives back
+        assert layer[a] < layer[b] if b in fus else layer[b] != layer[a]
+    ys = {
+        lay: {round(y, 6) for (_, y), l2 in zip(pos, g.layers, strict=True) if l2 == lay}
+        for lay in layer.values()
+    }
+    assert all(len(v) == 1 for v in ys.values())  # one row per layer
+    order = sorted(ys, key=lambda k: next(iter(ys[k])))
+    assert order == sorted(ys)  # layers top to bottom
+
+
+def test_layout_of_the_golden_tree() -> None:
+    tree = json.loads((GOLDEN / L.RUN_TREE_JSON).read_text())
+    check_layout(tree)
+
+
+@pytest.mark.dataset
+@pytest.mark.parametrize(
+    ("goal", "method", "semantics", "at_least"),
+    [("greek salad", "ids", "strict", 50), ("beef stroganoff", "ids", "classic", 60)],
+)
+def test_layout_of_long_course_plans(
+    course_dir: Path, goal: str, method: str, semantics: str, at_least: int
+) -> None:
+    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
+    from foon.loading import load_foon
+    from foon.retrieval import Planner
+
+    planner = Planner(
+        load_foon([course_dir / "FOON.txt"]),
+        load_kitchen(course_dir / "kitchen.json"),
+        load_motion_table(course_dir / "motion.txt"),
+        load_utensils(course_dir / "utensils.txt"),
+    )
+    g = next(x for x in load_goals(course_dir / "goal_nodes.json") if x.label == goal)
+    t = planner.retrieve(g, method, semantics)
+    assert len(t.units) >= at_least
+    check_layout(TaskTree(g, t.units, method, semantics).to_json())
+
+
+def test_label_colours_read_on_light_and_dark() -> None:
+    def contrast(a: float, b: float) -> float:
+        return (max(a, b) + 0.05) / (min(a, b) + 0.05)
+
+    for rgba in [
+        (0.7, 0.7, 0.72, 1),
+        (0.95, 0.95, 0.9, 1),
+        (0.05, 0.05, 0.05, 1),
+        (0.9, 0.1, 0.1, 1),
+        (1, 1, 0.2, 1),
+    ]:
+        c = D.label_rgb(rgba)
+        assert contrast(D._luma(c), 1.0) >= 4.4 and contrast(D._luma(c), 0.0) >= 4.4, rgba
+
+
+def test_open_box_is_the_scene_builders_vessel() -> None:
+    parts = D.open_box((0.1, 0.08, 0.04))
+    assert len(parts) == 5
+    floor = parts[0]
+    assert floor.half == pytest.approx((0.1, 0.08, 0.006)) and floor.center[2] == pytest.approx(-0.034)
+    for p in parts[1:]:  # walls inside the outline, standing on the floor, up to the rim
+        for c, h, lim in zip(p.center, p.half, (0.1, 0.08, 0.04), strict=True):
+            assert abs(c) + h <= lim + 1e-12
+        assert p.center[2] - p.half[2] == pytest.approx(-0.04 + 2 * 0.006)
+
+
+def test_tf_key_frames_at_least_every_simulated_second() -> None:
+    names = ("table", "bowl", "gripper")
+    enc = TfEncoder(names)
+    t = np.arange(0, 3_500_000_000, 20_000_000, dtype=np.int64)  # 3.5 s at 50 Hz, nothing moves
+    pos = np.zeros((len(t), 3, 3))
+    quat = np.tile([0.0, 0.0, 0.0, 1.0], (len(t), 3, 1))
+    out = [json.loads(m) for m in enc.encode(t, pos, quat)]
+    keys = [int(t[k]) for k, m in enumerate(out) if len(m["transforms"]) == 3]
+    assert keys == [0, 1_000_000_000, 2_000_000_000, 3_000_000_000]
+    assert all(len(m["transforms"]) == 0 for k, m in enumerate(out) if int(t[k]) not in keys)
+
+
+def golden_mcap() -> list[tuple[str, int, dict]]:
+    with (GOLDEN / L.RUN_MCAP).open("rb") as f:
+        return [
+            (ch.topic, m.log_time, json.loads(m.data))
+            for _, ch, m in make_reader(f).iter_messages()
+            if ch.topic in (L.TOPIC_TF, L.TOPIC_SCENE3D)
+        ]
+
+
+def test_golden_mcap_has_the_whole_scene_at_t0_and_key_frames_within_a_second() -> None:
+    msgs = golden_mcap()
+    scene = next(d for t, _, d in msgs if t == L.TOPIC_SCENE3D)
+    assert next(lt for t, lt, _ in msgs if t == L.TOPIC_SCENE3D) == 0
+    bodies = {e["id"] for e in scene["entities"]}
+    tf = [(lt, d) for t, lt, d in msgs if t == L.TOPIC_TF]
+    assert tf[0][0] == 0 and {x["child_frame_id"] for x in tf[0][1]["transforms"]} == bodies
+    keys = [lt for lt, d in tf if len(d["transforms"]) == len(bodies)]
+    assert max(np.diff(keys)) <= KEY_FRAME_NS
+    assert tf[-1][0] - keys[-1] <= KEY_FRAME_NS
+
+
+def test_golden_scene_update_is_open_and_labelled() -> None:
+    scene = next(d for t, _, d in golden_mcap() if t == L.TOPIC_SCENE3D)
+    by_kind: dict[str, list[dict]] = {}
+    for e in scene["entities"]:
+        by_kind.setdefault(next(m["value"] for m in e["metadata"] if m["key"] == "kind"), []).append(e)
+    for e in by_kind["container"]:
+        assert len(e["cubes"]) == 5 and all(c["color"]["a"] < 1 for c in e["cubes"])
+    for kind in ("table", "gripper"):
+        (e,) = by_kind[kind]
+        assert [x["text"] for x in e["texts"]] == [kind]
+    labels = [x["text"] for e in scene["entities"] for x in e["texts"]]
+    assert len(labels) == len(set(labels))  # one label per object: the particles of one are labelled once
+    unlabelled = [e for e in scene["entities"] if not e["texts"]]
+    assert all(by_kind_of(e) == "particle" for e in unlabelled)
+
+
+def by_kind_of(e: dict) -> str:
+    return next(m["value"] for m in e["metadata"] if m["key"] == "kind")
