@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 from pathlib import Path
 
@@ -29,13 +30,15 @@ def check_layout(tree: dict) -> None:
     assert all(layer[i] % 2 == 1 for i in fus) and all(layer[i] % 2 == 0 for i in g.ids if i not in fus)
     for a, b in g.edges:  # inputs above their FU; an output below it, or above for a tool it gives back
         assert layer[a] < layer[b] if b in fus else layer[b] != layer[a]
-    ys = {
-        lay: {round(y, 6) for (_, y), l2 in zip(pos, g.layers, strict=True) if l2 == lay}
-        for lay in layer.values()
-    }
-    assert all(len(v) == 1 for v in ys.values())  # one row per layer
-    order = sorted(ys, key=lambda k: next(iter(ys[k])))
-    assert order == sorted(ys)  # layers top to bottom
+    ys: dict[int, list[float]] = {}
+    for (_, y), lay in zip(pos, g.layers, strict=True):
+        ys.setdefault(lay, []).append(y)
+    order = sorted(ys)
+    assert all(max(ys[a]) < min(ys[b]) for a, b in itertools.pairwise(order))  # top to bottom
+    per_row: dict[float, int] = {}
+    for _, y in pos:
+        per_row[round(y, 6)] = per_row.get(round(y, 6), 0) + 1
+    assert max(per_row.values()) <= D.MAX_ROW  # a wide layer wraps
 
 
 def test_layout_of_the_golden_tree() -> None:

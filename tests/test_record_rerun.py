@@ -38,7 +38,7 @@ def rows(path: Path, entity: str) -> list[dict]:
                 col = col.cast(pa.int64())
             cols[name] = col.to_pylist()
         out.extend(dict(zip(cols, vals, strict=True)) for vals in zip(*cols.values(), strict=True))
-    return sorted(out, key=lambda r: (r.get("step") or 0, r.get("sim_time") or 0))
+    return sorted(out, key=lambda r: r.get("sim_time") or 0)
 
 
 def rerun_cli(*args: str) -> subprocess.CompletedProcess:
@@ -74,8 +74,8 @@ def test_one_fu_row_per_executed_fu_in_order(recorded) -> None:
 def test_timelines_and_no_log_time(recorded) -> None:
     path, _ = recorded
     fu = rows(path, L.ENTITY_FU)
-    assert {"step", "sim_time"} <= set(fu[0]) and "log_time" not in fu[0]
-    assert [r["step"] for r in fu] == sorted(r["step"] for r in fu)
+    assert "sim_time" in fu[0] and "step" not in fu[0] and "log_time" not in fu[0]
+    assert [r["foon.FUFinished:index"][0] for r in fu] == sorted(r["foon.FUFinished:index"][0] for r in fu)
 
 
 def test_pose_columns_scene_shapes_graph_and_camera(recorded) -> None:
@@ -109,9 +109,11 @@ def test_state_lines_lanes_timing_and_run_summary(recorded) -> None:
     lane = rows(path, f"{L.ENTITY_STATE}/banana")
     assert next((r["sim_time"], r["StateChange:state"][0]) for r in lane) == (0, "whole")  # from t = 0
     assert [r["StateChange:state"][0] for r in lane] == ["whole", "cut"]
-    timing = [r for r in rows(path, f"{L.ENTITY_TIMING}/sim_duration_s") if r.get("Scalars:scalars")]
+    bars = rows(path, L.ENTITY_TIMING_BARS)
     fins = [e for e in events if e.kind == "fu_finished"]
-    assert [r["Scalars:scalars"][0] for r in timing] == pytest.approx([e.sim_duration_ns / 1e9 for e in fins])
+    assert len(bars) == len(fins)  # re-logged at each FU finish with every finished FU so far
+    last = bars[-1]
+    assert last["BarChart:values"][0]["buffer"] == pytest.approx([e.sim_duration_ns / 1e9 for e in fins])
     run = rows(path, L.ENTITY_RUN)
     assert (
         run[-1]["foon.RunFinished:status"] == ["succeeded"]

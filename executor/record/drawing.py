@@ -131,6 +131,8 @@ PAD_W = 16.0
 PAD_H = 8.0
 NODE_GAP = 24.0  # between two nodes of one layer
 LAYER_GAP = 36.0  # between two layers
+ROW_GAP = 14.0  # between the rows of one wrapped layer
+MAX_ROW = 8  # nodes in one row: a wider layer wraps (a fan-in of 30 inputs stays on screen)
 WRAP = 26  # characters a label line holds before it wraps
 
 
@@ -162,7 +164,8 @@ def layered_positions(
 ) -> list[tuple[float, float]]:
     """Positions for graph nodes given each node's layer: layers top to bottom, each as high as
     its tallest label; inside a layer a node goes under the mean x of its neighbours in earlier
-    layers (the plan's chain stays straight), then nodes are pushed apart so no two labels touch."""
+    layers (the plan's chain stays straight), then nodes are pushed apart so no two labels touch.
+    A layer of more than :data:`MAX_ROW` nodes wraps onto several rows (all above the next layer)."""
     n = len(ids)
     index = {nid: k for k, nid in enumerate(ids)}
     members: dict[int, list[int]] = {}
@@ -189,20 +192,22 @@ def layered_positions(
             if k not in want:
                 want[k] = right + size[k][0] / 2
         ks.sort(key=lambda k: (want[k], k))
-        placed: list[float] = []
-        for i, k in enumerate(ks):
-            xi = want[k]
-            if i:
-                prev = ks[i - 1]
-                xi = max(xi, placed[-1] + (size[prev][0] + size[k][0]) / 2 + NODE_GAP)
-            placed.append(xi)
-        shift = sum(want[k] for k in ks) / len(ks) - sum(placed) / len(placed)
-        height = max(size[k][1] for k in ks)
-        for k, xi in zip(ks, placed, strict=True):
-            x[k] = xi + shift
-            y[k] = top + height / 2
-        right = max(right, max(x[k] + size[k][0] / 2 for k in ks) + NODE_GAP)
-        top += height + LAYER_GAP
+        for start in range(0, len(ks), MAX_ROW):  # a wide layer wraps onto rows of MAX_ROW nodes
+            row = ks[start : start + MAX_ROW]
+            placed: list[float] = []
+            for i, k in enumerate(row):
+                xi = want[k]
+                if i:
+                    prev = row[i - 1]
+                    xi = max(xi, placed[-1] + (size[prev][0] + size[k][0]) / 2 + NODE_GAP)
+                placed.append(xi)
+            shift = sum(want[k] for k in row) / len(row) - sum(placed) / len(placed)
+            height = max(size[k][1] for k in row)
+            for k, xi in zip(row, placed, strict=True):
+                x[k] = xi + shift
+                y[k] = top + height / 2
+            right = max(right, max(x[k] + size[k][0] / 2 for k in row) + NODE_GAP)
+            top += height + (ROW_GAP if start + MAX_ROW < len(ks) else LAYER_GAP)
     return list(zip(x, y, strict=True))
 
 

@@ -12,8 +12,8 @@ runs with the same seed give byte-identical files.
 
 Rerun
 -----
-Timelines ``step`` (sequence) and ``sim_time`` (duration, the blueprint's default); the log-time
-timeline is disabled. Events are rows of the custom archetypes ``foon.<EventClass>``
+One timeline, ``sim_time`` (duration; each event's physics step is one of its fields); the
+log-time timeline is disabled. Events are rows of the custom archetypes ``foon.<EventClass>``
 (:mod:`executor.record.event_columns`); readers use those, never the TextLog lines.
 """
 
@@ -67,9 +67,8 @@ ENTITY_FU_CURRENT: Final = (
 ENTITY_FU_ATTEMPTS: Final = "fu_attempts"  # TextLog: one line per FUAttempt
 ENTITY_STATE: Final = "state"  # state transitions: TextLog per transition (+ state lanes)
 ENTITY_LOG: Final = "log"  # TextLog of LogMessage
-ENTITY_TIMING: Final = "timing"  # Scalars: timing/sim_duration_s, timing/steps, timing/attempts
+ENTITY_TIMING: Final = "timing"  # per-FU charts (the numbers are the foon.FUFinished fields)
 ENTITY_TIMING_BARS: Final = "timing/per_fu_s"  # BarChart: simulated seconds of each finished FU
-ENTITY_ATTEMPT_BARS: Final = "timing/per_fu_attempts"  # BarChart: attempts of each finished FU
 ENTITY_SCENE: Final = "scene"  # scene/<body name>: Boxes3D etc. + Transform3D
 ENTITY_CAMERA: Final = "camera"  # EncodedImage
 ENTITY_RUN: Final = "run"  # run header / summary as TextDocument + foon.RunStarted / foon.RunFinished

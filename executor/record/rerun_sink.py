@@ -1,7 +1,8 @@
 """Rerun sink: one run as a headless ``.rrd`` file, readable at first open.
 
-Timelines are ``step`` (physics steps) and ``sim_time`` (simulation duration); the log-time
-timeline is disabled unless the run asks for wall clock, so two runs with the same seed compare
+The one timeline is ``sim_time`` (simulation duration; the physics step of each event is one of
+its fields, ``step = sim_time / timestep``); the log-time timeline is disabled unless the run asks
+for wall clock, so two runs with the same seed compare
 equal with ``rerun rrd compare --unordered``. The stored blueprint opens on ``sim_time`` at 1×
 playback speed, the state lanes and per-FU charts show the whole run. Entity paths are
 :mod:`executor.record.layout`:
@@ -14,8 +15,8 @@ playback speed, the state lanes and per-FU charts show the whole run. Entity pat
   re-logged for each replan;
 * ``fu_current``: a state lane with the FU running (``""`` between FUs); ``state/<label>``: a
   state lane per object that changes, starting at t = 0 with its state before its first change;
-* ``timing/*``: Scalars per finished FU (named with units), and the bar charts of each finished
-  FU's simulated seconds and attempts (x: FU index); ``log``: LogMessage and replan lines;
+* ``timing/per_fu_s``: a bar chart of each finished FU's simulated seconds (x: FU index; the
+  numbers are ``foon.FUFinished`` fields, with the attempts); ``log``: LogMessage and replan lines;
 * ``scene/<body>``: Boxes3D / Cylinders3D / Ellipsoids3D (static; containers open and
   translucent, see :mod:`executor.record.drawing`) and a labelled point above each body, moved by
   Transform3D columns holding the samples where the body moved (the viewer shows the latest
@@ -61,20 +62,13 @@ from executor.record import layout as L
 from executor.record.base import Recorder, pose_changes
 
 APP_ID = "foon"
-TIMELINE_STEP = "step"
 TIMELINE_SIM = "sim_time"
 LEVELS = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR", "fatal": "CRITICAL"}
 FU_NODE_COLOR = (230, 160, 40, 255)
 OBJ_NODE_COLOR = (90, 150, 220, 255)
 GOAL_NODE_COLOR = (60, 180, 90, 255)
 LABEL_POINT_RADIUS = 0.002  # m: the (nearly invisible) point that carries a body's label
-TIMING_POINTS = {  # timing/<key>: series name (with unit) of the per-FU points
-    "sim_duration_s": "FU sim time [s]",
-    "wall_s": "FU wall time [s]",
-    "steps": "FU physics steps",
-    "attempts": "FU attempts",
-}
-_BUILTIN: dict[str, Any] = {"TextLog": rr.TextLog, "StateChange": rr.StateChange, "Scalars": rr.Scalars}
+_BUILTIN: dict[str, Any] = {"TextLog": rr.TextLog, "StateChange": rr.StateChange}
 
 
 def recording_id_for(run_id: str) -> str:
@@ -127,10 +121,7 @@ def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
                     name="States",
                     time_ranges=_whole_run(),
                 ),
-                rrb.Horizontal(
-                    rrb.BarChartView(origin=f"/{L.ENTITY_TIMING_BARS}", name="Sim time per FU [s] (x: FU)"),
-                    rrb.BarChartView(origin=f"/{L.ENTITY_ATTEMPT_BARS}", name="Attempts per FU (x: FU)"),
-                ),
+                rrb.BarChartView(origin=f"/{L.ENTITY_TIMING_BARS}", name="Sim time per FU [s] (x: FU index)"),
                 row_shares=[2, 3, 2],
             ),
             column_shares=[2, 2, 2],
@@ -186,30 +177,19 @@ class RerunSink(Recorder):
         )
         self.rec.set_log_time_enabled(wall_clock)
         self.rec.save(str(path), default_blueprint=default_blueprint(camera=camera))
-        for key, name in TIMING_POINTS.items():
-            self.rec.log(
-                f"{L.ENTITY_TIMING}/{key}", rr.SeriesPoints(names=[name], markers=["circle"]), static=True
-            )
-        self.step = 0
         self._events = 0
         self._bodies: tuple[str, ...] = ()
-        self._started_step: dict[int, int] = {}
-        self._attempt_steps: dict[int, int] = {}
         self._last_pose: np.ndarray | None = None
-        self._poses: dict[int, list[tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
-        self._later: dict[str, list[tuple[int, int, Rows]]] = {}
+        self._poses: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
+        self._later: dict[str, list[tuple[int, Rows]]] = {}
         self._lanes: dict[str, str] = {}  # object label -> its lane's entity path
         self._fu_seconds: list[float] = []
-        self._fu_attempts: list[int] = []
         self._fu_indexes: list[int] = []
         self._closed = False
 
     # -- helpers ----------------------------------------------------------------------------
-    def at(self, sim_ns: int, step: int | None = None) -> None:
-        """Set both timelines (``step`` defaults to the latest step seen)."""
-        if step is not None:
-            self.step = max(self.step, int(step))
-        self.rec.set_time(TIMELINE_STEP, sequence=self.step if step is None else int(step))
+    def at(self, sim_ns: int) -> None:
+        """Set the timeline."""
         self.rec.set_time(TIMELINE_SIM, duration=np.timedelta64(int(sim_ns), "ns"))
 
     def event_fields(self, ev: Event) -> tuple[str, dict[str, Any]]:
@@ -225,7 +205,7 @@ class RerunSink(Recorder):
 
     # -- events -----------------------------------------------------------------------------
     def on_run_started(self, ev: RunStarted) -> None:
-        self.at(0, 0)
+        self.at(0)
         goal = _describe(ev.goal)
         lines = [
             f"# Run `{ev.run_id}`",
@@ -297,76 +277,58 @@ class RerunSink(Recorder):
         )
 
     def on_fu_started(self, ev: FUStarted) -> None:
-        self._started_step[ev.index] = ev.step
-        self.step = max(self.step, ev.step)
         name, fields = self.event_fields(ev)
         self.later(
             L.ENTITY_FU_CURRENT,
-            ev.step,
             ev.sim_ns,
             {"StateChange": {"state": f"{ev.index}: {ev.motion}"}, name: fields},
         )
 
     def on_fu_attempt(self, ev: FUAttempt) -> None:
         self.now_ns = max(self.now_ns, ev.sim_ns_end)
-        self._attempt_steps[ev.index] = self._attempt_steps.get(ev.index, 0) + ev.steps
-        step = self._started_step.get(ev.index, self.step) + self._attempt_steps[ev.index]
         text = f"FU {ev.index} {ev.motion} attempt {ev.attempt + 1}: {ev.outcome} ({ev.why})"
         level = "INFO" if ev.outcome == "succeeded" else "WARN"
         name, fields = self.event_fields(ev)
         self.later(
             L.ENTITY_FU_ATTEMPTS,
-            step,
             ev.sim_ns_end,
             {"TextLog": {"text": text, "level": level}, name: fields},
         )
 
     def on_fu_finished(self, ev: FUFinished) -> None:
-        step = self._started_step.get(ev.index, self.step) + ev.steps
-        self.step = max(self.step, step)
         tries = "attempt" if ev.attempts == 1 else "attempts"
         line = {
             "text": f"FU {ev.index} {ev.motion}: {ev.outcome} after {ev.attempts} {tries} ({ev.why})",
             "level": "INFO" if ev.outcome == "succeeded" else "WARN",
         }
         name, fields = self.event_fields(ev)
-        self.later(L.ENTITY_FU, step, ev.sim_ns, {"TextLog": line, name: fields})
-        self.later(L.ENTITY_FU_CURRENT, step, ev.sim_ns, {"StateChange": {"state": ""}})  # "" = no FU
-        timing = {"sim_duration_s": ev.sim_duration_ns / 1e9, "steps": ev.steps, "attempts": ev.attempts}
-        if self.wall_clock:
-            timing["wall_s"] = ev.wall_s
-        for key, value in timing.items():
-            self.later(f"{L.ENTITY_TIMING}/{key}", step, ev.sim_ns, {"Scalars": {"scalars": float(value)}})
+        self.later(L.ENTITY_FU, ev.sim_ns, {"TextLog": line, name: fields})
+        self.later(L.ENTITY_FU_CURRENT, ev.sim_ns, {"StateChange": {"state": ""}})  # "" = no FU
         self._fu_indexes.append(ev.index)
         self._fu_seconds.append(ev.sim_duration_ns / 1e9)
-        self._fu_attempts.append(ev.attempts)
-        self.at(ev.sim_ns, step)
-        fus = np.asarray(self._fu_indexes, dtype=np.int64)
-        for entity, values in (
-            (L.ENTITY_TIMING_BARS, self._fu_seconds),
-            (L.ENTITY_ATTEMPT_BARS, self._fu_attempts),
-        ):
-            bars = rr.BarChart(np.asarray(values, dtype=np.float64), abscissa=fus, color=FU_NODE_COLOR)
-            self.rec.log(entity, bars)
+        self.at(ev.sim_ns)
+        bars = rr.BarChart(
+            np.asarray(self._fu_seconds, dtype=np.float64),
+            abscissa=np.asarray(self._fu_indexes, dtype=np.int64),
+            color=FU_NODE_COLOR,
+        )
+        self.rec.log(L.ENTITY_TIMING_BARS, bars)
         self._send_buffered()
         self.rec.flush()  # the FU is in the file: a killed run keeps every finished FU
 
     def on_state_transition(self, ev: StateTransition) -> None:
-        self.step = max(self.step, ev.step)
         before = _describe(ev.before) if ev.before else "∅"
         after = _describe(ev.after) if ev.after else "consumed"
         line = f"[FU {ev.index}] {ev.label}: {before} → {after}"
         name, fields = self.event_fields(ev)
-        self.later(
-            L.ENTITY_STATE, ev.step, ev.sim_ns, {"TextLog": {"text": line, "level": "INFO"}, name: fields}
-        )
+        self.later(L.ENTITY_STATE, ev.sim_ns, {"TextLog": {"text": line, "level": "INFO"}, name: fields})
         lane = self._lanes.get(ev.label)
         if lane is None:
             lane = self._lane_path(ev.label)
             if ev.before:  # the state it had from the start: the lane begins at t = 0
-                self.later(lane, 0, 0, {"StateChange": {"state": _state_text(ev.before)}})
+                self.later(lane, 0, {"StateChange": {"state": _state_text(ev.before)}})
         state = _state_text(ev.after) if ev.after else "consumed"
-        self.later(lane, ev.step, ev.sim_ns, {"StateChange": {"state": state}})
+        self.later(lane, ev.sim_ns, {"StateChange": {"state": state}})
 
     def _lane_path(self, label: str) -> str:
         """``state/<label>`` with a readable, unique part (``salad bowl`` -> ``state/salad_bowl``)."""
@@ -400,59 +362,56 @@ class RerunSink(Recorder):
         if len(ev.sim_ns) == 0:
             return
         vals, changed, self._last_pose = pose_changes(self._last_pose, ev.positions, ev.quats_xyzw)
-        steps = np.asarray(ev.steps, dtype=np.int64)
         sim = np.asarray(ev.sim_ns, dtype=np.int64)
         for i in np.flatnonzero(changed.any(axis=0)).tolist():
             rows = np.flatnonzero(changed[:, i])
-            self._poses.setdefault(i, []).append((steps[rows], sim[rows], vals[rows, i].astype(np.float32)))
-        self.step = max(self.step, int(steps[-1]))
+            self._poses.setdefault(i, []).append((sim[rows], vals[rows, i].astype(np.float32)))
         self.now_ns = max(self.now_ns, int(sim[-1]))
 
-    def later(self, entity: str, step: int, sim_ns: int, row: Rows) -> None:
+    def later(self, entity: str, sim_ns: int, row: Rows) -> None:
         """Buffer one row at ``entity`` — ``{archetype name: fields}`` — to be sent with the others
         when the FU finishes (one ``send_columns`` per entity and set of archetypes)."""
-        self._later.setdefault(entity, []).append((int(step), int(sim_ns), row))
+        self._later.setdefault(entity, []).append((int(sim_ns), row))
 
     def _send_buffered(self) -> None:
         """The buffered rows, one ``send_columns`` per entity and row shape."""
         for i, parts in sorted(self._poses.items()):
-            steps, sim, vals = (np.concatenate(x) for x in zip(*parts, strict=True))
+            sim, vals = (np.concatenate(x) for x in zip(*parts, strict=True))
             self.rec.send_columns(
                 self._body_path(self._bodies[i]),
-                indexes=_time_columns(steps, sim),
+                indexes=_time_columns(sim),
                 columns=rr.Transform3D.columns(translation=vals[:, :3], quaternion=vals[:, 3:]),
             )
         self._poses.clear()
         for entity, rows in self._later.items():
-            shapes: dict[tuple[tuple[str, tuple[str, ...]], ...], list[tuple[int, int, Rows]]] = {}
+            shapes: dict[tuple[tuple[str, tuple[str, ...]], ...], list[tuple[int, Rows]]] = {}
             for r in rows:
-                shape = tuple((a, tuple(f)) for a, f in r[2].items())
+                shape = tuple((a, tuple(f)) for a, f in r[1].items())
                 shapes.setdefault(shape, []).append(r)
             for shape, group in shapes.items():
-                steps = np.array([r[0] for r in group], dtype=np.int64)
-                sim = np.array([r[1] for r in group], dtype=np.int64)
+                sim = np.array([r[0] for r in group], dtype=np.int64)
                 columns: list[Any] = []
                 for arch, fields in shape:
-                    values = {f: [r[2][arch][f] for r in group] for f in fields}
+                    values = {f: [r[1][arch][f] for r in group] for f in fields}
                     if arch in _BUILTIN:
                         columns.extend(_BUILTIN[arch].columns(**values))
                     else:
                         columns.extend(rr.DynamicArchetype.columns(archetype=arch, components=values))
-                self.rec.send_columns(entity, indexes=_time_columns(steps, sim), columns=columns)
+                self.rec.send_columns(entity, indexes=_time_columns(sim), columns=columns)
         self._later.clear()
 
     def on_camera_frame(self, ev: CameraFrame) -> None:
-        self.at(ev.sim_ns, ev.step)
+        self.at(ev.sim_ns)
         self.rec.log(L.ENTITY_CAMERA, rr.EncodedImage(contents=ev.jpeg, media_type="image/jpeg"))
 
     def on_log(self, ev: LogMessage) -> None:
-        self.at(ev.sim_ns, ev.step)
+        self.at(ev.sim_ns)
         self.rec.log(
             L.ENTITY_LOG, rr.TextLog(ev.message, level=LEVELS.get(ev.level, "INFO")), self.event_row(ev)
         )
 
     def on_run_finished(self, ev: RunFinished) -> None:
-        self.at(ev.sim_ns, ev.steps)
+        self.at(ev.sim_ns)
         lines = [
             f"# Run {ev.status}",
             "",
@@ -488,11 +447,8 @@ class RerunSink(Recorder):
         self.rec.disconnect()
 
 
-def _time_columns(steps: np.ndarray, sim_ns: np.ndarray) -> list[rr.TimeColumn]:
-    return [
-        rr.TimeColumn(TIMELINE_STEP, sequence=steps),
-        rr.TimeColumn(TIMELINE_SIM, duration=sim_ns.astype("timedelta64[ns]")),
-    ]
+def _time_columns(sim_ns: np.ndarray) -> list[rr.TimeColumn]:
+    return [rr.TimeColumn(TIMELINE_SIM, duration=sim_ns.astype("timedelta64[ns]"))]
 
 
 def _describe(o: dict[str, Any]) -> str:
