@@ -147,3 +147,22 @@ def test_golden_scene_update_is_open_and_labelled() -> None:
 
 def by_kind_of(e: dict) -> str:
     return next(m["value"] for m in e["metadata"] if m["key"] == "kind")
+
+
+def test_golden_rrd_places_every_body_at_t0_and_lays_out_the_graph() -> None:
+    import pyarrow as pa
+    from rerun.chunk import RrdReader
+
+    first: dict[str, int] = {}
+    positions = 0
+    for c in RrdReader(GOLDEN / L.RUN_RRD).stream().to_chunks():
+        rb = c.to_record_batch()
+        names = rb.schema.names
+        if c.entity_path.startswith(f"/{L.ENTITY_SCENE}/") and "Transform3D:translation" in names:
+            t = rb.column(names.index("sim_time")).cast(pa.int64()).to_pylist()
+            first[c.entity_path] = min(first.get(c.entity_path, t[0]), *t)
+        if c.entity_path == f"/{L.ENTITY_TREE_GRAPH}" and "GraphNodes:positions" in names:
+            positions += len(rb.column(names.index("GraphNodes:positions")).to_pylist()[0])
+    scene = json.loads((GOLDEN / L.RUN_TREE_JSON).read_text())
+    assert first and set(first.values()) == {0}  # every body has a pose at t = 0
+    assert positions >= len(scene["units"])  # the graph's nodes carry positions
