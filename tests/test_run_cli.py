@@ -51,7 +51,8 @@ def rrd_fu_sequence(path: Path) -> list[tuple[int, str, str]]:
     out = []
     for c in RrdReader(path).stream().filter(content=f"/{L.ENTITY_FU}").to_chunks():
         d = c.to_record_batch().to_pydict()
-        out += [(i[0], m[0], o[0]) for i, m, o in zip(d["index"], d["motion"], d["outcome"], strict=True)]
+        cols = (d[f"foon.FUFinished:{k}"] for k in ("index", "motion", "outcome"))
+        out += [(i[0], m[0], o[0]) for i, m, o in zip(*cols, strict=True)]
     return sorted(out)
 
 
