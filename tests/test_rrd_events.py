@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 from pathlib import Path
+from typing import ClassVar
 
 from record_events import make_events
 
@@ -18,6 +19,18 @@ from executor.record.mcap_sink import McapSink
 from executor.record.rerun_sink import RerunSink
 
 AWKWARD = 'bowl: "big"\nred: yes'
+
+
+@dataclasses.dataclass(frozen=True)
+class Measured(Event):
+    """An event type the sinks have no handler for."""
+
+    kind: ClassVar[str] = "measured"
+    index: int
+    quantity: str
+    value: float
+    limits: tuple[float, float] | None
+    sim_ns: int
 
 
 def write(directory: Path, events: list[Event]) -> tuple[Path, Path]:
@@ -91,3 +104,26 @@ def test_the_reader_ignores_the_text_lines(tmp_path: Path) -> None:
     rrd, mcap = write(tmp_path, [*events[:k], fake, *events[k:]])
     assert list(read_rrd(rrd).events) == list(read_mcap(mcap).events)
     assert 7 not in {f.index for f in read_rrd(rrd).fus()}
+
+
+def test_an_event_type_the_sink_does_not_know_is_recorded_and_read(tmp_path: Path, monkeypatch) -> None:
+    """A newer executor's event (here a physical measure) lands at events/<kind>, fields and all."""
+    from executor import events as E
+
+    monkeypatch.setitem(E.EVENT_TYPES, Measured.kind, Measured)
+    events = make_events(seed=5)
+    k = next(i for i, e in enumerate(events) if e.kind == "fu_finished")
+    m = Measured(0, 'tilt: "knob"', 0.25, (0.0, 1.5), events[k].sim_ns)
+    rrd, _ = write(tmp_path, [*events[:k], m, *events[k:]])
+    got = read_rrd(rrd)
+    (rec,) = got.of_type("measured")
+    assert rec == {
+        "type": "measured",
+        "index": 0,
+        "quantity": 'tilt: "knob"',
+        "value": 0.25,
+        "limits": [0.0, 1.5],
+        "sim_ns": m.sim_ns,
+    }
+    kinds = [e["type"] for e in got.events]
+    assert kinds.index("measured") == kinds.index("fu_finished") - 1  # in recorded order

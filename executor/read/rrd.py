@@ -39,6 +39,7 @@ RRD_ENTITIES = frozenset(
         L.ENTITY_LOG,
     )
 )
+RRD_OTHER_EVENTS = f"/{L.ENTITY_OTHER_EVENTS}/"  # event types the sink has no handler for
 
 
 @dataclass(frozen=True)
@@ -103,10 +104,11 @@ def read_rrd(path: str | Path) -> Recording:
                 reader = RrdReader(src)
             for chunk in reader.stream().to_chunks():
                 chunks += 1
-                if chunk.is_static or chunk.entity_path not in RRD_ENTITIES:
+                ent = chunk.entity_path
+                if chunk.is_static or not (ent in RRD_ENTITIES or ent.startswith(RRD_OTHER_EVENTS)):
                     continue
                 rows.extend(_chunk_events(chunk.to_record_batch()))
-        except (RuntimeError, OSError, ValueError) as e:
+        except (RuntimeError, OSError, ValueError, TypeError, KeyError) as e:  # a damaged chunk or row
             error = f"{type(e).__name__}: {e}"
     try:
         events, times = _rrd_events(rows)
@@ -157,7 +159,7 @@ def _event_columns(rb: Any) -> dict[str, list[tuple[str, int]]]:
     for k, f in enumerate(rb.schema):
         meta = f.metadata or {}
         arch = meta.get(b"rerun:archetype", b"").decode()
-        if arch not in EC.KIND_OF_ARCHETYPE:
+        if EC.kind_of(arch) is None:
             continue
         comp = meta.get(b"rerun:component", f.name.encode()).decode()
         out.setdefault(arch, []).append((comp[len(arch) + 1 :] if comp.startswith(arch + ":") else comp, k))

@@ -11,6 +11,7 @@ needs no text parsing:
 * ``event_number`` counts the recorded events, so a reader restores their order across entities.
 
 Wall-clock fields are left out unless the run asks for them (the same body as the MCAP message).
+An event type the sink has no handler for is still recorded, at ``events/<kind>``.
 Pose batches and camera frames are not events here: they are the Transform3D columns and images.
 """
 
@@ -30,9 +31,14 @@ ORDER: Final = "event_number"
 JSON_SUFFIX: Final = "_json"
 NOT_RECORDED: Final = frozenset({E.PoseBatch.kind, E.CameraFrame.kind})
 _SCALARS: Final = {int: int, float: float, str: str, bool: bool}
-KIND_OF_ARCHETYPE: Final[dict[str, str]] = {
-    f"{ARCHETYPE_PREFIX}{cls.__name__}": kind for kind, cls in E.EVENT_TYPES.items()
-}
+
+
+def kind_of(arch: str) -> str | None:
+    """The event kind of an archetype name (``fu_attempt`` for ``foon.FUAttempt``), else None."""
+    if not arch.startswith(ARCHETYPE_PREFIX):
+        return None
+    name = arch[len(ARCHETYPE_PREFIX) :]
+    return next((kind for kind, cls in E.EVENT_TYPES.items() if cls.__name__ == name), None)
 
 
 def archetype(kind: str) -> str:
@@ -66,7 +72,7 @@ def encode(kind: str, body: dict[str, Any], number: int) -> dict[str, Any]:
 def decode(arch: str, components: dict[str, Any]) -> tuple[int, dict[str, Any]] | None:
     """``(event_number, event dict)`` from one row's components (``{field: value}`` without the
     archetype prefix), or None when ``arch`` is not an event archetype."""
-    kind = KIND_OF_ARCHETYPE.get(arch)
+    kind = kind_of(arch)
     if kind is None:
         return None
     body: dict[str, Any] = {"type": kind}

@@ -67,6 +67,7 @@ ENTITY_FU_CURRENT: Final = (
 ENTITY_FU_ATTEMPTS: Final = "fu_attempts"  # TextLog: one line per FUAttempt
 ENTITY_STATE: Final = "state"  # state transitions: TextLog per transition (+ state lanes)
 ENTITY_LOG: Final = "log"  # TextLog of LogMessage
+ENTITY_OTHER_EVENTS: Final = "events"  # events/<kind>: event types the Rerun sink has no handler for
 ENTITY_TIMING: Final = "timing"  # per-FU charts (the numbers are the foon.FUFinished fields)
 ENTITY_TIMING_BARS: Final = "timing/per_fu_s"  # BarChart: simulated seconds of each finished FU
 ENTITY_SCENE: Final = "scene"  # scene/<body name>: Boxes3D etc. + Transform3D

@@ -37,11 +37,13 @@ from pathlib import Path
 from typing import Any, NamedTuple
 
 import numpy as np
+import orjson
 import rerun as rr
 import rerun.blueprint as rrb
 import rerun.blueprint.archetypes as rrba
 
 from executor.events import (
+    EVENT_TYPES,
     CameraFrame,
     Event,
     FUAttempt,
@@ -112,6 +114,7 @@ def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
                         f"/{L.ENTITY_FU_ATTEMPTS}",
                         f"/{L.ENTITY_STATE}",
                         f"/{L.ENTITY_LOG}",
+                        f"/{L.ENTITY_OTHER_EVENTS}/**",
                     ],
                     name="Log",
                 ),
@@ -204,6 +207,21 @@ class RerunSink(Recorder):
         return rr.DynamicArchetype(archetype=name, components={k: [v] for k, v in fields.items()})
 
     # -- events -----------------------------------------------------------------------------
+    def handle(self, event: Event) -> None:
+        super().handle(event)
+        if self._handlers.get(event.kind) is None and event.kind not in EC.NOT_RECORDED:
+            self.on_other_event(event)
+
+    def on_other_event(self, ev: Event) -> None:
+        """An event type this sink has no handler for (a newer executor's): its row at
+        ``events/<kind>`` and a log line with its fields, so nothing recorded is lost."""
+        if ev.kind not in EVENT_TYPES:
+            return
+        self.at(self.now_ns)
+        row = self.event_row(ev)
+        text = f"{ev.kind}: " + orjson.dumps(self.body(ev)).decode()[:500]
+        self.rec.log(f"{L.ENTITY_OTHER_EVENTS}/{ev.kind}", rr.TextLog(text, level="INFO"), row)
+
     def on_run_started(self, ev: RunStarted) -> None:
         self.at(0)
         goal = _describe(ev.goal)
