@@ -74,9 +74,10 @@ def top(b: BodyInfo) -> float:
 
 
 def label_anchor(b: BodyInfo) -> tuple[float, float, float]:
-    """Above the body's top; the table's at its front left corner (its centre is under the others)."""
+    """Above the body's top; the table's at the middle of its +y edge (its centre is under the
+    objects; the viewers' default cameras look from -y, so that edge is the far one, in view)."""
     if b.kind == "table" and b.shape == "box":
-        return (-0.9 * float(b.size[0]), -0.9 * float(b.size[1]), top(b) + LABEL_LIFT)
+        return (0.0, 0.95 * float(b.size[1]), top(b) + LABEL_LIFT)
     return (0.0, 0.0, top(b) + LABEL_LIFT)
 
 
