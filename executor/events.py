@@ -106,6 +106,7 @@ class SceneBuilt(Event):
     timestep: float
     model_sha256: str  # digest of the compiled model (``mj_saveModel`` bytes): same tree → same digest
     unknown_labels: tuple[str, ...] = ()  # labels placed as generic boxes
+    initial_state: tuple[ObjDict, ...] = ()  # the world state at t = 0: the kitchen's objects
 
 
 @dataclass(frozen=True)

@@ -252,7 +252,8 @@ class _Run:
         )
         scene = build_scene(self.tree.units, self.kitchen, self.utensils, timestep=cfg.timestep)
         self.scene = scene
-        self.emit(SceneBuilt(scene.bodies, cfg.timestep, scene.model_sha256, scene.unknown_labels))
+        initial = tuple(o.to_dict() for o in self.kitchen)  # the World's state at t = 0
+        self.emit(SceneBuilt(scene.bodies, cfg.timestep, scene.model_sha256, scene.unknown_labels, initial))
         self.sampler = _Sampler(scene, max(1, round(1.0 / (cfg.pose_hz * cfg.timestep))))
         self.drv = Driver(scene, [self.sampler])
         self.sampler(self.drv)  # step 0: the poses at t = 0 open the first batch (bodies placed at once)

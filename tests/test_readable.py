@@ -166,3 +166,22 @@ def test_golden_rrd_places_every_body_at_t0_and_lays_out_the_graph() -> None:
     scene = json.loads((GOLDEN / L.RUN_TREE_JSON).read_text())
     assert first and set(first.values()) == {0}  # every body has a pose at t = 0
     assert positions >= len(scene["units"])  # the graph's nodes carry positions
+
+
+def test_golden_files_hold_the_initial_state_at_t0() -> None:
+    from executor.read import read_mcap, read_rrd
+
+    kitchen = json.loads(
+        (Path(__file__).resolve().parents[1] / "foon" / "examples" / "kitchen.json").read_text()
+    )
+    for rec in (read_mcap(GOLDEN / L.RUN_MCAP), read_rrd(GOLDEN / L.RUN_RRD)):
+        scene = rec.scene
+        assert scene is not None
+        t = rec.event_times[rec.events.index(scene)]
+        assert t == 0
+        labels = sorted(o["label"] for o in scene["initial_state"])
+        assert labels == sorted(
+            o["label"] for o in (kitchen["objects"] if isinstance(kitchen, dict) else kitchen)
+        )
+        lettuce = next(o for o in scene["initial_state"] if o["label"] == "lettuce")
+        assert lettuce["states"] == ["whole"]
