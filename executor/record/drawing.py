@@ -24,6 +24,7 @@ PARTICLE = "particle"
 CONTAINER_WALL = 0.006  # m: the scene builder's default wall (executor.kinds.KindSpec.wall)
 CONTAINER_ALPHA = 0.35  # walls and floor of a container
 LABEL_LIFT = 0.012  # m above a body's top where its label sits
+CONTAINER_LABEL_LIFT = 0.045  # m above a container's rim: clear of the labels of what is inside
 LABEL_LUMA = 0.18  # relative luminance of label colours (0 black, 1 white)
 
 
@@ -74,10 +75,13 @@ def top(b: BodyInfo) -> float:
 
 
 def label_anchor(b: BodyInfo) -> tuple[float, float, float]:
-    """Above the body's top; the table's at the middle of its +y edge (its centre is under the
-    objects; the viewers' default cameras look from -y, so that edge is the far one, in view)."""
+    """Above the body's top (a container's higher, above its contents' labels); the table's at the
+    middle of its +y edge (its centre is under the objects; the viewers' default cameras look from
+    -y, so that edge is the far one, in view)."""
     if b.kind == "table" and b.shape == "box":
         return (0.0, 0.95 * float(b.size[1]), top(b) + LABEL_LIFT)
+    if is_open(b):  # above its contents' labels
+        return (0.0, 0.0, top(b) + CONTAINER_LABEL_LIFT)
     return (0.0, 0.0, top(b) + LABEL_LIFT)
 
 
