@@ -82,7 +82,7 @@ def test_label_colours_read_on_light_and_dark() -> None:
         (1, 1, 0.2, 1),
     ]:
         c = D.label_rgb(rgba)
-        assert contrast(D._luma(c), 1.0) >= 4.4 and contrast(D._luma(c), 0.0) >= 4.4, rgba
+        assert contrast(D.luma(c), 1.0) >= 4.4 and contrast(D.luma(c), 0.0) >= 4.4, rgba
 
 
 def test_open_box_is_the_scene_builders_vessel() -> None:

@@ -228,7 +228,7 @@ SLOW_WRITER = """
 import sys, time
 sys.path.insert(0, {tests!r})
 from record_events import make_events
-from executor.record.mcap_sink import McapSink, TfEncoder, _dumps, frame_transforms
+from executor.record.mcap_sink import McapSink, TfEncoder, compact_json, frame_transforms
 sink = McapSink(sys.argv[1])
 for e in make_events(seed=1):
     sink.handle(e)

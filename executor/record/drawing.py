@@ -98,7 +98,7 @@ def labelled(bodies: Sequence[BodyInfo]) -> list[bool]:
     return out
 
 
-def _luma(c: Sequence[float]) -> float:
+def luma(c: Sequence[float]) -> float:
     def lin(v: float) -> float:
         return v / 12.92 if v <= 0.04045 else ((v + 0.055) / 1.055) ** 2.4
 
@@ -114,12 +114,12 @@ def label_rgb(rgba: Sequence[float]) -> tuple[float, float, float]:
     """
     base = tuple(min(1.0, max(0.0, float(v))) for v in rgba[:3])
     target = LABEL_LUMA
-    toward = 1.0 if _luma(base) < target else 0.0
+    toward = 1.0 if luma(base) < target else 0.0
     lo, hi = 0.0, 1.0  # bisect the mix factor
     for _ in range(30):
         t = (lo + hi) / 2
         c = tuple(v + (toward - v) * t for v in base)
-        if (_luma(c) < target) == (toward == 1.0):
+        if (luma(c) < target) == (toward == 1.0):
             lo = t
         else:
             hi = t

@@ -47,7 +47,7 @@ WORLD_FRAME = "world"
 LOG_NAME = "foon"
 PROFILE = ""  # no ROS profile: plain JSON channels
 
-_dumps = json.JSONEncoder(ensure_ascii=False, separators=(",", ":"), check_circular=False).encode
+compact_json = json.JSONEncoder(ensure_ascii=False, separators=(",", ":"), check_circular=False).encode
 
 
 def tree_attachment_name(revision: int) -> str:
@@ -100,7 +100,7 @@ class McapSink(Recorder):
 
     def write(self, topic: str, log_time: int, data: dict[str, Any]) -> None:
         """Add one JSON message on ``topic`` at simulation time ``log_time`` (ns)."""
-        self.write_encoded(topic, log_time, _dumps(data).encode())
+        self.write_encoded(topic, log_time, compact_json(data).encode())
 
     def write_encoded(self, topic: str, log_time: int, data: bytes) -> None:
         cid = self._channel(topic)
@@ -332,7 +332,7 @@ def run_metadata(header: dict[str, Any]) -> dict[str, str]:
     for k in ("run_id", "method", "semantics", "seed", "goal", "versions", "settings", "wall_time_start"):
         if k in header:
             v = header[k]
-            out[k] = v if isinstance(v, str) else _dumps(v)
+            out[k] = v if isinstance(v, str) else compact_json(v)
     return out
 
 
