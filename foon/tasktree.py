@@ -1,19 +1,27 @@
-"""Task trees: the ordered FUs that make a goal, their check, and their JSON form.
+"""Task trees: the ordered steps (FUs, an FU may repeat) that make a goal, their check, their forms.
 
-The check (``shared/docs/retrieval.md``) walks the tree from the kitchen: an FU may run when all
-its inputs are present; its outputs then become present, and input objects whose label reappears
-among the outputs are replaced by them. The first FU that cannot run is named, with its first
-missing input.
+The check (``shared/docs/retrieval.md``) walks the plan from the kitchen: a step may run when all
+its inputs are present (a kitchen object always is, unless its count is spent); it then consumes
+every input it does not give back identically and makes its outputs present. Objects are
+counted: two bowls of salad made are two. The first step that cannot run is named, with its
+first missing input. Inputs are taken as distinct objects (an object listed twice in one FU is
+needed, and consumed, once).
+
+Forms: FOON text writes a repeated step again (so the text is itself a valid FOON whose duplicate
+merge folds the repeats); JSON lists the steps in order, each with ``fu``, the index of its FU
+among the plan's distinct FUs in order of first appearance; DOT draws one box per distinct FU with
+its repeat count.
 """
 
 from __future__ import annotations
 
 import hashlib
-import json
-from collections.abc import Container, Hashable, Iterable, Sequence
+from collections.abc import Container, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Generic, TypeVar
+
+import orjson
 
 from foon.errors import FoonError
 from foon.examples import display_path
@@ -21,7 +29,7 @@ from foon.model import FoonObject, FunctionalUnit, Motion
 from foon.writer import dumps_units
 
 TREE_FORMAT = "foon-task-tree"
-TREE_VERSION = 1
+TREE_VERSION = 2  # 2: steps may repeat; each step carries "fu"
 
 
 @dataclass(frozen=True)
@@ -59,16 +67,28 @@ class CheckResult:
         }
 
 
+def given_back(unit: FunctionalUnit) -> frozenset[FoonObject]:
+    """The inputs an FU hands back identically (an input equal to one of its outputs: a knife)."""
+    return frozenset(unit.inputs).intersection(unit.outputs)
+
+
 def consumed_inputs(unit: FunctionalUnit) -> tuple[FoonObject, ...]:
-    """The check's replacement rule: the inputs whose label reappears among the outputs."""
-    out_labels = {o.label for o in unit.outputs}
-    return tuple(o for o in unit.inputs if o.label in out_labels)
+    """The check's rule: an FU consumes every (distinct) input it does not give back identically."""
+    back = given_back(unit)
+    return tuple(o for o in dict.fromkeys(unit.inputs) if o not in back)
 
 
-def apply_unit(present: set[FoonObject], unit: FunctionalUnit) -> None:
-    """Run ``unit`` on ``present`` in place: inputs whose label reappears among outputs are replaced."""
-    present.difference_update(consumed_inputs(unit))
-    present.update(unit.outputs)
+def made_outputs(unit: FunctionalUnit) -> tuple[FoonObject, ...]:
+    """The (distinct) outputs an FU adds: every output that is not an input handed back."""
+    back = given_back(unit)
+    return tuple(o for o in dict.fromkeys(unit.outputs) if o not in back)
+
+
+def unit_step(
+    unit: FunctionalUnit,
+) -> tuple[tuple[FoonObject, ...], tuple[FoonObject, ...], tuple[FoonObject, ...]]:
+    """``(distinct inputs, consumed inputs, made outputs)``: what :func:`walk` needs of one FU."""
+    return tuple(dict.fromkeys(unit.inputs)), consumed_inputs(unit), made_outputs(unit)
 
 
 N = TypeVar("N", bound=Hashable)
@@ -76,49 +96,72 @@ N = TypeVar("N", bound=Hashable)
 
 @dataclass(frozen=True)
 class Walk(Generic[N]):
-    """The check's walk over a tree: the first FU that cannot run, and what the tree takes."""
+    """The check's walk over a plan: the first step that cannot run, and what the plan takes."""
 
-    failed_index: int | None  # first FU with an input not present
+    failed_index: int | None  # first step with an input not present
     missing_input: N | None
     leaves: tuple[N, ...]  # inputs taken from the kitchen, in order of first use
-    goal_present: bool  # after the last FU (False when an FU failed)
+    goal_present: bool  # after the last step (False when a step failed)
+    spent: bool = False  # the missing input is a kitchen object whose count is used up
 
 
 def walk(
-    steps: Iterable[tuple[Iterable[N], Iterable[N], Iterable[N]]], kitchen: Container[N], goal: N | None
+    steps: Iterable[tuple[Iterable[N], Iterable[N], Iterable[N]]],
+    kitchen: Container[N],
+    goal: N | None,
+    counts: Mapping[N, int] | None = None,
 ) -> Walk[N]:
-    """The check, for any node type: ``steps`` are ``(inputs, consumed inputs, outputs)`` per FU.
+    """The check, for any node type: ``steps`` are ``(inputs, consumed inputs, made outputs)``.
 
-    The kitchen is not copied: ``state`` records only what the tree touches (True present,
-    False used up; absent means "as in the kitchen"), so checking a short tree against a large
-    kitchen costs only the tree. After the first FU that cannot run the walk goes on (treating
-    its missing inputs as borrowed) only to list every kitchen item the tree uses.
+    Objects are counted. A kitchen object is stock (always present, never used up) unless
+    ``counts`` limits it to n uses; an object made by a step is present once per making and
+    each consuming step takes one. The kitchen is not copied: ``state`` holds counts only for what
+    the plan touches, so checking a short plan against a large kitchen costs only the plan.
+    After the first step that cannot run the walk goes on (its missing inputs borrowed) only to
+    list every kitchen item the plan uses.
     """
-    state: dict[N, bool] = {}
+    limited = counts or {}
+    state: dict[N, int] = {}  # count of every non-stock object the plan touched
+    used: set[N] = set()
     leaves: list[N] = []
     failed: int | None = None
     missing: N | None = None
+    spent = False
     for i, (ins, consumed, outs) in enumerate(steps):
         for o in ins:
-            s = state.get(o)
-            if s is None:
-                if o in kitchen:
-                    state[o] = True
-                    leaves.append(o)
-                elif failed is None:
-                    failed, missing = i, o
-            elif not s and failed is None:
-                failed, missing = i, o
+            in_kitchen = o in kitchen
+            if in_kitchen and o not in used:
+                used.add(o)
+                leaves.append(o)
+            if in_kitchen and o not in limited:
+                continue
+            n = state.get(o)
+            if n is None:
+                n = state[o] = limited.get(o, 0) if in_kitchen else 0
+            if n <= 0 and failed is None:
+                failed, missing, spent = i, o, in_kitchen
         for o in consumed:
-            state[o] = False
+            if o in kitchen and o not in limited:
+                continue
+            n = state.get(o)
+            if n is None:
+                n = limited.get(o, 0) if o in kitchen else 0
+            state[o] = max(0, n - 1)
         for o in outs:
-            state[o] = True
+            if o in kitchen and o not in limited:
+                continue
+            n = state.get(o)
+            if n is None:
+                n = limited.get(o, 0) if o in kitchen else 0
+            state[o] = n + 1
     if goal is None or failed is not None:
         ok = failed is None
+    elif goal in kitchen and goal not in limited:
+        ok = True
     else:
-        g = state.get(goal)
-        ok = g if g is not None else goal in kitchen
-    return Walk(failed, missing, tuple(leaves), ok)
+        n = state.get(goal)
+        ok = (n if n is not None else limited.get(goal, 0) if goal in kitchen else 0) > 0
+    return Walk(failed, missing, tuple(leaves), ok, spent)
 
 
 def check_result(units: Sequence[FunctionalUnit], w: Walk[Any], goal: FoonObject | None) -> CheckResult:
@@ -126,36 +169,44 @@ def check_result(units: Sequence[FunctionalUnit], w: Walk[Any], goal: FoonObject
     if w.failed_index is not None:
         u = units[w.failed_index]
         o = w.missing_input
+        why = "its kitchen count is used up" if w.spent else "it is not present"
         return CheckResult(
             False,
             w.failed_index,
             o,
             False,
-            f"FU {w.failed_index} ({u.motion.name}) cannot run: input {o.describe()} is not present",
+            f"step {w.failed_index} ({u.motion.name}) cannot run: input {o.describe()} is missing ({why})",
         )
     if goal is not None and not w.goal_present:
-        return CheckResult(False, None, goal, False, f"goal {goal.describe()} is not made by the tree")
+        return CheckResult(False, None, goal, False, f"goal {goal.describe()} is not made by the plan")
     return CheckResult(True)
 
 
 def walk_units(
-    units: Sequence[FunctionalUnit], kitchen: Iterable[FoonObject], goal: FoonObject | None = None
+    units: Sequence[FunctionalUnit],
+    kitchen: Iterable[FoonObject],
+    goal: FoonObject | None = None,
+    counts: Mapping[FoonObject, int] | None = None,
 ) -> Walk[FoonObject]:
     base = kitchen if isinstance(kitchen, (set, frozenset)) else frozenset(kitchen)
-    return walk(((u.inputs, consumed_inputs(u), u.outputs) for u in units), base, goal)
+    steps: dict[FunctionalUnit, Any] = {}
+    return walk((steps.get(u) or steps.setdefault(u, unit_step(u)) for u in units), base, goal, counts)
 
 
 def check_units(
-    units: Sequence[FunctionalUnit], kitchen: Iterable[FoonObject], goal: FoonObject | None = None
+    units: Sequence[FunctionalUnit],
+    kitchen: Iterable[FoonObject],
+    goal: FoonObject | None = None,
+    counts: Mapping[FoonObject, int] | None = None,
 ) -> CheckResult:
-    """Walk ``units`` from ``kitchen`` (see the module docstring); a set kitchen is not copied."""
-    return check_result(units, walk_units(units, kitchen, goal), goal)
+    """Walk ``units`` from ``kitchen`` (see :func:`walk`); a set kitchen is not copied."""
+    return check_result(units, walk_units(units, kitchen, goal, counts), goal)
 
 
 @dataclass(frozen=True)
 class TaskTree:
     goal: FoonObject
-    units: tuple[FunctionalUnit, ...]  # execution order
+    units: tuple[FunctionalUnit, ...]  # the steps in execution order (an FU may repeat)
     method: str
     semantics: str
     leaves: tuple[FoonObject, ...] = ()  # kitchen items the tree uses
@@ -170,6 +221,16 @@ class TaskTree:
     def executable(self) -> bool:
         return self.check.ok
 
+    @property
+    def distinct_units(self) -> tuple[FunctionalUnit, ...]:
+        """The plan's FUs, each once, in order of first appearance."""
+        return tuple(dict.fromkeys(self.units))
+
+    def fu_indices(self) -> tuple[int, ...]:
+        """Per step, the index of its FU in :attr:`distinct_units`."""
+        ids: dict[FunctionalUnit, int] = {}
+        return tuple(ids.setdefault(u, len(ids)) for u in self.units)
+
     # -- JSON ---------------------------------------------------------------------------------
     def to_json(self) -> dict[str, Any]:
         return {
@@ -181,13 +242,23 @@ class TaskTree:
             "objective": self.objective,
             "executable": self.executable,
             "check": self.check.to_dict(),
-            "units": [unit_to_json(u) for u in self.units],
+            "units": self._steps_json(),
             "leaves": [o.to_dict() for o in self.leaves],
             "missing": [o.to_dict() for o in self.missing],
             "inputs": [d.to_dict() for d in self.inputs],
             "notes": list(self.notes),
             "score": self.score,
         }
+
+    def _steps_json(self) -> list[dict[str, Any]]:
+        cache: dict[FunctionalUnit, dict[str, Any]] = {}
+        out = []
+        for u, k in zip(self.units, self.fu_indices(), strict=True):
+            d = cache.get(u)
+            if d is None:
+                d = cache[u] = unit_to_json(u)
+            out.append({"fu": k, **d})
+        return out
 
     def to_foon_text(self, dialect: str = "course") -> str:
         """The tree's FUs, in execution order, as FOON text (:func:`foon.writer.dumps_units`)."""
@@ -218,21 +289,31 @@ class TaskTree:
                 lines.append(f'  {ids[o]} [label="{_dot_escape(o.describe())}", {", ".join(style)}];')
             return ids[o]
 
-        for i, u in enumerate(self.units):
-            bad = not self.check.ok and self.check.failed_index == i
-            color = ', color="#c0392b", penwidth=2' if bad else ""
-            lines.append(f'  u{i} [shape=box, label="{i}: {_dot_escape(u.motion.name)}"{color}];')
+        fus = self.fu_indices()
+        steps_of: dict[int, list[int]] = {}
+        for step, k in enumerate(fus):
+            steps_of.setdefault(k, []).append(step)
+        bad_fu = (
+            fus[self.check.failed_index] if not self.check.ok and self.check.failed_index is not None else -1
+        )
+        for k, u in enumerate(self.distinct_units):
+            color = ', color="#c0392b", penwidth=2' if k == bad_fu else ""
+            steps = steps_of[k]
+            at = ", ".join(map(str, steps[:6])) + (", …" if len(steps) > 6 else "")
+            times = f" ×{len(steps)}" if len(steps) > 1 else ""
+            label = f"{at}: {_dot_escape(u.motion.name)}{times}"
+            lines.append(f'  u{k} [shape=box, label="{label}"{color}];')
             for o in dict.fromkeys(u.inputs):
-                lines.append(f"  {node(o)} -> u{i};")
+                lines.append(f"  {node(o)} -> u{k};")
             for o in dict.fromkeys(u.outputs):
-                lines.append(f"  u{i} -> {node(o)};")
+                lines.append(f"  u{k} -> {node(o)};")
         if not self.units:
             node(self.goal)
         lines.append("}")
         return "\n".join(lines) + "\n"
 
     def dumps(self) -> str:
-        return json.dumps(self.to_json(), indent=2, sort_keys=False) + "\n"
+        return dumps_json(self.to_json())
 
     @classmethod
     def from_json(cls, d: dict[str, Any], path: str = "<json>") -> TaskTree:
@@ -262,6 +343,11 @@ class TaskTree:
             )
         except (KeyError, TypeError, ValueError, AttributeError) as e:
             raise FoonError(f"malformed task tree: {e!r}", path, 1) from None
+
+
+def dumps_json(data: Any) -> str:
+    """Indented JSON text (orjson: a course tree in well under a millisecond)."""
+    return orjson.dumps(data, option=orjson.OPT_INDENT_2).decode() + "\n"
 
 
 def _dot_escape(text: str) -> str:

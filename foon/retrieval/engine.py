@@ -12,8 +12,12 @@ popped is explored, so queuing it again could only lead to it being skipped; for
 the explored set is implicit. ``tests/test_course.py`` compares it with a line-by-line
 transliteration of the course code on all 25 course goals.
 
-Strict mode simulates the world while it regresses from the goal, so what it returns passes the
-check by construction:
+Strict mode here is the *scarce-kitchen* search: the planner's strict methods choose an AND-OR
+tree (:mod:`foon.retrieval.andor`) and unfold it (:mod:`foon.retrieval.unfold`), which is complete
+with a stock kitchen; when a counted kitchen object runs out in that unfolding, this search is
+tried next. It tracks presence only (an object is present or not; each FU at most once), which
+under-approximates a counted world, so what it returns passes the check. It simulates the world
+while it regresses from the goal:
 
 * ``achieve(o, b)`` succeeds at once when ``o`` is present *now* at a level ≤ ``b`` (see below:
   in the kitchen, or made earlier in the plan, so a sub-plan already built is shared, and the
@@ -109,10 +113,12 @@ class StrictSearch:
         kitchen_mask: bytearray,
         reachable: Collection[int],
         excluded: Collection[int],
+        stock: bytearray | None = None,
     ) -> None:
         self.index = index
         self.ranking = ranking
         self.kitchen_mask = kitchen_mask
+        self.stock = stock if stock is not None else bytearray(len(kitchen_mask))
         self.reachable = reachable
         self.excluded = excluded
         self.expanded: set[int] = set()
@@ -223,8 +229,9 @@ class StrictSearch:
         cur, level, undo = self.cur, self.level, self.undo
         here = 1 + max((level(i) for i in self.index.inputs[u]), default=0)
         adds = self.index.adds[u]
+        stock = self.stock
         for i in self.index.consumed[u]:
-            if level(i) >= 0 and i not in adds:  # an object handed back (a knife) stays present
+            if level(i) >= 0 and not stock[i]:  # stock (an unlimited kitchen object) is never used up
                 undo.append((i, cur.get(i)))
                 cur[i] = -1
         for o in adds:

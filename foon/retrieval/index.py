@@ -12,6 +12,8 @@ graph is turned into plain tuples of ints once per ``(foon, utensils)`` and cach
   so strict and optimal search for all of them, but the item inside first (making it usually
   brings the utensil's state along, and then the utensil needs no search of its own);
 * ``outputs[u]`` are the distinct non-bare outputs (a bare tool produces nothing);
+* ``consumed[u]`` the inputs not handed back identically (the check uses them up), ``adds[u]`` the
+  outputs that are not such inputs (the check makes them), bare ones included;
 * ``producers[o]`` the FUs making object ``o`` in FU order.
 
 Per-motion-table data (rates) lives in :class:`RateTable`, cached per index and table.
@@ -40,8 +42,8 @@ class SearchIndex:
     explored: tuple[tuple[int, ...], ...]
     needs: tuple[tuple[int, ...], ...]
     outputs: tuple[tuple[int, ...], ...]
-    adds: tuple[tuple[int, ...], ...]  # every output, bare ones too: what running the FU makes present
-    consumed: tuple[tuple[int, ...], ...]  # inputs whose label reappears among the outputs
+    adds: tuple[tuple[int, ...], ...]  # outputs not handed back, bare ones too: what running the FU makes
+    consumed: tuple[tuple[int, ...], ...]  # inputs not handed back identically: what running it uses up
     producers: tuple[tuple[int, ...], ...]
     steps: tuple[tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...]], ...]  # (inputs, consumed, adds)
     motion: tuple[str, ...]  # motion_base per FU
@@ -121,7 +123,6 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
     """
     obj_id: dict[FoonObject, int] = {}
     objects: list[FoonObject] = []
-    label_of: list[str] = []
     has_states: list[bool] = []
     holds_one: list[bool] = []  # a utensil with exactly one ingredient (the utensil rule's case)
     get = obj_id.get
@@ -139,7 +140,6 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
                 if i is None:
                     i = obj_id[o] = len(objects)
                     objects.append(o)
-                    label_of.append(o.label)
                     has_states.append(bool(o.states))
                     holds_one.append(o.label in utensils and len(o.ingredients) == 1)
                 by_identity[id(o)] = i
@@ -169,9 +169,14 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
             needs.append(ins)
         made = _dedup([i for i in out_ids if has_states[i]])  # a bare tool produces nothing
         outputs.append(made)
-        adds.append(_dedup(out_ids))
-        out_labels = {label_of[i] for i in out_ids}
-        consumed.append(_dedup([i for i in in_ids if label_of[i] in out_labels]))
+        outs = _dedup(out_ids)
+        back = set(ins).intersection(outs)
+        if back:
+            adds.append(tuple(i for i in outs if i not in back))
+            consumed.append(tuple(i for i in ins if i not in back))
+        else:
+            adds.append(outs)
+            consumed.append(ins)
         for o in made:
             prod.setdefault(o, []).append(ui)
     n = len(objects)

@@ -11,8 +11,15 @@ Choices where ``retrieval.md`` is silent (a planning researcher's reading):
   algorithm built, with the objects it found no producer for as ``missing``.
 * **Warnings** (absent motions, an empty motion table for ``h1``) go into ``TaskTree.notes``,
   each motion once.
-* ``optimal`` has its own algorithm; the ``semantics`` argument is only recorded. Its tree is
-  the AND-OR optimum and is checked like any other (consumption can make it non-executable).
+* **Strict plans** come from an AND-OR tree (:mod:`foon.retrieval.andor`: ids, h1, h2; Knuth's
+  best producers for ``optimal``) unfolded under the counted world (:mod:`foon.retrieval.unfold`),
+  so a step repeats when its result is consumed twice. With a stock kitchen this is complete:
+  every goal the forward fixpoint reaches gets an executable plan. When a *counted* kitchen
+  object (``"count"`` in the kitchen file, ``--supply once``) runs out in the unfolding, the
+  presence-tracking search of :mod:`foon.retrieval.engine` is tried (sound, not complete).
+* ``optimal`` under classic semantics returns the AND-OR optimum with each FU once (as before);
+  under strict semantics its unfolding. Its AND-OR cost counts a sub-plan once per use; the
+  unfolded plan runs a handed-back object's sub-plan once, so it can be shorter (a note says so).
 * ``exclude`` removes FUs from every method (replanning around a failed FU); the kitchen is
   whatever the caller passes (the executor passes the current world state).
 * **Reachable but not executable** (strict): when the fixpoint says the goal could be made if
@@ -20,11 +27,8 @@ Choices where ``retrieval.md`` is silent (a planning researcher's reading):
   message shows where the shortest AND-OR plan breaks under the check.
 * The utensil rule decides what classic semantics explores; strict and optimal need every
   input (the check does) and only order the search by it.
-* ``ids`` deepens from the fixpoint round of the goal (no plan is shallower) to the number of
-  FUs in the goal's cone (no plan is deeper); ``max_depth`` caps it (default: no cap). One
-  search at the cone's size comes first: when it finds nothing, no depth can, and the goal is
-  reported without deepening (on the course FOON, whose unsolvable goals made ids slow: 2.0 s
-  → 0.6 s for the 25 goals, the same trees).
+* ``ids`` searches at the fixpoint round of the goal, the smallest depth at which a tree exists
+  (see :mod:`foon.retrieval.andor`); ``max_depth`` below it means no plan within that depth.
 """
 
 from __future__ import annotations
@@ -36,10 +40,12 @@ from typing import NamedTuple
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, motion_base, norm
 from foon.retrieval import analysis
+from foon.retrieval.andor import Node, TreeSearch, tree_from_best
 from foon.retrieval.engine import StrictSearch, classic_search
 from foon.retrieval.index import RateTable, SearchIndex, search_index
 from foon.retrieval.optimal import INF, extract_tree, knuth, unit_weights
 from foon.retrieval.policies import POLICIES, Ranking
+from foon.retrieval.unfold import unfold
 from foon.tasktree import CheckResult, InputDigest, TaskTree, Walk, check_result, check_units, walk
 from foon.universal import Foon
 
@@ -74,16 +80,26 @@ class Planner:
         motions: Mapping[str, float] | None = None,
         utensils: Iterable[str] = frozenset(),
         inputs: Sequence[InputDigest] = (),
+        counts: Mapping[FoonObject, int] | None = None,
     ) -> None:
         self.foon = foon
         self.index: SearchIndex = search_index(foon, frozenset(norm(u) for u in utensils))
         self.kitchen: frozenset[FoonObject] = frozenset(kitchen)
         oid = self.index.obj_id
+        # a kitchen object is stock unless ``counts`` limits it (retrieval.md, the kitchen)
+        self.counts: dict[FoonObject, int] = {
+            o: int(n) for o, n in (counts or {}).items() if o in self.kitchen
+        }
         self.kitchen_ids: frozenset[int] = frozenset(oid[o] for o in self.kitchen if o in oid)
+        self.limited: dict[int, int] = {oid[o]: n for o, n in self.counts.items() if o in oid}
         mask = bytearray(len(self.index.objects))
         for i in self.kitchen_ids:
             mask[i] = 1
         self.kitchen_mask = mask
+        stock = bytearray(mask)
+        for i in self.limited:
+            stock[i] = 0
+        self.stock_mask = stock
         table = None if motions is None else {motion_base(k): float(v) for k, v in motions.items()}
         self.rates: RateTable = self.index.rates(table)
         self.inputs = tuple(inputs)
@@ -140,7 +156,7 @@ class Planner:
         elif g is None:
             out = self._unknown_goal(goal)
         elif method == "optimal":
-            out = self._optimal(g, objective, excluded)
+            out = self._optimal(g, objective, excluded, semantics)
         elif semantics == "classic":
             out = self._classic(g, method, excluded)
         else:
@@ -157,50 +173,96 @@ class Planner:
 
     def _strict(self, g: int, method: str, excluded: frozenset[int], max_depth: int | None) -> Outcome:
         policy = POLICIES[method]
-        rounds, cone_size = self._fixpoint(g, excluded)
+        rounds = self.rounds(g, excluded)
         if g not in rounds:
             return self._unreachable(g, excluded, rounds)
-        search = StrictSearch(self.index, self.ranking(method), self.kitchen_mask, rounds, excluded)
-        # No plan is deeper than the number of FUs that can take part in it (each runs once), and
-        # none is shallower than the round in which the fixpoint first makes the goal.
-        bound = cone_size if max_depth is None else max_depth
+        search = TreeSearch(self.index, self.ranking(method), self.kitchen_mask, rounds, excluded)
         notes: list[str] = []
-        if policy.deepening and search.run(g, cone_size) is None:
-            # no plan at any depth (every plan fits in the cone): one search, nothing to deepen
-            plan, failure = None, self._blocked_message(g, excluded)
-        elif policy.deepening:
-            plan, depth, cut = search.deepen(g, max(1, rounds[g]), min(bound, cone_size))
-            if plan is not None:
-                failure = None
-                notes.append(f"ids: shallowest plan at depth {depth}")
-            elif cut and bound < cone_size:
-                failure = f"no executable plan within depth {bound} (the ids bound)"
-            else:
-                failure = self._blocked_message(g, excluded)
+        if policy.deepening:
+            # the fixpoint round is the smallest depth at which any tree exists (andor docstring)
+            depth = rounds[g]
+            if max_depth is not None and max_depth < depth:
+                notes.extend(self._rate_notes(policy.uses_rates, search.expanded))
+                failure = (
+                    f"no executable plan within depth {max_depth} (the ids bound; the shallowest is {depth})"
+                )
+                return Outcome((), (), failure, tuple(notes))
+            root = search.run(g, depth)
+            notes.append(f"ids: shallowest plan at depth {depth}")
         else:
-            plan = search.run(g, bound)
-            failure = None if plan is not None else self._blocked_message(g, excluded)
+            root = search.run(g, len(self.index.objects) + 1)
         notes.extend(self._rate_notes(policy.uses_rates, search.expanded))
-        return Outcome(tuple(plan or ()), (), failure, tuple(notes))
+        if root is None:  # cannot happen for a goal the fixpoint reaches: say so loudly
+            raise AssertionError(f"strict {method}: no tree for a goal the fixpoint reaches")
+        return self._plan_from(root, g, method, excluded, tuple(notes))
 
-    def _optimal(self, g: int, objective: str, excluded: frozenset[int]) -> Outcome:
+    def _plan_from(
+        self, root: Node, g: int, method: str, excluded: frozenset[int], notes: tuple[str, ...]
+    ) -> Outcome:
+        """Unfold ``root``; with a counted kitchen that runs out, try the scarce-kitchen search."""
+        u = unfold(self.index, root, self.kitchen_mask, self.limited)
+        if u.spent is None and not u.too_long:
+            return Outcome(tuple(u.plan), (), None, (*notes, *_repeat_note(u.plan)))
+        if u.too_long:
+            return Outcome(
+                (), (), f"the plan for {self.index.objects[g].describe()} is longer than the step limit"
+            )
+        search = StrictSearch(
+            self.index,
+            self.ranking(method if method in POLICIES else "ids"),
+            self.kitchen_mask,
+            self.rounds(g, excluded),
+            excluded,
+            self.stock_mask,
+        )
+        plan = search.run(g, len(self.index.objects) + 1)
+        if plan is not None:
+            return Outcome(
+                tuple(plan),
+                (),
+                None,
+                (
+                    *notes,
+                    "the unfolding ran out of a counted kitchen object: plan from the scarce-kitchen search",
+                ),
+            )
+        spent = self.index.objects[u.spent]
+        goal = self.index.objects[g]
+        return Outcome(
+            (),
+            (),
+            f"goal {goal.describe()} needs {spent.describe()} more often than the kitchen's count allows "
+            f"({self.counts.get(spent, 0)}), and no plan around it was found",
+            notes,
+        )
+
+    def _optimal(self, g: int, objective: str, excluded: frozenset[int], semantics: str) -> Outcome:
         weights = unit_weights(self.index, self.rates, objective)
         cost, best = knuth(self.index, weights, g, self.kitchen_ids, excluded)
         if cost.get(g, INF) == INF:
             return self._unreachable(g, excluded, self.rounds(g, excluded))
-        tree = extract_tree(self.index, best, g)
         if objective == "steps":
             score = cost[g][1]
-            notes = (f"optimal: {int(score)} FU applications (a shared sub-plan counts each use)",)
+            notes = [
+                f"optimal: {int(score)} FU applications by AND-OR cost (a shared sub-plan counts each use)"
+            ]
         else:
             zeros, neg = cost[g]
             score = 0.0 if zeros else math.exp(-neg)
-            expanded = {o for u in tree for o in self.index.outputs[u]}
-            notes = (
-                *self._rate_notes(True, expanded),
-                f"optimal: product of success rates {score:.6g}",
+            expanded = {o for o, u in best.items()}
+            notes = [*self._rate_notes(True, expanded), f"optimal: product of success rates {score:.6g}"]
+        if semantics == "classic":
+            return Outcome(tuple(extract_tree(self.index, best, g)), (), None, tuple(notes), score)
+        out = self._plan_from(tree_from_best(self.index, best, g), g, "ids", excluded, tuple(notes))
+        if objective == "steps" and out.failure is None and len(out.units) < int(score):
+            out = out._replace(
+                notes=(
+                    *out.notes,
+                    f"optimal: the plan has {len(out.units)} steps, fewer than its AND-OR cost {int(score)}: "
+                    "an object handed back (a tool) is made once and shared by the steps that use it",
+                )
             )
-        return Outcome(tuple(tree), (), None, notes, score)
+        return out._replace(score=score)
 
     # -- failures -----------------------------------------------------------------------------
     def _unknown_goal(self, goal: FoonObject) -> Outcome:
@@ -242,7 +304,7 @@ class Planner:
         _, best = knuth(self.index, weights, g, self.kitchen_ids, excluded)
         units = self.index.foon.units
         tree = [units[u] for u in extract_tree(self.index, best, g)]
-        chk = check_units(tree, self.kitchen, goal)
+        chk = check_units(tree, self.kitchen, goal, self.counts)
         detail = ""
         if not chk.ok and chk.failed_index is not None and chk.missing_input is not None:
             fu = tree[chk.failed_index]
@@ -280,7 +342,7 @@ class Planner:
         units = index.foon.units
         tree_units = tuple(map(units.__getitem__, out.units))
         g = index.obj_id.get(goal, -1)
-        w = walk(map(index.steps.__getitem__, out.units), self.kitchen_ids, g)
+        w = walk(map(index.steps.__getitem__, out.units), self.kitchen_ids, g, self.limited)
         objs = index.objects
         if out.failure is not None:
             check = CheckResult(False, None, goal, False, out.failure)
@@ -289,7 +351,7 @@ class Planner:
         else:
             missing = None if w.missing_input is None else objs[w.missing_input]
             check = check_result(
-                tree_units, Walk(w.failed_index, missing, (), g < 0 and goal in self.kitchen), goal
+                tree_units, Walk(w.failed_index, missing, (), g < 0 and goal in self.kitchen, w.spent), goal
             )
         return TaskTree(
             goal=goal,
@@ -304,6 +366,13 @@ class Planner:
             notes=out.notes,
             score=out.score,
         )
+
+
+def _repeat_note(plan: Sequence[int]) -> tuple[str, ...]:
+    repeats = len(plan) - len(set(plan))
+    if not repeats:
+        return ()
+    return (f"{repeats} of {len(plan)} steps repeat an earlier FU (a result consumed twice is made twice)",)
 
 
 def _names(objs: Sequence[FoonObject], ids: Sequence[int], n: int = 10) -> str:
@@ -323,8 +392,10 @@ def retrieve(
     max_depth: int | None = None,
     exclude: Iterable[FunctionalUnit] = (),
     inputs: Sequence[InputDigest] = (),
+    counts: Mapping[FoonObject, int] | None = None,
 ) -> TaskTree:
     """One retrieval (see the module docstring and ``retrieval.md``). For many goals over the same
-    FOON and kitchen, build a :class:`Planner` once instead."""
-    planner = Planner(foon, kitchen, motions, utensils, inputs)
+    FOON and kitchen, build a :class:`Planner` once instead. ``counts`` limits kitchen objects
+    (absent: stock)."""
+    planner = Planner(foon, kitchen, motions, utensils, inputs, counts)
     return planner.retrieve(goal, method, semantics, objective, max_depth, exclude)
