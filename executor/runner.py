@@ -58,7 +58,7 @@ from executor.success import SuccessModel
 from executor.world import World
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit
-from foon.retrieval import retrieve
+from foon.retrieval import METHODS, retrieve
 from foon.tasktree import InputDigest, TaskTree
 from foon.universal import Foon
 
@@ -398,12 +398,13 @@ class _Run:
             self.foon,
             goal,
             world.objects,
-            method=self.tree.method,
+            method=self.tree.method if self.tree.method in METHODS else "h2",
             semantics="strict",
             motions=self.motions,
             utensils=self.utensils,
             exclude=tuple(excluded),
             inputs=self.inputs,
+            counts=world.counts(),  # what was made is counted; the kitchen stays stock
         )
 
     def _fu(self, unit: FunctionalUnit, index: int, revision: int, plan_index: int, world: World) -> bool:

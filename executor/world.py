@@ -1,19 +1,20 @@
-"""The symbolic world state of a run: which FOON objects are present.
+"""The symbolic world state of a run: which FOON objects are present, and how many of each.
 
-It starts from the kitchen. Before a unit runs, every input must be present (:meth:`World.missing`);
-after a unit succeeds its outputs replace the inputs they transform, by the same rule as the task-tree
-check (:func:`foon.tasktree.apply_unit`: an input whose label reappears among the outputs is replaced).
-Insertion order is kept (kitchen order, new objects appended) so that the state is listed the same way
-in every run.
+It starts from the kitchen, whose objects are stock (always present, never used up) unless the
+kitchen gives them a count. Before a unit runs, every input must be present (:meth:`World.missing`);
+a unit then consumes every input it does not give back identically and makes its outputs — the
+rule of the task-tree check (:func:`foon.tasktree.walk`), so a plan that passes the check runs here
+step for step, repeated steps included. Objects are listed in a stable order (kitchen order, then
+made objects in order of first making) so that the state reads the same way in every run.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 from foon.model import FoonObject, FunctionalUnit
-from foon.tasktree import apply_unit
+from foon.tasktree import consumed_inputs, made_outputs
 
 
 @dataclass(frozen=True)
@@ -26,31 +27,45 @@ class ObjectChange:
 
 
 class World:
-    def __init__(self, kitchen: Iterable[FoonObject]) -> None:
-        self._present: dict[FoonObject, None] = dict.fromkeys(kitchen)
+    def __init__(self, kitchen: Iterable[FoonObject], counts: Mapping[FoonObject, int] | None = None) -> None:
+        kitchen = tuple(dict.fromkeys(kitchen))
+        limited = counts or {}
+        self._stock = frozenset(o for o in kitchen if o not in limited)
+        # count of every non-stock object ever present (0: used up), in order of appearance
+        self._count: dict[FoonObject, int] = {o: int(limited[o]) for o in kitchen if o in limited}
+        self._order: dict[FoonObject, None] = dict.fromkeys(kitchen)
 
     @property
     def objects(self) -> tuple[FoonObject, ...]:
-        return tuple(self._present)
+        """Every object present now, once each."""
+        return tuple(o for o in self._order if o in self)
+
+    def count(self, obj: FoonObject) -> int | None:
+        """Instances of ``obj`` present (None: stock, unlimited)."""
+        return None if obj in self._stock else self._count.get(obj, 0)
+
+    def counts(self) -> dict[FoonObject, int]:
+        """The counted objects present now (what a replan from here must not overspend)."""
+        return {o: n for o, n in self._count.items() if n > 0}
 
     def __contains__(self, obj: object) -> bool:
-        return obj in self._present
+        return obj in self._stock or self._count.get(obj, 0) > 0  # type: ignore[call-overload]
 
     def missing(self, unit: FunctionalUnit) -> FoonObject | None:
         """The first input of ``unit`` that is not present, or None when it can run."""
-        return next((o for o in unit.inputs if o not in self._present), None)
+        return next((o for o in unit.inputs if o not in self), None)
 
     def apply(self, unit: FunctionalUnit) -> tuple[ObjectChange, ...]:
         """Run ``unit`` symbolically; return the changes, paired by label in the unit's order."""
-        before = set(self._present)
-        after = set(before)
-        apply_unit(after, unit)
-        removed = [o for o in self._present if o not in after]
-        added = [o for o in dict.fromkeys(unit.outputs) if o not in before]
+        removed = consumed_inputs(unit)
+        added = made_outputs(unit)
         for o in removed:
-            del self._present[o]
+            if o not in self._stock:
+                self._count[o] = max(0, self._count.get(o, 0) - 1)
         for o in added:
-            self._present[o] = None
+            if o not in self._stock:
+                self._count[o] = self._count.get(o, 0) + 1
+                self._order.setdefault(o)
         changes: list[ObjectChange] = []
         pending = list(removed)
         for new in added:

@@ -169,13 +169,13 @@ def check_result(units: Sequence[FunctionalUnit], w: Walk[Any], goal: FoonObject
     if w.failed_index is not None:
         u = units[w.failed_index]
         o = w.missing_input
-        why = "its kitchen count is used up" if w.spent else "it is not present"
+        why = " (its kitchen count is used up)" if w.spent else ""
         return CheckResult(
             False,
             w.failed_index,
             o,
             False,
-            f"step {w.failed_index} ({u.motion.name}) cannot run: input {o.describe()} is missing ({why})",
+            f"FU {w.failed_index} ({u.motion.name}) cannot run: input {o.describe()} is not present{why}",
         )
     if goal is not None and not w.goal_present:
         return CheckResult(False, None, goal, False, f"goal {goal.describe()} is not made by the plan")

@@ -113,7 +113,7 @@ def test_every_goal_every_method(course, method: str, semantics: str) -> None:  
             if t.units:  # a tree that fails the check names the FU and the missing input
                 assert t.check.failed_index == independent.failed_index is not None
                 assert t.check.missing_input == independent.missing_input
-        if semantics == "strict" and method != "optimal":
+        if semantics == "strict":
             assert t.check.ok or not t.units, goal.label
 
 
@@ -127,7 +127,18 @@ def test_classic_trees_failing_the_check_are_reported(course) -> None:  # type: 
         assert "cannot run" in t.check.message or "not made" in t.check.message or t.missing
 
 
-def test_strict_finds_executable_trees_for_some_goals(course) -> None:  # type: ignore[no-untyped-def]
+def test_strict_plans_for_exactly_the_goals_the_fixpoint_reaches(course) -> None:  # type: ignore[no-untyped-def]
+    """Every strict method makes the same 20 of the 25 course goals: those the forward fixpoint
+    from the (stock) kitchen reaches; the other 5 come back with a reason naming the leaves."""
     planner, goals, _, _ = course
-    ok = {m: sum(planner.retrieve(g, m, "strict").check.ok for g in goals) for m in ("ids", "h1", "h2")}
-    assert all(n >= 5 for n in ok.values()), ok
+    oid = planner.index.obj_id
+    reached = [g in planner.rounds(oid[g], frozenset()) if g in oid else g in planner.kitchen for g in goals]
+    assert sum(reached) == 20
+    for method in METHODS:
+        trees = [planner.retrieve(g, method, "strict") for g in goals]
+        assert [t.check.ok for t in trees] == reached, method
+        for t, ok in zip(trees, reached, strict=True):
+            if ok:
+                assert check_units(t.units, planner.kitchen, t.goal).ok
+            else:
+                assert "cannot be made" in t.check.message and "neither in the kitchen" in t.check.message

@@ -105,15 +105,21 @@ def test_event_order() -> None:
     assert seqs == list(range(1, len(seqs) + 1))
 
 
-def test_transitions_follow_apply_unit() -> None:
+def test_transitions_follow_the_check() -> None:
+    """The world ends where the check's counted walk ends: the stock kitchen plus what is left."""
+    from foon.tasktree import consumed_inputs, made_outputs
+
     tree = tree_for("salad", "h2")
     res, events = run(tree, success="always")
-    present = set(KITCHEN)
+    left: dict[FoonObject, int] = {}
     for u in tree.units:
-        from foon.tasktree import apply_unit
-
-        apply_unit(present, u)
-    assert set(res.final_state) == present
+        for o in consumed_inputs(u):
+            if o not in KITCHEN:
+                left[o] -= 1
+        for o in made_outputs(u):
+            if o not in KITCHEN:
+                left[o] = left.get(o, 0) + 1
+    assert set(res.final_state) == set(KITCHEN) | {o for o, n in left.items() if n > 0}
     first = next(e for e in events if isinstance(e, StateTransition))
     assert first.before is not None or first.after is not None
 

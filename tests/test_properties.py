@@ -1,10 +1,12 @@
 """Property tests on random small FOONs (hypothesis).
 
-* every strict tree passes the check, and strict never returns a tree that does not;
-* optimal is never worse than the strict h1 tree on its own objective (the AND-OR cost of a
-  tree is evaluated independently here);
-* on tiny FOONs without consumption, ids finds a plan exactly when one exists, and its depth is
-  the least depth over every plan (brute force over all orderings of all subsets of FUs).
+* every strict plan passes the check, and every strict method (ids, h1, h2, optimal) returns
+  one exactly when the goal is achievable: reached by a forward fixpoint from the (stock)
+  kitchen, computed here independently; a goal it reaches called unreachable is the bug;
+* with a counted kitchen (every object once) strict plans still pass the counted check;
+* optimal is never worse than the strict h1 plan on its own objective (the AND-OR cost of a
+  plan is evaluated independently here);
+* ids's depth is the goal's fixpoint round, the least depth of any plan.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from profiles import examples
 
 from foon.model import FoonObject, FunctionalUnit, Motion
 from foon.retrieval import retrieve
-from foon.tasktree import check_units, consumed_inputs
+from foon.tasktree import check_units
 from foon.universal import Foon
 
 LABELS = ["a", "b", "c", "d"]  # few labels and states: shared objects, cycles and consumption are common
@@ -75,20 +77,54 @@ SHARED_DEEPER = _case(
 )
 
 
+def fixpoint_rounds(foon: Foon, kitchen: list[FoonObject]) -> dict[FoonObject, int]:
+    """Round in which each object first becomes achievable (kitchen 0; bare outputs make nothing)."""
+    rounds = dict.fromkeys(kitchen, 0)
+    r = 0
+    while True:
+        r += 1
+        new = {
+            o
+            for u in foon.units
+            if all(i in rounds for i in u.inputs)
+            for o in u.outputs
+            if not o.is_bare and o not in rounds
+        }
+        if not new:
+            return rounds
+        rounds.update(dict.fromkeys(new, r))
+
+
 @SETTINGS
 @given(foons(), st.sampled_from(["ids", "h1", "h2", "optimal"]))
 @example(SIBLING_CONSUMES, "ids")
 @example(SIBLING_CONSUMES, "h2")
-def test_strict_trees_always_pass_the_check(
+@example(SHARED_DEEPER, "h1")
+def test_strict_plans_pass_the_check_exactly_for_achievable_goals(
     case: tuple[Foon, list[FoonObject], FoonObject], method: str
 ) -> None:
     foon, kitchen, goal = case
     t = retrieve(foon, goal, kitchen, method, "strict", MOTIONS)
-    if method != "optimal" or t.check.ok:
-        assert t.check.ok == check_units(t.units, kitchen, goal).ok or not t.units
-    if method != "optimal":
-        assert t.check.ok or t.units == ()  # strict never hands out a tree that cannot run
-    assert len(set(t.units)) == len(t.units)  # each FU once
+    achievable = goal in fixpoint_rounds(foon, kitchen)
+    assert t.check.ok == achievable, (method, t.check.message)
+    if t.units:
+        assert check_units(t.units, kitchen, goal).ok
+    if not achievable:
+        assert t.units == () and "cannot be made" in t.check.message
+
+
+@SETTINGS
+@given(foons(), st.sampled_from(["ids", "h1", "h2", "optimal"]))
+def test_strict_plans_with_a_counted_kitchen_pass_the_counted_check(
+    case: tuple[Foon, list[FoonObject], FoonObject], method: str
+) -> None:
+    foon, kitchen, goal = case
+    once = dict.fromkeys(kitchen, 1)
+    t = retrieve(foon, goal, kitchen, method, "strict", MOTIONS, counts=once)
+    if t.units:
+        assert t.check.ok and check_units(t.units, kitchen, goal, once).ok
+    elif goal not in kitchen:
+        assert not t.check.ok and t.check.message
 
 
 def and_or_cost(
@@ -131,45 +167,13 @@ def test_optimal_is_never_worse_than_h1(
         assert opt_score is not None and opt_score >= math.exp(-h1_cost) - 1e-12
 
 
-def plan_depth(plan: tuple[FunctionalUnit, ...], kitchen: list[FoonObject], goal: FoonObject) -> int | None:
-    """The depth of ``goal`` after running ``plan`` (None if the plan cannot run or misses it).
-
-    A kitchen object has level 0; an FU has 1 + the largest level of its inputs; an object
-    takes the level of the FU that made it present, unless it stayed present throughout.
-    """
-    level = dict.fromkeys(kitchen, 0)
-    for u in plan:
-        if any(o not in level for o in u.inputs):
-            return None
-        here = 1 + max(level[o] for o in u.inputs)
-        for o in consumed_inputs(u):
-            if o not in u.outputs:
-                level.pop(o, None)
-        for o in u.outputs:
-            level.setdefault(o, here)
-    return level.get(goal)
-
-
-def brute_force_depth(foon: Foon, kitchen: list[FoonObject], goal: FoonObject) -> int | None:
-    best: int | None = None
-    units = foon.units
-    for k in range(len(units) + 1):
-        for plan in permutations(units, k):
-            d = plan_depth(plan, kitchen, goal)
-            if d is not None and (best is None or d < best):
-                best = d
-    return best
-
-
 @SETTINGS
-@given(foons(max_units=5, monotone=True))
+@given(foons())
 @example(SHARED_DEEPER)
-def test_ids_depth_is_minimal(case: tuple[Foon, list[FoonObject], FoonObject]) -> None:
+def test_ids_depth_is_the_fixpoint_round(case: tuple[Foon, list[FoonObject], FoonObject]) -> None:
     foon, kitchen, goal = case
-    best = brute_force_depth(foon, kitchen, goal)
+    rounds = fixpoint_rounds(foon, kitchen)
     t = retrieve(foon, goal, kitchen, "ids", "strict")
-    assert t.check.ok == (best is not None), t.check.message
-    if best is not None:
-        assert plan_depth(t.units, kitchen, goal) == best
-        if t.units:
-            assert f"ids: shallowest plan at depth {best}" in t.notes
+    assert t.check.ok == (goal in rounds)
+    if t.units:
+        assert f"ids: shallowest plan at depth {rounds[goal]}" in t.notes

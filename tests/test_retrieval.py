@@ -211,42 +211,63 @@ BOWLS = make_foon(
 )
 
 
-def test_strict_fetches_a_second_bowl_classic_does_not() -> None:
+def test_kitchen_bowls_are_stock_unless_counted() -> None:
+    """A real kitchen has more than one bowl: both pours take one. Counted once, strict fetches a
+    second from the cupboard; without a cupboard it says which object ran out."""
     k = kitchen("bowl:empty", "flour", "sugar", "cupboard")
     c = retrieve(BOWLS, obj("g"), k, "ids", "classic")
-    assert order(BOWLS, c.units) == [1, 0, 2]
-    assert not c.check.ok and c.check.failed_index == 1 and c.check.missing_input == obj("bowl:empty")
-    for method in ("ids", "h1", "h2"):
+    assert order(BOWLS, c.units) == [1, 0, 2] and c.check.ok  # classic tree unchanged, now executable
+    once = {obj("bowl:empty"): 1}
+    assert not retrieve(BOWLS, obj("g"), k, "ids", "classic", counts=once).check.ok
+    for method in ("ids", "h1", "h2", "optimal"):
         s = retrieve(BOWLS, obj("g"), k, method, "strict")
+        assert order(BOWLS, s.units) == [0, 1, 2] and s.check.ok, method
+        s = retrieve(BOWLS, obj("g"), k, method, "strict", counts=once)
         assert order(BOWLS, s.units) == [0, 3, 1, 2] and s.check.ok, method
-
-
-def test_strict_refuses_when_the_only_bowl_is_used_up() -> None:
-    k = kitchen("bowl:empty", "flour", "sugar")
-    s = retrieve(BOWLS, obj("g"), k, "h2", "strict")
+    s = retrieve(BOWLS, obj("g"), kitchen("bowl:empty", "flour", "sugar"), "h2", "strict", counts=once)
     assert s.units == () and not s.check.ok
-    assert "no executable order" in s.check.message
-    assert "breaks at step 1, pour: bowl (empty) was used up by an earlier step" in s.check.message
+    assert "needs bowl (empty) more often than the kitchen's count allows (1)" in s.check.message
 
 
-def test_ids_finds_a_goal_no_order_can_make_with_one_search(monkeypatch: pytest.MonkeyPatch) -> None:
-    """No plan fits the cone's size, so none fits any smaller depth: ids does not deepen for it."""
-    from foon.retrieval.engine import StrictSearch
+def test_a_result_consumed_twice_is_made_twice() -> None:
+    """The plan is the post-order unfolding: two FUs consume bowl{flour}, so FU 0 runs twice; the
+    whisk an FU hands back is made once and shared."""
+    f = make_foon(
+        fu(["bowl:empty", "flour"], "pour", ["bowl{flour}"]),  # 0
+        fu(["bowl{flour}", "egg", "whisk:clean"], "mix", ["p", "whisk:clean"]),  # 1
+        fu(["bowl{flour}", "milk", "whisk:clean"], "mix", ["q", "whisk:clean"]),  # 2
+        fu(["p", "q"], "join", ["g"]),  # 3
+        fu(["whisk:dirty"], "wash", ["whisk:clean"]),  # 4
+    )
+    k = kitchen("bowl:empty", "flour", "egg", "milk", "whisk:dirty")
+    for method in ("ids", "h1", "h2", "optimal"):
+        t = retrieve(f, obj("g"), k, method, "strict")
+        assert order(f, t.units) == [0, 4, 1, 0, 2, 3] and t.check.ok, method
+        assert t.distinct_units == tuple(f.units[i] for i in (0, 4, 1, 2, 3))
+        assert any("repeat" in n for n in t.notes)
+    opt = retrieve(f, obj("g"), k, "optimal", "strict", objective="steps")
+    assert opt.score == 7 and len(opt.units) == 6  # the AND-OR cost counts the whisk's wash twice
+    assert any("handed back" in n for n in opt.notes)
+
+
+def test_ids_searches_once_at_the_fixpoint_round(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The fixpoint round is the least depth of any tree: ids needs no deepening from 0."""
+    from foon.retrieval.andor import TreeSearch
 
     bounds: list[int] = []
-    run = StrictSearch.run
+    run = TreeSearch.run
 
-    def counting(self: StrictSearch, goal: int, bound: int) -> list[int] | None:
+    def counting(self: TreeSearch, goal: int, bound: int):  # type: ignore[no-untyped-def]
         bounds.append(bound)
         return run(self, goal, bound)
 
-    monkeypatch.setattr(StrictSearch, "run", counting)
-    s = retrieve(BOWLS, obj("g"), kitchen("bowl:empty", "flour", "sugar"), "ids", "strict")
-    assert s.units == () and "no executable order" in s.check.message
-    assert len(bounds) == 1
-    bounds.clear()  # a goal that can be made: one search at the cone's size, then deepening
+    monkeypatch.setattr(TreeSearch, "run", counting)
     t = retrieve(DEEP, obj("g"), kitchen("k", "k2"), "ids", "strict")
-    assert order(DEEP, t.units) == [3] and bounds[0] > 1 and bounds[1:] == [1]
+    assert order(DEEP, t.units) == [3] and bounds == [1]
+    t = retrieve(DEEP, obj("g"), kitchen("k"), "ids", "strict")
+    assert order(DEEP, t.units) == [2, 1, 0] and bounds == [1, 3]
+    t = retrieve(DEEP, obj("g"), kitchen("k"), "ids", "strict", max_depth=2)
+    assert t.units == () and "within depth 2" in t.check.message and bounds == [1, 3]
 
 
 # -- optimal ---------------------------------------------------------------------------------------
@@ -280,7 +301,9 @@ def test_optimal_counts_a_shared_sub_plan_twice() -> None:
     assert order(f, t.units) == [4] and t.score == pytest.approx(0.3)
     rates["poor"] = 0.2
     t = retrieve(f, obj("g"), kitchen("k"), "optimal", motions=rates)
-    assert order(f, t.units) == [3, 1, 2, 0] and t.score == pytest.approx(0.25)  # each FU listed once
+    assert order(f, t.units) == [3, 1, 3, 2, 0] and t.score == pytest.approx(0.25)  # s consumed twice
+    t = retrieve(f, obj("g"), kitchen("k"), "optimal", "classic", motions=rates)
+    assert order(f, t.units) == [3, 1, 2, 0]  # classic: each FU listed once, as before
 
 
 def test_optimal_prefers_fewer_zero_rate_motions() -> None:

@@ -10,7 +10,7 @@ from test_retrieval_helpers import fu, kitchen, obj
 from foon.errors import FoonError
 from foon.parser import parse_text
 from foon.retrieval import retrieve
-from foon.tasktree import TaskTree, apply_unit, check_units, walk_units
+from foon.tasktree import TaskTree, check_units, consumed_inputs, made_outputs, walk_units
 from foon.universal import Foon
 
 CHAIN = (
@@ -34,20 +34,40 @@ def test_check_names_the_first_fu_that_cannot_run_and_its_input() -> None:
     assert not r.goal_made
 
 
-def test_replaced_inputs_are_gone() -> None:
-    """The bowl's label reappears among the outputs: the empty bowl is used up by FU 0."""
+def test_kitchen_is_stock_and_counts_limit_it() -> None:
+    """A kitchen object is never used up (a real kitchen has more than one bowl) unless counted."""
     again = (*CHAIN[:1], fu(["bowl:empty", "egg"], "pour", ["bowl{egg}"]))
-    r = check_units(again, kitchen("bowl:empty", "flour", "egg"))
+    k = kitchen("bowl:empty", "flour", "egg")
+    assert check_units(again, k).ok
+    r = check_units(again, k, counts={obj("bowl:empty"): 1})
     assert not r.ok and r.failed_index == 1 and r.missing_input == obj("bowl:empty")
-    present = set(kitchen("bowl:empty", "flour"))
-    apply_unit(present, CHAIN[0])
-    assert present == {obj("bowl{flour}"), obj("flour")}  # flour's label is not among the outputs
+    assert "count is used up" in r.message
+    assert check_units(again, k, counts={obj("bowl:empty"): 2}).ok
+
+
+def test_consumption_keeps_only_what_is_handed_back() -> None:
+    """Every input not given back identically is consumed (flour too); the whisk stays."""
+    assert consumed_inputs(CHAIN[0]) == (obj("bowl:empty"), obj("flour"))
+    assert consumed_inputs(CHAIN[2]) == (obj("bowl{egg,flour}"),)
+    assert made_outputs(CHAIN[2]) == (obj("batter@bowl"),)
+
+
+def test_objects_are_counted() -> None:
+    """Two bowls of flour made are two: each of two steps consumes one; a third finds none."""
+    make = fu(["bowl:empty", "flour"], "pour", ["bowl{flour}"])
+    use1 = fu(["bowl{flour}", "egg"], "pour", ["bowl{egg,flour}"])
+    use2 = fu(["bowl{flour}", "milk"], "pour", ["bowl{flour,milk}"])
+    k = kitchen("bowl:empty", "flour", "egg", "milk")
+    assert check_units((make, make, use1, use2), k, obj("bowl{flour,milk}")).ok
+    r = check_units((make, use1, use2), k)
+    assert not r.ok and r.failed_index == 2 and r.missing_input == obj("bowl{flour}")
+    assert "not present" in r.message
 
 
 def test_goal_not_made_and_kitchen_not_mutated() -> None:
     k = frozenset(kitchen("bowl:empty", "flour", "egg", "whisk!"))
     r = check_units(CHAIN[:2], k, obj("batter@bowl"))
-    assert not r.ok and r.failed_index is None and "is not made by the tree" in r.message
+    assert not r.ok and r.failed_index is None and "is not made by the plan" in r.message
     assert obj("bowl:empty") in k
     assert check_units([], k, obj("egg")).ok  # the goal is in the kitchen
 
