@@ -132,7 +132,9 @@ def test_strict_plans_for_exactly_the_goals_the_fixpoint_reaches(course) -> None
     from the (stock) kitchen reaches; the other 5 come back with a reason naming the leaves."""
     planner, goals, _, _ = course
     oid = planner.index.obj_id
-    reached = [g in planner.rounds(oid[g], frozenset()) if g in oid else g in planner.kitchen for g in goals]
+    reached = [
+        oid[g] in planner.rounds(oid[g], frozenset()) if g in oid else g in planner.kitchen for g in goals
+    ]
     assert sum(reached) == 20
     for method in METHODS:
         trees = [planner.retrieve(g, method, "strict") for g in goals]
