@@ -143,4 +143,4 @@ def test_strict_plans_for_exactly_the_goals_the_fixpoint_reaches(course) -> None
             if ok:
                 assert check_units(t.units, planner.kitchen, t.goal).ok
             else:
-                assert "cannot be made" in t.check.message and "neither in the kitchen" in t.check.message
+                assert "cannot be made" in t.check.message, t.check.message

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 from functools import cache
-from itertools import permutations
 
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
