@@ -9,13 +9,14 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from foon.errors import FoonError
 from foon.model import FoonObject, motion_base, norm
 from foon.parser import read_text
 
 _OBJECT_KEYS = {"label", "states", "ingredients", "container"}
+MAX_COUNT = 1_000_000  # a kitchen entry's "count" is bounded like every number read from a file
 
 
 def _list_items(text: str, name: str, what: str) -> list[tuple[Any, int]]:
@@ -58,6 +59,44 @@ def load_objects(path: str | Path, what: str = "objects") -> tuple[FoonObject, .
     return tuple(_object(d, name, line, i) for i, (d, line) in enumerate(items))
 
 
+class Kitchen(NamedTuple):
+    """The kitchen: objects in file order; ``counts`` limits some to n uses (the rest are stock)."""
+
+    objects: tuple[FoonObject, ...]
+    counts: dict[FoonObject, int]
+
+    def supply_once(self) -> Kitchen:
+        """``--supply once``: every kitchen object has a count of 1."""
+        return Kitchen(self.objects, dict.fromkeys(self.objects, 1))
+
+
+def load_kitchen_stock(path: str | Path) -> Kitchen:
+    """The kitchen with its counts: an entry may carry ``"count": n`` (1 ≤ n ≤ 1,000,000) to limit
+    that object to n uses; without it the object is stock (never used up). An object listed
+    twice adds its counts, and is stock if any of its entries is."""
+    name = str(path)
+    items = _list_items(read_text(path), name, "kitchen objects")
+    if not items:
+        raise FoonError("no kitchen objects in file (empty list)", name, 1)
+    objects: dict[FoonObject, None] = {}
+    counts: dict[FoonObject, int] = {}
+    stock: set[FoonObject] = set()
+    for i, (d, line) in enumerate(items):
+        n = None
+        if isinstance(d, dict) and "count" in d:
+            d = dict(d)
+            n = d.pop("count")
+            if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_COUNT:
+                raise FoonError(f"item {i}: 'count' must be an integer from 1 to {MAX_COUNT:,}", name, line)
+        o = _object(d, name, line, i)
+        objects.setdefault(o)
+        if n is None:
+            stock.add(o)
+        else:
+            counts[o] = counts.get(o, 0) + n
+    return Kitchen(tuple(objects), {o: n for o, n in counts.items() if o not in stock})
+
+
 def _object(d: Any, name: str, line: int, i: int) -> FoonObject:
     def fail(msg: str) -> FoonError:
         return FoonError(f"item {i}: {msg}", name, line)
@@ -82,8 +121,8 @@ def _object(d: Any, name: str, line: int, i: int) -> FoonObject:
 
 
 def load_kitchen(path: str | Path) -> tuple[FoonObject, ...]:
-    """The objects available before anything runs."""
-    return load_objects(path, "kitchen objects")
+    """The objects available before anything runs (their counts: :func:`load_kitchen_stock`)."""
+    return load_kitchen_stock(path).objects
 
 
 def load_goals(path: str | Path) -> tuple[FoonObject, ...]:
