@@ -208,6 +208,7 @@ class _Run:
         self.tree = tree
         self.foon = foon
         self.kitchen = tuple(kitchen)
+        self.counts: dict[FoonObject, int] = {}  # kitchen objects limited to n uses (set by execute)
         self.motions = motions
         self.utensils = utensils
         self.config = config
@@ -284,7 +285,7 @@ class _Run:
 
     def _execute(self) -> RunResult:
         cfg = self.config
-        world = World(self.kitchen)
+        world = World(self.kitchen, self.counts)
         plan = self.tree
         trees = [plan]
         self.emit(TaskTreeReady(0, plan.to_json(), plan.to_foon_text()))
@@ -521,6 +522,10 @@ def execute(
     sinks: Sequence[EventSink] = (),
     inputs: Sequence[InputDigest] = (),
     run_id: str | None = None,
+    counts: Mapping[FoonObject, int] | None = None,
 ) -> RunResult:
-    """Execute ``tree`` headless and emit its events to ``sinks`` (see the module docstring)."""
-    return _Run(tree, foon, kitchen, motions, utensils, config, sinks, inputs, run_id).run()
+    """Execute ``tree`` headless and emit its events to ``sinks`` (see the module docstring).
+    ``counts`` limits kitchen objects to n uses (the rest are stock, never used up)."""
+    run = _Run(tree, foon, kitchen, motions, utensils, config, sinks, inputs, run_id)
+    run.counts = dict(counts or {})
+    return run.run()

@@ -75,6 +75,7 @@ def execute_with(
         sinks=sinks,
         inputs=problem.inputs,
         run_id=run_id,
+        counts=problem.counts,
     )
 
 

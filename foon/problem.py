@@ -17,14 +17,14 @@ is looked up in the goals file first.
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 from foon import examples
-from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
+from foon.companions import load_goals, load_kitchen_stock, load_motion_table, load_utensils
 from foon.errors import FoonError
 from foon.goals import Goal, resolve_goal
 from foon.loading import load_foon
@@ -34,6 +34,7 @@ from foon.tasktree import CheckResult, InputDigest, TaskTree, check_units
 from foon.universal import Foon
 
 Paths = str | Path | Sequence[str | Path]
+SUPPLIES = ("stock", "once")
 
 
 @dataclass(frozen=True)
@@ -101,11 +102,12 @@ class Problem:
     utensils: frozenset[str]
     inputs: tuple[InputDigest, ...]
     goals: tuple[FoonObject, ...] = ()
+    counts: Mapping[FoonObject, int] = field(default_factory=dict)  # kitchen objects limited to n uses
 
     @cached_property
     def planner(self) -> Planner:
         """The retrieval index over this FOON and kitchen, built on first use and kept."""
-        return Planner(self.foon, self.kitchen, self.motions, self.utensils, self.inputs)
+        return Planner(self.foon, self.kitchen, self.motions, self.utensils, self.inputs, self.counts)
 
     def with_goal(self, goal: FoonObject | None) -> Problem:
         """The same inputs with another goal (the retrieval index is shared, not rebuilt)."""
@@ -134,13 +136,19 @@ def load_problem(
     motions: str | Path | None = None,
     utensils: str | Path | None = None,
     strict: bool = False,
+    supply: str = "stock",
 ) -> Problem:
     """Load and digest the inputs and select the goal.
+
+    ``supply``: ``"stock"`` (kitchen objects are never used up, unless the kitchen file gives an
+    entry a ``"count"``) or ``"once"`` (every kitchen object has a count of 1).
 
     ``goal`` is a label, a full object or JSON (:func:`foon.goals.resolve_goal`; labels are looked up
     in the goals file first), or a :class:`FoonObject`; without one, the first goal of the goals file
     (None when there is none: give the goal to :func:`retrieve` then).
     """
+    if supply not in SUPPLIES:
+        raise FoonError(f"unknown supply {supply!r} (choose from {', '.join(SUPPLIES)})", "--supply")
 
     paths = _paths(files)
     inp = resolve_inputs(paths, kitchen=kitchen, motions=motions, utensils=utensils, goals=goals)
@@ -156,10 +164,14 @@ def load_problem(
             listed = "; ".join(g.obj.describe() for g in found)
             raise FoonError(f"--goal names {len(found)} goals ({listed}); give exactly one", "--goal")
         target = found[0].obj
+    stock = load_kitchen_stock(inp.kitchen)
+    if supply == "once":
+        stock = stock.supply_once()
     return Problem(
         foon=universal,
         goal=target,
-        kitchen=load_kitchen(inp.kitchen),
+        kitchen=stock.objects,
+        counts=stock.counts,
         motions=load_motion_table(inp.motions) if inp.motions else None,
         utensils=load_utensils(inp.utensils) if inp.utensils else frozenset(),
         inputs=inp.digests(),
@@ -199,4 +211,4 @@ def resolve_goals(problem: Problem, specs: Sequence[str]) -> tuple[Goal, ...]:
 def check(tree: TaskTree, problem: Problem) -> CheckResult:
     """Walk ``tree`` from the problem's kitchen (``retrieval.md``, "The task tree"); the result names
     the first FU that cannot run and its missing input."""
-    return check_units(tree.units, frozenset(problem.kitchen), tree.goal)
+    return check_units(tree.units, frozenset(problem.kitchen), tree.goal, problem.counts)

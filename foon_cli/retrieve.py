@@ -9,6 +9,9 @@ or a classic tree that fails the check: the reason is printed), 2 on bad input.
 directory with one ``NN-<label>.<ext>`` per goal. The format is ``--format``, else PATH's
 extension (``.json``, ``.dot``, else FOON text). ``--format`` without ``--out`` prints that
 format instead of the table; ``--json`` prints every tree's JSON (a list) for scripts.
+``--format pddl`` writes the goal's STRIPS model instead of a tree: ``--out DIR`` gets
+``domain.pddl`` and ``problem.pddl`` (several goals: one ``NN-<label>/`` each); without ``--out``
+both are printed.
 """
 
 from __future__ import annotations
@@ -29,10 +32,13 @@ from foon.retrieval import METHODS, OBJECTIVES, SEMANTICS
 from foon_cli.common import console, print_json
 
 if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import foon
     from foon.goals import Goal
     from foon.tasktree import TaskTree
 
-FORMATS = ("text", "json", "dot")
+FORMATS = ("text", "json", "dot", "pddl")
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -51,6 +57,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--semantics", choices=SEMANTICS, default="strict")
     p.add_argument("--objective", choices=OBJECTIVES, default="rate", help="optimal only")
     p.add_argument("--max-depth", type=int, metavar="N", help="ids bound (default: number of FUs)")
+    p.add_argument(
+        "--supply",
+        choices=("stock", "once"),
+        default="stock",
+        help='kitchen objects are stock (never used up unless "count" says) or once (count 1 each)',
+    )
     p.add_argument("--motions", metavar="R", help="motion success-rate table (motion TAB rate)")
     p.add_argument("--utensils", metavar="U", help="utensil labels, one per line")
     p.add_argument("--format", choices=FORMATS, help="print or write the tree in this format")
@@ -73,8 +85,11 @@ def run(args: argparse.Namespace) -> int:
         motions=args.motions,
         utensils=args.utensils,
         strict=args.strict,
+        supply=args.supply,
     )
     goals = resolve_goals(problem, args.goal or ())
+    if fmt == "pddl":
+        return _pddl(problem, goals, args.out)
     trees = [
         foon.retrieve(
             problem,
@@ -100,6 +115,27 @@ def run(args: argparse.Namespace) -> int:
         if args.out:
             console.print(Text(f"wrote {args.out}"))
     return 0 if all(t.check.ok for t in trees) else 1
+
+
+def _pddl(problem: foon.Problem, goals: Sequence[Goal], out: str | None) -> int:
+    import sys
+
+    from foon.fs import atomic_write_text, slug
+    from foon.pddl import texts
+
+    models = [texts(problem.planner.ground_model(g.obj)) for g in goals]  # all before writing any
+    if out is None:
+        for domain, prob in models:
+            sys.stdout.write(domain + "\n" + prob)
+        return 0
+    root = Path(out)
+    if root.exists() and not root.is_dir():
+        raise FoonError("--format pddl: --out must be a directory", out)
+    for i, (g, (domain, prob)) in enumerate(zip(goals, models, strict=True)):
+        d = root if len(goals) == 1 else root / f"{i:02d}-{slug(g.obj.label)}"
+        atomic_write_text(d / "domain.pddl", domain)
+        atomic_write_text(d / "problem.pddl", prob)
+    return 0
 
 
 def _format_of(path: str) -> str:

@@ -39,6 +39,7 @@ from typing import NamedTuple
 
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, motion_base, norm
+from foon.pddl import GroundModel, ground
 from foon.retrieval import analysis
 from foon.retrieval.andor import Node, TreeSearch, tree_from_best
 from foon.retrieval.engine import StrictSearch, classic_search
@@ -49,7 +50,7 @@ from foon.retrieval.unfold import unfold
 from foon.tasktree import CheckResult, InputDigest, TaskTree, Walk, check_result, check_units, walk
 from foon.universal import Foon
 
-METHODS = ("ids", "h1", "h2", "optimal")
+METHODS = ("ids", "h1", "h2", "optimal", "plan")  # plan: a classical planner (optional extra)
 _NONE: frozenset[int] = frozenset()
 _EXECUTABLE = CheckResult(True)
 SEMANTICS = ("strict", "classic")
@@ -155,6 +156,10 @@ class Planner:
             out = Outcome(())
         elif g is None:
             out = self._unknown_goal(goal)
+        elif method == "plan":
+            if semantics != "strict":
+                raise FoonError("--method plan solves the strict problem only (use --semantics strict)")
+            out = self._classical(g, excluded)
         elif method == "optimal":
             out = self._optimal(g, objective, excluded, semantics)
         elif semantics == "classic":
@@ -263,6 +268,36 @@ class Planner:
                 )
             )
         return out._replace(score=score)
+
+    def ground_model(self, goal: FoonObject, exclude: Iterable[FunctionalUnit] = ()) -> GroundModel:
+        """The goal's STRIPS model (:mod:`foon.pddl`): one ground action per FU of its cone."""
+        g = self.index.obj_id.get(goal)
+        if g is None:
+            raise FoonError(f"goal {goal.describe()} is not in the FOON", "--goal")
+        excluded = self._excluded(exclude) if exclude else _NONE
+        return self._ground(g, excluded)
+
+    def _ground(self, g: int, excluded: frozenset[int]) -> GroundModel:
+        stock = self.kitchen_ids.difference(self.limited)
+        # with a stock kitchen no kitchen object need be made; a counted one may have to be
+        units = analysis.cone(self.index, g, () if self.limited else stock, excluded)
+        return ground(self.index, g, units, self.kitchen_ids, self.limited)
+
+    def _classical(self, g: int, excluded: frozenset[int]) -> Outcome:
+        from foon.retrieval import classical  # needs the optional planner extra (checked inside)
+
+        rounds = self.rounds(g, excluded)
+        if g not in rounds and not self.limited:
+            return self._unreachable(g, excluded, rounds)
+        model = self._ground(g, excluded)
+        result = classical.solve_best(model)
+        note = f"plan: {result.engine} ({result.status}), {len(model.actions)} ground actions"
+        if result.plan is None:
+            goal = self.index.objects[g]
+            return Outcome(
+                (), (), f"goal {goal.describe()}: the planner found no plan ({result.status})", (note,)
+            )
+        return Outcome(result.plan, (), None, (note,), float(len(result.plan)))
 
     # -- failures -----------------------------------------------------------------------------
     def _unknown_goal(self, goal: FoonObject) -> Outcome:
