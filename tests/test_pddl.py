@@ -26,7 +26,9 @@ from foon.tasktree import check_units
 from foon.universal import Foon
 
 HAVE_PLANNER = all(importlib.util.find_spec(m) for m in ("unified_planning", "up_fast_downward"))
-needs_planner = pytest.mark.skipif(not HAVE_PLANNER, reason="needs the planner extra: pip install -e '.[planner]'")
+needs_planner = pytest.mark.skipif(
+    not HAVE_PLANNER, reason="needs the planner extra: pip install -e '.[planner]'"
+)
 
 BOWLS = make_foon(
     fu(["bowl:empty", "flour"], "pour", ["bowl{flour}"]),  # 0
@@ -38,7 +40,7 @@ BOWLS = make_foon(
 
 
 def test_pddl_has_one_ground_action_per_fu_and_parses_back(tmp_path: Path) -> None:
-    pytest.importorskip("unified_planning", reason="needs the planner extra: pip install -e '.[planner]'")
+    pytest.importorskip("unified_planning", reason=WHY)
     from unified_planning.io import PDDLReader
 
     p = Planner(BOWLS, kitchen("bowl:empty", "flour", "sugar", "cupboard", "whisk!"))
