@@ -26,9 +26,8 @@ from foon.tasktree import check_units
 from foon.universal import Foon
 
 HAVE_PLANNER = all(importlib.util.find_spec(m) for m in ("unified_planning", "up_fast_downward"))
-needs_planner = pytest.mark.skipif(
-    not HAVE_PLANNER, reason="needs the planner extra: pip install -e '.[planner]'"
-)
+WHY = "needs the planner extra: pip install -e '.[planner]'"
+needs_planner = pytest.mark.skipif(not HAVE_PLANNER, reason=WHY)
 
 BOWLS = make_foon(
     fu(["bowl:empty", "flour"], "pour", ["bowl{flour}"]),  # 0
