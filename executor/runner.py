@@ -58,7 +58,7 @@ from executor.success import SuccessModel
 from executor.world import World
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit
-from foon.retrieval import METHODS, retrieve
+from foon.retrieval import SEARCH_METHODS, retrieve
 from foon.tasktree import InputDigest, TaskTree
 from foon.universal import Foon
 
@@ -399,7 +399,7 @@ class _Run:
             self.foon,
             goal,
             world.objects,
-            method=self.tree.method if self.tree.method in METHODS else "h2",
+            method=self.tree.method if self.tree.method in SEARCH_METHODS else "h2",
             semantics="strict",
             motions=self.motions,
             utensils=self.utensils,

@@ -173,3 +173,14 @@ def test_plan_method_on_course_goals(course_dir: Path) -> None:
         assert len(p.retrieve(g, "optimal", objective="steps").units) >= len(t.units), label
     t = p.retrieve(goals["whipped cream"], "plan")  # the fixpoint does not reach it: no planner call
     assert not t.check.ok and "cannot be made" in t.check.message
+
+
+@needs_planner
+def test_the_planner_writes_nothing_into_the_working_directory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    p = Planner(BOWLS, kitchen("bowl:empty", "flour", "sugar", "whisk!"))
+    t = p.retrieve(obj("g"), "plan")
+    assert t.check.ok and len(t.units) == 3 and t.score == 3
+    assert list(tmp_path.iterdir()) == []

@@ -105,3 +105,49 @@ def test_runs_are_recorded_and_diffed(tmp_path: Path, capsys: pytest.CaptureFixt
     code, rep = run_json([*args, "--baseline", str(base)], capsys)
     assert code == 1 and rep["counts"] == {"same": 1} and rep["run_counts"] == {"different": 1}
     assert [c["kind"] for c in rep["runs"][0]["changes"]] == ["outcome"]
+
+
+def test_default_baselines_come_from_the_checkout_not_the_cwd(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    code, rep = run_json([], capsys)
+    assert code == 0 and rep["counts"] == {"same": 24} and Path(rep["baseline_dir"]) == BASELINES
+
+
+@pytest.mark.dataset
+def test_course_baselines_compare_canonically(
+    course_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Goal, leaves and missing objects are compared by identity, not by the order their states and
+    ingredients were written in: right after --update, 0 differences on the course data."""
+    c = course_dir
+    args = [str(c / "FOON.txt"), "--kitchen", str(c / "kitchen.json"), "--goals", str(c / "goal_nodes.json")]
+    args += ["--motions", str(c / "motion.txt"), "--utensils", str(c / "utensils.txt")]
+    args += ["--baseline", str(tmp_path)]
+    code, rep = run_json([*args, "--update"], capsys)
+    assert rep["counts"] == {"updated": 200}
+    code, rep = run_json(args, capsys)
+    assert code == 0 and rep["counts"] == {"same": 200}
+
+
+def test_runs_update_is_all_or_nothing(
+    copy: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A run that fails half-way through ``--runs --update`` leaves every baseline as it was."""
+    from executor.offline import regress as mod
+
+    (copy / "salad.h1.strict.json").write_text("{}")  # would be rewritten by a successful update
+    before = {p: p.read_bytes() for p in copy.rglob("*") if p.is_file()}
+    calls = []
+
+    def failing(*a, **k):  # type: ignore[no-untyped-def]
+        calls.append(a)
+        if len(calls) == 2:
+            raise mod.FoonError("simulated failure of the second run")
+        return mod.Side("x", "recording", (), {})
+
+    monkeypatch.setattr(mod, "record_case", failing)
+    assert main(["regress", "--baseline", str(copy), "--runs", "--update"]) == 2
+    capsys.readouterr()
+    assert {p: p.read_bytes() for p in copy.rglob("*") if p.is_file()} == before

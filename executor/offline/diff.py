@@ -462,13 +462,19 @@ def side_from_tree(tree: TaskTree, name: str) -> Side:
     meta: dict[str, Any] = {
         "method": tree.method,
         "semantics": tree.semantics,
-        "goal": tree.goal.describe(),
+        "goal": canonical(tree.goal),
         "objective": tree.objective,
         "executable": tree.executable,
-        "leaves": sorted(o.describe() for o in tree.leaves),
-        "missing": sorted(o.describe() for o in tree.missing),
+        "leaves": sorted(map(canonical, tree.leaves)),
+        "missing": sorted(map(canonical, tree.missing)),
     }
     return Side(name, "tree", tuple(Step(u) for u in tree.units), meta)
+
+
+def canonical(o: FoonObject) -> str:
+    """An object's identity as text, independent of how it was written (state and ingredient order,
+    lab IDs): the form goal, leaves and missing objects are compared in."""
+    return FoonObject.from_dict(o.to_dict()).describe()
 
 
 def side_from_units(units: Sequence[FunctionalUnit], name: str) -> Side:

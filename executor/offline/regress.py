@@ -45,10 +45,11 @@ from foon.errors import FoonError
 from foon.fs import atomic_write_text, slug
 from foon.model import FoonObject
 from foon.problem import Problem, retrieve
-from foon.retrieval import METHODS, SEMANTICS
+from foon.retrieval import SEARCH_METHODS, SEMANTICS
 from foon.tasktree import TaskTree
 
-DEFAULT_BASELINES = Path("recordings") / "baselines"
+# the checkout's baselines, found from this file (not the working directory): <root>/recordings/baselines
+DEFAULT_BASELINES = Path(__file__).resolve().parents[2] / "recordings" / "baselines"
 SUFFIX = ".json"
 RUNS_DIR = "runs"  # run baselines (``--runs``), same file names
 
@@ -210,7 +211,7 @@ def regress(
     problem: Problem,
     baseline_dir: str | Path | None = None,
     *,
-    methods: Sequence[str] = METHODS,
+    methods: Sequence[str] = SEARCH_METHODS,
     semantics: Sequence[str] = SEMANTICS,
     update: bool = False,
     runs: bool = False,
@@ -227,11 +228,18 @@ def regress(
     if not problem.goals:
         raise FoonError("no goals to regress (give a goals file)", "--goals")
     root = Path(baseline_dir) if baseline_dir is not None else DEFAULT_BASELINES
+    if baseline_dir is None and not root.parent.is_dir():
+        raise FoonError(
+            "no checkout baselines here (an installed package): give --baseline DIR", "--baseline"
+        )
     if root.exists() and not root.is_dir():
         raise FoonError("the baseline must be a directory", str(root))
-    results: list[CaseResult] = []
     all_cases = cases(problem.goals, methods, semantics)
+    # everything is computed (and every run recorded) before any baseline is compared or
+    # rewritten, so an update is all or nothing: a run that fails half-way rewrites no file
     trees = [(c, retrieve(problem, c.method, c.semantics, goal=c.goal)) for c in all_cases]
+    run_sides = [(c, tree, record_case(problem, tree, c.name, seed)) for c, tree in trees] if runs else []
+    results: list[CaseResult] = []
     for c, tree in trees:
         status, d = _compare(
             root / c.name, baseline_text(tree), side_from_tree(tree, "now"), _load_tree_side, update, None
@@ -242,8 +250,7 @@ def regress(
     run_results: list[CaseResult] = []
     if runs:
         run_dir = root / RUNS_DIR
-        for c, tree in trees:
-            side = record_case(problem, tree, c.name, seed)
+        for c, tree, side in run_sides:
             text = json.dumps(side_to_json(side), indent=2) + "\n"
             status, d = _compare(run_dir / c.name, text, side, _load_run_side, update, tolerance)
             run_results.append(CaseResult(c, status, d, tree.executable))

@@ -12,6 +12,8 @@ checked like any other (it passes: see :mod:`foon.pddl`).
 
 from __future__ import annotations
 
+import contextlib
+import tempfile
 from typing import Any, NamedTuple
 
 from foon.errors import FoonError
@@ -80,7 +82,12 @@ def solve(model: GroundModel, config: str = "optimal", timeout: float | None = N
     problem = to_up(model)
     names = model.by_name()
     up.get_environment().credits_stream = None
-    with up.OneshotPlanner(name=engine) as planner:
+    # Fast Downward's driver writes output.sas into the working directory: give it a private one
+    with (
+        tempfile.TemporaryDirectory(prefix="foon-plan-") as tmp,
+        contextlib.chdir(tmp),
+        up.OneshotPlanner(name=engine) as planner,
+    ):
         result = planner.solve(problem, timeout=timeout)
     status = result.status
     # UP reports fast-downward-opt's plans as "satisficing": the engine's search is optimal (A*

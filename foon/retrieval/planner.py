@@ -50,7 +50,8 @@ from foon.retrieval.unfold import unfold
 from foon.tasktree import CheckResult, InputDigest, TaskTree, Walk, check_result, check_units, walk
 from foon.universal import Foon
 
-METHODS = ("ids", "h1", "h2", "optimal", "plan")  # plan: a classical planner (optional extra)
+SEARCH_METHODS = ("ids", "h1", "h2", "optimal")  # the tool's own searches
+METHODS = (*SEARCH_METHODS, "plan")  # plan: a classical planner (optional extra, strict only)
 _NONE: frozenset[int] = frozenset()
 _EXECUTABLE = CheckResult(True)
 SEMANTICS = ("strict", "classic")
