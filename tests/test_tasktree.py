@@ -107,3 +107,40 @@ def test_dot_has_every_unit_and_escapes_quotes() -> None:
     assert dot.count("shape=box") == len(t.units) == 3
     odd = TaskTree(obj('say "hi"'), (), "h1", "strict")
     assert 'label="say \\"hi\\" (s)"' in odd.to_dot()
+
+
+REPEATS = (
+    fu(["bowl:empty", "flour"], "pour", ["bowl{flour}"]),  # 0, runs twice
+    fu(["bowl{flour}", "egg", "whisk!"], "mix", ["p", "whisk!"]),  # 1
+    fu(["bowl{flour}", "milk", "whisk!"], "mix", ["q", "whisk!"]),  # 2
+    fu(["p", "q"], "join", ["g"]),  # 3
+)
+
+
+def _repeated_tree() -> TaskTree:
+    f = Foon.from_units(REPEATS)
+    t = retrieve(f, obj("g"), kitchen("bowl:empty", "flour", "egg", "milk", "whisk!"), "h2")
+    assert [REPEATS.index(u) for u in t.units] == [0, 1, 0, 2, 3] and t.check.ok
+    return t
+
+
+def test_a_repeated_step_is_written_again_and_the_text_stays_a_foon() -> None:
+    t = _repeated_tree()
+    res = parse_text(t.to_foon_text(), "plan.txt")
+    assert res.diagnostics == () and res.units == t.units  # the step is written twice
+    assert Foon.from_units(res.units).units == t.distinct_units  # the merge folds the repeat
+
+
+def test_json_lists_steps_in_order_each_referring_to_its_fu() -> None:
+    t = _repeated_tree()
+    d = json.loads(t.dumps())
+    assert d["version"] == 2 and [u["fu"] for u in d["units"]] == [0, 1, 0, 2, 3]
+    back = TaskTree.from_json(d)
+    assert back.units == t.units and back.fu_indices() == (0, 1, 0, 2, 3)
+
+
+def test_dot_draws_one_box_per_fu_with_its_repeat_count() -> None:
+    dot = _repeated_tree().to_dot()
+    boxes = [line for line in dot.splitlines() if "shape=box" in line]
+    assert len(boxes) == 4
+    assert 'label="0, 2: pour ×2"' in boxes[0] and 'label="4: join"' in boxes[3]
