@@ -36,6 +36,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--kitchen", metavar="K", help="kitchen JSON (default: the bundled example's)")
     p.add_argument("--goal", metavar="G", help="the goal to require (default: the JSON tree's goal)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument(
+        "--supply", choices=("stock", "once"), default="stock", help="kitchen objects: stock, or once each"
+    )
     p.set_defaults(func=run)
 
 
@@ -57,11 +60,14 @@ def run(args: argparse.Namespace) -> int:
     path = Path(args.tree)
     goal, units = load_tree_units(path)
     kitchen_path = Path(args.kitchen) if args.kitchen else examples.KITCHEN
-    kitchen = frozenset(load_kitchen(kitchen_path))
+    stock = load_kitchen_stock(kitchen_path)
+    if args.supply == "once":
+        stock = stock.supply_once()
+    kitchen = frozenset(stock.objects)
     if args.goal:
         goal = resolve_goal(args.goal, Foon.from_units(units))[0].obj
-    result = check_units(units, kitchen, goal)
-    leaves = walk_units(units, kitchen, goal).leaves
+    result = check_units(units, kitchen, goal, stock.counts)
+    leaves = walk_units(units, kitchen, goal, stock.counts).leaves
     if args.json:
         print_json(
             {

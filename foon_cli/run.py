@@ -51,6 +51,12 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
     """Options shared by ``foon run`` and ``foon demo`` (choices from the registries)."""
     p.add_argument("--method", "-m", choices=METHODS, default="h1")
     p.add_argument("--semantics", "-s", choices=SEMANTICS, default="strict")
+    p.add_argument(
+        "--supply",
+        choices=("stock", "once"),
+        default="stock",
+        help='kitchen objects are stock (never used up unless "count" says) or once (count 1 each)',
+    )
     p.add_argument("--motions", help="motion success-rate table")
     p.add_argument("--utensils", help="utensil list")
     p.add_argument("--seed", type=int, default=0, help="seed of the run (default 0)")
@@ -120,6 +126,7 @@ def main(args: argparse.Namespace) -> int:
         kitchen=args.kitchen,
         motions=args.motions,
         utensils=args.utensils,
+        supply=args.supply,
     )
     config = run_config(args)
     tree = foon.retrieve(problem, args.method, args.semantics)
