@@ -8,8 +8,11 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, NamedTuple
+
+import orjson
 
 from foon.errors import FoonError
 from foon.model import FoonObject, motion_base, norm
@@ -19,15 +22,37 @@ _OBJECT_KEYS = {"label", "states", "ingredients", "container"}
 MAX_COUNT = 1_000_000  # a kitchen entry's "count" is bounded like every number read from a file
 
 
-def _list_items(text: str, name: str, what: str) -> list[tuple[Any, int]]:
-    """Decode a JSON list → [(item, line of the item)]. Malformed JSON names the decoder's line."""
+class _Items:
+    """A decoded JSON list and, computed only when an error needs one, the line of each item."""
+
+    def __init__(self, text: str, data: list[Any]) -> None:
+        self.text = text
+        self.data = data
+        self._lines: list[int] | None = None
+
+    def line(self, i: int) -> int:
+        if self._lines is None:
+            self._lines = [line for _, line in _item_lines(self.text)]
+        return self._lines[i]
+
+
+def _list_items(text: str, name: str, what: str) -> _Items:
+    """Decode a JSON list (orjson; a malformed file is decoded again by the standard library, whose
+    error names the line)."""
     try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise FoonError(f"malformed JSON: {e.msg} (column {e.colno})", name, e.lineno) from None
+        data = orjson.loads(text)
+    except orjson.JSONDecodeError:
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise FoonError(f"malformed JSON: {e.msg} (column {e.colno})", name, e.lineno) from None
     if not isinstance(data, list):
         raise FoonError(f"expected a JSON list of {what}, got {type(data).__name__}", name, 1)
-    # the text is valid JSON: walk the top-level list once more to learn where each item starts
+    return _Items(text, data)
+
+
+def _item_lines(text: str) -> list[tuple[Any, int]]:
+    """[(item, line where it starts)] of a valid JSON list: the top-level list walked item by item."""
     dec = json.JSONDecoder()
     ws = " \t\n\r"
     idx = text.index("[") + 1
@@ -54,9 +79,9 @@ def load_objects(path: str | Path, what: str = "objects") -> tuple[FoonObject, .
     """A JSON list of ``{"label", "states", "ingredients", "container"}`` → objects, in order."""
     name = str(path)
     items = _list_items(read_text(path), name, what)
-    if not items:
+    if not items.data:
         raise FoonError(f"no {what} in file (empty list)", name, 1)
-    return tuple(_object(d, name, line, i) for i, (d, line) in enumerate(items))
+    return tuple(_object(d, name, items.line, i) for i, d in enumerate(items.data))
 
 
 class Kitchen(NamedTuple):
@@ -76,19 +101,21 @@ def load_kitchen_stock(path: str | Path) -> Kitchen:
     twice adds its counts, and is stock if any of its entries is."""
     name = str(path)
     items = _list_items(read_text(path), name, "kitchen objects")
-    if not items:
+    if not items.data:
         raise FoonError("no kitchen objects in file (empty list)", name, 1)
     objects: dict[FoonObject, None] = {}
     counts: dict[FoonObject, int] = {}
     stock: set[FoonObject] = set()
-    for i, (d, line) in enumerate(items):
+    for i, d in enumerate(items.data):
         n = None
         if isinstance(d, dict) and "count" in d:
             d = dict(d)
             n = d.pop("count")
             if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_COUNT:
-                raise FoonError(f"item {i}: 'count' must be an integer from 1 to {MAX_COUNT:,}", name, line)
-        o = _object(d, name, line, i)
+                raise FoonError(
+                    f"item {i}: 'count' must be an integer from 1 to {MAX_COUNT:,}", name, items.line(i)
+                )
+        o = _object(d, name, items.line, i)
         objects.setdefault(o)
         if n is None:
             stock.add(o)
@@ -97,9 +124,9 @@ def load_kitchen_stock(path: str | Path) -> Kitchen:
     return Kitchen(tuple(objects), {o: n for o, n in counts.items() if o not in stock})
 
 
-def _object(d: Any, name: str, line: int, i: int) -> FoonObject:
+def _object(d: Any, name: str, line_of: Callable[[int], int], i: int) -> FoonObject:
     def fail(msg: str) -> FoonError:
-        return FoonError(f"item {i}: {msg}", name, line)
+        return FoonError(f"item {i}: {msg}", name, line_of(i))
 
     if not isinstance(d, dict):
         raise fail(f"expected an object with label/states/ingredients/container, got {type(d).__name__}")

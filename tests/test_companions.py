@@ -156,3 +156,28 @@ def test_course_companions(course_dir: Path) -> None:
     assert len(utensils) == 109 and "bowl" in utensils
     foon_motions = {u.motion.base for u in parse_file(course_dir / "FOON.txt").units}
     assert foon_motions <= set(motions)
+
+
+def test_kitchen_counts(tmp_path: Path) -> None:
+    from foon.companions import load_kitchen_stock
+
+    p = tmp_path / "k.json"
+    p.write_text(
+        '[\n{"label": "bowl", "states": ["empty"], "count": 2},\n{"label": "knife"},\n'
+        '{"label": "bowl", "states": ["empty"], "count": 1}\n]'
+    )
+    k = load_kitchen_stock(p)
+    bowl = FoonObject.make("bowl", ["empty"])
+    assert k.objects == (bowl, FoonObject.make("knife")) and k.counts == {bowl: 3}
+    assert k.supply_once().counts == {bowl: 1, FoonObject.make("knife"): 1}
+    assert load_kitchen(p) == k.objects
+    p.write_text('[\n{"label": "knife"},\n\n{"label": "bowl", "count": 0}\n]')
+    with pytest.raises(FoonError, match=r"item 1: 'count' must be an integer") as e:
+        load_kitchen_stock(p)
+    assert e.value.line == 4
+    p.write_text('[{"label": "bowl", "count": true}]')
+    with pytest.raises(FoonError, match="'count' must be"):
+        load_kitchen_stock(p)
+    p.write_text('[{"label": "cake", "count": 2}]')
+    with pytest.raises(FoonError, match="unknown key"):  # goals take no count
+        load_goals(p)
