@@ -250,7 +250,9 @@ class Planner:
         if objective == "steps":
             score = cost[g][1]
             notes = [
-                f"optimal: {int(score)} FU applications by AND-OR cost (a shared sub-plan counts each use)"
+                f"optimal: {int(score)} FU applications by AND-OR cost (a shared sub-plan counts each use);"
+                " a plan whose branches share an object an FU hands back (a tool, a cutting board) can be"
+                " shorter: --method plan finds the shortest"
             ]
         else:
             zeros, neg = cost[g]
