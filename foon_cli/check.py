@@ -17,7 +17,7 @@ from typing import Any
 from rich.text import Text
 
 from foon import examples
-from foon.companions import load_json, load_kitchen
+from foon.companions import load_json, load_kitchen_stock
 from foon.errors import FoonError
 from foon.goals import resolve_goal
 from foon.parser import parse_file, read_text

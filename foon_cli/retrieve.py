@@ -27,6 +27,7 @@ from rich.text import Text
 import foon
 from foon.errors import FoonError
 from foon.fs import atomic_write_text, slug
+from foon.pddl import texts
 from foon.problem import resolve_goals
 from foon.retrieval import METHODS, OBJECTIVES, SEMANTICS
 from foon_cli.common import console, print_json
@@ -34,7 +35,6 @@ from foon_cli.common import console, print_json
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
-    import foon
     from foon.goals import Goal
     from foon.tasktree import TaskTree
 
@@ -118,11 +118,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _pddl(problem: foon.Problem, goals: Sequence[Goal], out: str | None) -> int:
-    import sys
-
-    from foon.fs import atomic_write_text, slug
-    from foon.pddl import texts
-
     models = [texts(problem.planner.ground_model(g.obj)) for g in goals]  # all before writing any
     if out is None:
         for domain, prob in models:

@@ -40,7 +40,7 @@ from typing import NamedTuple
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, motion_base, norm
 from foon.pddl import GroundModel, ground
-from foon.retrieval import analysis
+from foon.retrieval import analysis, classical
 from foon.retrieval.andor import Node, TreeSearch, tree_from_best
 from foon.retrieval.engine import StrictSearch, classic_search
 from foon.retrieval.index import RateTable, SearchIndex, search_index
@@ -287,13 +287,11 @@ class Planner:
         return ground(self.index, g, units, self.kitchen_ids, self.limited)
 
     def _classical(self, g: int, excluded: frozenset[int]) -> Outcome:
-        from foon.retrieval import classical  # needs the optional planner extra (checked inside)
-
         rounds = self.rounds(g, excluded)
         if g not in rounds and not self.limited:
             return self._unreachable(g, excluded, rounds)
         model = self._ground(g, excluded)
-        result = classical.solve_best(model)
+        result = classical.solve_best(model)  # the optional planner extra is imported in there
         note = f"plan: {result.engine} ({result.status}), {len(model.actions)} ground actions"
         if result.plan is None:
             goal = self.index.objects[g]
