@@ -21,10 +21,12 @@ Choices where ``retrieval.md`` is silent (a planning researcher's reading):
   under strict semantics its unfolding. Its AND-OR cost counts a sub-plan once per use; the
   unfolded plan runs a handed-back object's sub-plan once, so it can be shorter (a note says so).
 * ``exclude`` removes FUs from every method (replanning around a failed FU); the kitchen is
-  whatever the caller passes (the executor passes the current world state).
-* **Reachable but not executable** (strict): when the fixpoint says the goal could be made if
-  nothing were used up, but no order works (e.g. two steps each need the one empty bowl), the
-  message shows where the shortest AND-OR plan breaks under the check.
+  whatever the caller passes, stock unless ``counts`` limits an object (the executor passes the
+  current world state: the kitchen as stock, what was made counted).
+* **Reachable but not executable** (strict, counted kitchens only): when the fixpoint reaches the
+  goal but a counted kitchen object runs out, the message names it and its count.
+* ``plan`` (:mod:`foon.retrieval.classical`) is strict only; a goal the fixpoint does not reach is
+  reported without calling the planner (with a stock kitchen the planner cannot reach it either).
 * The utensil rule decides what classic semantics explores; strict and optimal need every
   input (the check does) and only order the search by it.
 * ``ids`` searches at the fixpoint round of the goal, the smallest depth at which a tree exists
@@ -47,7 +49,7 @@ from foon.retrieval.index import RateTable, SearchIndex, search_index
 from foon.retrieval.optimal import INF, extract_tree, knuth, unit_weights
 from foon.retrieval.policies import POLICIES, Ranking
 from foon.retrieval.unfold import unfold
-from foon.tasktree import CheckResult, InputDigest, TaskTree, Walk, check_result, check_units, walk
+from foon.tasktree import CheckResult, InputDigest, TaskTree, Walk, check_result, walk
 from foon.universal import Foon
 
 SEARCH_METHODS = ("ids", "h1", "h2", "optimal")  # the tool's own searches
@@ -331,26 +333,6 @@ class Planner:
             (),
             tuple(objs[i] for i in why.leaves),
             f"goal {goal.describe()} cannot be made: " + "; ".join(parts),
-        )
-
-    def _blocked_message(self, g: int, excluded: frozenset[int]) -> str:
-        """Reachable if nothing were used up, but no executable order: show where the AND-OR plan breaks."""
-        goal = self.index.objects[g]
-        weights = unit_weights(self.index, self.rates, "steps")
-        _, best = knuth(self.index, weights, g, self.kitchen_ids, excluded)
-        units = self.index.foon.units
-        tree = [units[u] for u in extract_tree(self.index, best, g)]
-        chk = check_units(tree, self.kitchen, goal, self.counts)
-        detail = ""
-        if not chk.ok and chk.failed_index is not None and chk.missing_input is not None:
-            fu = tree[chk.failed_index]
-            detail = (
-                f" (e.g. the shortest plan ignoring that breaks at step {chk.failed_index}, {fu.motion.name}:"
-                f" {chk.missing_input.describe()} was used up by an earlier step)"
-            )
-        return (
-            f"goal {goal.describe()} could be made if nothing were used up, but no executable "
-            f"order was found{detail}"
         )
 
     def _rate_notes(self, uses_rates: bool, expanded: Iterable[int]) -> tuple[str, ...]:
