@@ -16,7 +16,7 @@ from rich.text import Text
 import executor
 import foon
 from foon.errors import FoonError
-from foon.retrieval import METHODS, SEMANTICS
+from foon.retrieval import METHODS, SEARCH_METHODS, SEMANTICS
 from foon_cli.common import console, print_json
 
 
@@ -32,7 +32,11 @@ def register(sub: Any) -> None:
     p.add_argument("--motions", help="motion success-rate table")
     p.add_argument("--utensils", help="utensil list")
     p.add_argument("--baseline", help="baseline directory (default: recordings/baselines)")
-    p.add_argument("--methods", default=",".join(METHODS), help="comma-separated (default: every method)")
+    p.add_argument(
+        "--methods",
+        default=",".join(SEARCH_METHODS),
+        help=f"comma-separated, of {', '.join(METHODS)} (default: {','.join(SEARCH_METHODS)})",
+    )
     p.add_argument("--semantics", default=",".join(SEMANTICS), help="comma-separated (default: both)")
     p.add_argument(
         "--runs",
