@@ -84,7 +84,8 @@ def ground(
         consumed = tuple(i for i in index.consumed[u] if i not in stock)
         if not consumed and not index.adds[u]:
             continue  # hands back every input and makes nothing: a no-op no plan needs
-        action = Action(u, f"fu{u}-{_slug(index.motion[u])}", index.inputs[u], index.adds[u], consumed)
+        name = f"fu{index.global_unit(u)}-{_slug(index.motion[u])}"  # K: the FU's place in the FOON
+        action = Action(u, name, index.inputs[u], index.adds[u], consumed)
         actions.append(action)
         facts.update(action.pre)
         facts.update(action.add)

@@ -107,7 +107,11 @@ class Problem:
     @cached_property
     def planner(self) -> Planner:
         """The retrieval index over this FOON and kitchen, built on first use and kept."""
-        return Planner(self.foon, self.kitchen, self.motions, self.utensils, self.inputs, self.counts)
+        # the goals known now are indexed first (their cones); any other goal brings in the rest
+        known = (*self.goals, *((self.goal,) if self.goal is not None else ()))
+        return Planner(
+            self.foon, self.kitchen, self.motions, self.utensils, self.inputs, self.counts, known or None
+        )
 
     def with_goal(self, goal: FoonObject | None) -> Problem:
         """The same inputs with another goal (the retrieval index is shared, not rebuilt)."""

@@ -144,3 +144,33 @@ def test_strict_plans_for_exactly_the_goals_the_fixpoint_reaches(course) -> None
                 assert check_units(t.units, planner.kitchen, t.goal).ok
             else:
                 assert "cannot be made" in t.check.message, t.check.message
+
+
+def test_an_index_of_the_goals_cones_gives_the_same_trees(course_dir: Path) -> None:  # type: ignore[no-untyped-def]
+    """A planner told its goals indexes only their cones (stopping at the stock kitchen): the same
+    trees, checks and notes as over the whole FOON, for every method and semantics; a goal outside
+    those cones (or optimal, whose ties follow the whole FOON's object order) brings in the rest."""
+    foon = load_foon([course_dir / "FOON.txt"])
+    kitchen = load_kitchen(course_dir / "kitchen.json")
+    motions = load_motion_table(course_dir / "motion.txt")
+    utensils = load_utensils(course_dir / "utensils.txt")
+    goals = load_goals(course_dir / "goal_nodes.json")
+    ones = [Planner(foon, kitchen, motions, utensils, goals=[g]) for g in goals]  # before any full index
+    spare = Planner(foon, kitchen, motions, utensils, goals=goals[:1])
+    assert all(len(p.index.units) < len(foon.units) // 2 for p in ones)
+    full = Planner(foon, kitchen, motions, utensils)
+    assert full.index.fu_index is None
+    for g, one in zip(goals, ones, strict=True):
+        for method in METHODS:
+            for semantics in ("classic", "strict"):
+                a, b = one.retrieve(g, method, semantics), full.retrieve(g, method, semantics)
+                assert (a.units, a.check, a.leaves, a.missing, a.notes) == (
+                    b.units,
+                    b.check,
+                    b.leaves,
+                    b.missing,
+                    b.notes,
+                ), (g.label, method, semantics)
+    assert spare.index.fu_index is not None and not spare.index.covers(goals[2])
+    t = spare.retrieve(goals[2], "h1", "classic")  # outside its cone: the full index is brought in
+    assert spare.index is full.index and t.units == full.retrieve(goals[2], "h1", "classic").units

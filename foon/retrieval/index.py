@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 import weakref
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -36,6 +36,9 @@ from foon.universal import Foon
 class SearchIndex:
     foon: Foon
     utensils: frozenset[str]
+    units: tuple[FunctionalUnit, ...]  # the FUs indexed (all, or a few goals' cones), in FU order
+    fu_index: tuple[int, ...] | None  # index in ``foon.units`` of each (None: the same, all FUs)
+    closed: frozenset[int] | None  # objects whose every producer is indexed (None: every object)
     objects: tuple[FoonObject, ...]
     obj_id: dict[FoonObject, int]
     inputs: tuple[tuple[int, ...], ...]
@@ -55,8 +58,19 @@ class SearchIndex:
     def unit_id(self) -> dict[FunctionalUnit, int]:
         """FU → index (built on first use: only ``exclude`` and displays need it)."""
         if not self._unit_id:
-            self._unit_id.update((u, i) for i, u in enumerate(self.foon.units))
+            self._unit_id.update((u, i) for i, u in enumerate(self.units))
         return self._unit_id
+
+    def global_unit(self, u: int) -> int:
+        """The index in ``foon.units`` of indexed FU ``u``."""
+        return u if self.fu_index is None else self.fu_index[u]
+
+    def covers(self, obj: FoonObject) -> bool:
+        """Can a search for ``obj`` run on this index (all its producers, recursively, indexed)?"""
+        if self.closed is None:
+            return True
+        i = self.obj_id.get(obj)
+        return i is not None and i in self.closed
 
     @property
     def n_units(self) -> int:
@@ -92,30 +106,73 @@ class RateTable:
         return cls(motions is not None, rate, absent, neg_log)
 
 
-_CACHE: dict[int, dict[frozenset[str], SearchIndex]] = {}
+_CACHE: dict[int, dict[Any, SearchIndex]] = {}
 
 
-def search_index(foon: Foon, utensils: frozenset[str] = frozenset()) -> SearchIndex:
-    """The cached index of ``foon`` for this utensil list (built in O(size of the FOON))."""
+def search_index(
+    foon: Foon,
+    utensils: frozenset[str] = frozenset(),
+    goals: Iterable[FoonObject] | None = None,
+    stock: frozenset[FoonObject] = frozenset(),
+) -> SearchIndex:
+    """The cached index of ``foon`` for this utensil list (built in O(size of the FOON)); with
+    ``goals``, of their cones only (:func:`goal_cone`, stopping at ``stock``: kitchen objects that
+    are never used up, so never made; O(size of the cones), so the first answer from a huge FOON
+    does not wait for an index of all of it)."""
     per_foon = _CACHE.get(id(foon))
     if per_foon is None:
         per_foon = {}
         _CACHE[id(foon)] = per_foon
         weakref.finalize(foon, _CACHE.pop, id(foon), None)
-    idx = per_foon.get(utensils)
+    full = per_foon.get((utensils, None))
+    if full is not None:
+        return full
+    subset = None if goals is None else goal_cone(foon, goals, stock)
+    if subset is not None and len(subset) * 2 > len(foon.units):
+        subset = None  # most of the FOON: index all of it, once
+    key = (utensils, None) if subset is None else (utensils, subset, stock)
+    idx = per_foon.get(key)
     if idx is None:
         # millions of small tuples and no garbage: the cyclic GC would only rescan them
         with paused_gc():
-            idx = _build(foon, utensils)
-        per_foon[utensils] = idx
+            idx = _build(foon, utensils, None if subset is None else (sorted(subset), stock))
+        if len(per_foon) > 8:
+            per_foon.clear()
+        per_foon[key] = idx
     return idx
+
+
+def goal_cone(
+    foon: Foon, goals: Iterable[FoonObject], stock: frozenset[FoonObject] = frozenset()
+) -> frozenset[int]:
+    """Indexes (in ``foon.units``) of the FUs that can matter for ``goals``: their producers, their
+    inputs' producers, and so on, except through ``stock`` (never used up, never to be made)."""
+    producers, units = foon.producers, foon.units
+    seen = set(goals)
+    stack = list(seen)
+    out: set[int] = set()
+    while stack:
+        o = stack.pop()
+        if o in stock:
+            continue
+        for u in producers.get(o, ()):
+            if u in out:
+                continue
+            out.add(u)
+            for i in units[u].inputs:
+                if i not in seen:
+                    seen.add(i)
+                    stack.append(i)
+    return frozenset(out)
 
 
 def _dedup(ids: list[int]) -> tuple[int, ...]:
     return tuple(ids) if len(set(ids)) == len(ids) else tuple(dict.fromkeys(ids))
 
 
-def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
+def _build(
+    foon: Foon, utensils: frozenset[str], part: tuple[list[int], frozenset[FoonObject]] | None = None
+) -> SearchIndex:
     """One pass over the units; every object is hashed once per occurrence, the rest is ints.
 
     What the pass asks of an object (its label, whether it has states, whether it is a utensil
@@ -153,7 +210,9 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
     adds: list[tuple[int, ...]] = []
     consumed: list[tuple[int, ...]] = []
     prod: dict[int, list[int]] = {}
-    for ui, u in enumerate(foon.units):
+    subset = None if part is None else part[0]
+    units = foon.units if subset is None else tuple(foon.units[i] for i in subset)
+    for ui, u in enumerate(units):
         ins_o, outs_o = u.inputs, u.outputs
         in_ids = ids_of(ins_o)
         out_ids = ids_of(outs_o)
@@ -184,9 +243,18 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
     producers = [empty] * n
     for o, us in prod.items():
         producers[o] = tuple(us)
+    closed = None
+    if part is not None:  # the objects a search may start from: stock, or every producer indexed
+        stop, fp = part[1], foon.producers
+        closed = frozenset(
+            o for o, obj in enumerate(objects) if obj in stop or len(prod.get(o, ())) == len(fp.get(obj, ()))
+        )
     return SearchIndex(
         foon=foon,
         utensils=utensils,
+        units=units,
+        fu_index=None if subset is None else tuple(subset),
+        closed=closed,
         objects=tuple(objects),
         obj_id=obj_id,
         inputs=tuple(inputs),
@@ -197,8 +265,8 @@ def _build(foon: Foon, utensils: frozenset[str]) -> SearchIndex:
         consumed=tuple(consumed),
         producers=tuple(producers),
         steps=tuple(zip(inputs, consumed, adds, strict=True)),
-        motion=tuple(u.motion.base for u in foon.units),
-        n_inputs=tuple(len(u.inputs) for u in foon.units),
+        motion=tuple(u.motion.base for u in units),
+        n_inputs=tuple(len(u.inputs) for u in units),
     )
 
 

@@ -85,15 +85,25 @@ class Planner:
         utensils: Iterable[str] = frozenset(),
         inputs: Sequence[InputDigest] = (),
         counts: Mapping[FoonObject, int] | None = None,
+        goals: Iterable[FoonObject] | None = None,
     ) -> None:
         self.foon = foon
-        self.index: SearchIndex = search_index(foon, frozenset(norm(u) for u in utensils))
+        self.utensils = frozenset(norm(u) for u in utensils)
         self.kitchen: frozenset[FoonObject] = frozenset(kitchen)
-        oid = self.index.obj_id
         # a kitchen object is stock unless ``counts`` limits it (retrieval.md, the kitchen)
         self.counts: dict[FoonObject, int] = {
             o: int(n) for o, n in (counts or {}).items() if o in self.kitchen
         }
+        self._table = None if motions is None else {motion_base(k): float(v) for k, v in motions.items()}
+        self.inputs = tuple(inputs)
+        # with ``goals``, only their cones are indexed (stopping at stock, which is never made);
+        # another goal switches to the full index
+        stock = self.kitchen.difference(self.counts)
+        self._set_index(search_index(foon, self.utensils, goals, frozenset(stock)))
+
+    def _set_index(self, index: SearchIndex) -> None:
+        self.index = index
+        oid = index.obj_id
         self.kitchen_ids: frozenset[int] = frozenset(oid[o] for o in self.kitchen if o in oid)
         self.limited: dict[int, int] = {oid[o]: n for o, n in self.counts.items() if o in oid}
         mask = bytearray(len(self.index.objects))
@@ -104,9 +114,7 @@ class Planner:
         for i in self.limited:
             stock[i] = 0
         self.stock_mask = stock
-        table = None if motions is None else {motion_base(k): float(v) for k, v in motions.items()}
-        self.rates: RateTable = self.index.rates(table)
-        self.inputs = tuple(inputs)
+        self.rates: RateTable = index.rates(self._table)
         self._rounds: dict[tuple[int, frozenset[int]], tuple[dict[int, int], int]] = {}
 
     # -- helpers ------------------------------------------------------------------------------
@@ -153,6 +161,9 @@ class Planner:
             raise FoonError(f"unknown semantics {semantics!r} (choose from {', '.join(SEMANTICS)})")
         if objective not in OBJECTIVES:
             raise FoonError(f"unknown objective {objective!r} (choose from {', '.join(OBJECTIVES)})")
+        # optimal breaks ties by object id (first appearance in the whole FOON): it needs the full index
+        if not self.index.covers(goal) or (method == "optimal" and self.index.fu_index is not None):
+            self._set_index(search_index(self.foon, self.utensils))
         excluded = self._excluded(exclude) if exclude else _NONE
         g = self.index.obj_id.get(goal)
         if (g is not None and self.kitchen_mask[g]) or (g is None and goal in self.kitchen):
@@ -276,6 +287,8 @@ class Planner:
 
     def ground_model(self, goal: FoonObject, exclude: Iterable[FunctionalUnit] = ()) -> GroundModel:
         """The goal's STRIPS model (:mod:`foon.pddl`): one ground action per FU of its cone."""
+        if not self.index.covers(goal):
+            self._set_index(search_index(self.foon, self.utensils))
         g = self.index.obj_id.get(goal)
         if g is None:
             raise FoonError(f"goal {goal.describe()} is not in the FOON", "--goal")
@@ -357,7 +370,7 @@ class Planner:
         self, goal: FoonObject, method: str, semantics: str, objective: str | None, out: Outcome
     ) -> TaskTree:
         index = self.index
-        units = index.foon.units
+        units = index.units
         tree_units = tuple(map(units.__getitem__, out.units))
         g = index.obj_id.get(goal, -1)
         w = walk(map(index.steps.__getitem__, out.units), self.kitchen_ids, g, self.limited)
