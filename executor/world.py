@@ -56,16 +56,25 @@ class World:
         return next((o for o in unit.inputs if o not in self), None)
 
     def apply(self, unit: FunctionalUnit) -> tuple[ObjectChange, ...]:
-        """Run ``unit`` symbolically; return the changes, paired by label in the unit's order."""
-        removed = consumed_inputs(unit)
-        added = made_outputs(unit)
-        for o in removed:
+        """Run ``unit`` symbolically; return the changes of what is present (an object whose last
+        instance is used up, an object that was absent and is now made), paired by label in the
+        unit's order: the set of present objects the recorded transitions chain through."""
+        removed: list[FoonObject] = []
+        added: list[FoonObject] = []
+        count = self._count
+        for o in consumed_inputs(unit):
             if o not in self._stock:
-                self._count[o] = max(0, self._count.get(o, 0) - 1)
-        for o in added:
+                n = count.get(o, 0)
+                count[o] = max(0, n - 1)
+                if n == 1:
+                    removed.append(o)
+        for o in made_outputs(unit):
             if o not in self._stock:
-                self._count[o] = self._count.get(o, 0) + 1
+                n = count.get(o, 0)
+                count[o] = n + 1
                 self._order.setdefault(o)
+                if n == 0:
+                    added.append(o)
         changes: list[ObjectChange] = []
         pending = list(removed)
         for new in added:

@@ -30,10 +30,9 @@ def test_a_counted_kitchen_object_runs_out() -> None:
     w = World(kitchen("bowl:empty", "flour"), {obj("bowl:empty"): 1})
     make = fu(["bowl:empty", "flour"], "pour", ["bowl{flour}"])
     changes = w.apply(make)
-    assert [(c.before, c.after) for c in changes] == [
-        (obj("bowl:empty"), obj("bowl{flour}")),  # paired by label
-        (obj("flour"), None),  # consumed (a stock object: still present)
-    ]
+    # the changes of what is present: the bowl's last instance becomes the bowl of flour (paired by
+    # label); stock flour is consumed but still present, so it does not change
+    assert [(c.before, c.after) for c in changes] == [(obj("bowl:empty"), obj("bowl{flour}"))]
     assert obj("flour") in w
     assert w.missing(make) == obj("bowl:empty")
 
@@ -50,3 +49,24 @@ def test_a_plan_with_a_repeated_step_runs_to_the_goal() -> None:
     assert res.status == "succeeded" and res.fus_executed == 5
     assert [f.plan_index for f in res.fus] == [0, 1, 2, 3, 4]
     assert obj("g") in res.final_state and obj("bowl{flour}") not in res.final_state
+
+
+def test_a_recorded_plan_with_a_repeated_step_passes_the_audit(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Stock objects used twice and an object made twice: the recorded transitions still chain."""
+    import executor
+    from foon.problem import Problem
+
+    t = _repeated_tree()
+    p = Problem(
+        foon=Foon.from_units(REPEATS),
+        goal=t.goal,
+        kitchen=tuple(kitchen("bowl:empty", "flour", "egg", "milk", "whisk!")),
+        motions={},
+        utensils=frozenset(),
+        inputs=(),
+    )
+    r = executor.run(t, p, out=tmp_path / "run", config=RunConfig(success="always"))
+    assert r.status == "succeeded" and r.fus_executed == 5
+    for name in ("run.mcap", "run.rrd"):
+        report = executor.audit(tmp_path / "run" / name)
+        assert report.ok, [c for c in report.checks if not c.ok]
