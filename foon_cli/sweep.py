@@ -1,0 +1,313 @@
+"""``foon sweep``: goals × methods × seeds on a local pool or a Ray cluster; ``report`` and ``diff``.
+
+``foon sweep [FILES…] [--kitchen K --motions M --utensils U] [--goals GOALS] [--goal G …]
+[--methods h1,h2,optimal] [--seeds 0-49] [--semantics strict] [--success physical|sampled|always]
+[--workers N] [--backend local|ray] [--address ADDR] [--record none|mcap|all] --out DIR``
+runs (or resumes) a sweep into DIR. Exit 0: every case ran (each row says whether it succeeded);
+1: some case raised an error; 130: interrupted (run the same command to resume); 2: bad input.
+
+``foon sweep report DIR [--json] [--out REPORT_DIR]``: rates, Wilson intervals, paired McNemar,
+per-motion rates, PNG plots and a markdown report (default REPORT_DIR: DIR/report).
+
+``foon sweep diff A B [--alpha 0.05] [--test fisher|barnard] [--plans-fixed] [--json]``: per goal ×
+method × semantics the change in rate with its p-value. Exit 1 when a rate drops significantly (or
+a plan changed, with ``--plans-fixed``), 0 otherwise, 2 on bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+MODES = ("report", "diff")
+
+
+class _SweepParser(argparse.ArgumentParser):
+    """``foon sweep`` runs a sweep, unless its first word is ``report`` or ``diff``: then that mode's own
+    parser takes the rest (argparse cannot mix optional positional FILES with subcommands)."""
+
+    modes: dict[str, argparse.ArgumentParser]
+
+    def parse_known_args(self, args: Any = None, namespace: Any = None) -> Any:  # type: ignore[override]
+        if args and args[0] in self.modes:
+            return self.modes[args[0]].parse_known_args(args[1:], namespace)
+        return super().parse_known_args(args, namespace)
+
+
+def register(sub: Any) -> None:
+    doc = (__doc__ or "").split("\n\n")
+    p = sub.add_parser(
+        "sweep",
+        help="run goals x methods x seeds (local pool or Ray), then report / diff the results",
+        description=doc[1],
+        epilog="modes: 'foon sweep report DIR' and 'foon sweep diff A B' (each has --help)",
+    )
+    p.__class__ = _SweepParser  # add_parser builds a plain parser; this one also routes the modes
+    p.add_argument("files", nargs="*", metavar="FILE", help="FOON files (default: the bundled example)")
+    p.add_argument("--kitchen", "-k", help="kitchen JSON (required with FILES)")
+    p.add_argument("--motions", help="motion success-rate table")
+    p.add_argument("--utensils", help="utensil list")
+    p.add_argument("--goals", help="goals JSON: the goals to sweep (default: the bundled example's)")
+    p.add_argument(
+        "--goal", "-g", action="append", default=[], help="only this goal (label or JSON; repeatable)"
+    )
+    p.add_argument("--methods", default="h1,h2,optimal", help="comma-separated (default h1,h2,optimal)")
+    p.add_argument("--semantics", default="strict", help="comma-separated strict,classic (default strict)")
+    p.add_argument("--seeds", default="0-49", help="seeds: 0-49, 3, 0-9,20 (default 0-49)")
+    p.add_argument("--success", default="sampled", help="success model: physical|sampled|always")
+    p.add_argument("--max-retries", type=int, default=2, help="retries of a failed FU (default 2)")
+    p.add_argument("--max-replans", type=int, default=2, help="replans after a failed FU (default 2)")
+    p.add_argument("--workers", "-j", type=int, help="worker processes / actors (default: the cores)")
+    p.add_argument("--backend", choices=("local", "ray"), default="local", help="where cases run")
+    p.add_argument("--address", help="Ray cluster to join (default: $RAY_ADDRESS, else a local one)")
+    p.add_argument(
+        "--record", choices=("none", "mcap", "all"), default="none", help="record each run (DIR/runs/)"
+    )
+    p.add_argument("--out", "-o", required=False, help="sweep directory (results, resumable)")
+    p.add_argument("--json", action="store_true", help="print the sweep's summary as JSON")
+    p.set_defaults(func=main)
+
+    rp = argparse.ArgumentParser(prog="foon sweep report", description=doc[2])
+    rp.add_argument("dir", metavar="DIR", help="sweep directory")
+    rp.add_argument("--out", "-o", help="report directory (default DIR/report)")
+    rp.add_argument("--json", action="store_true", help="print the statistics as JSON (plots still written)")
+    rp.set_defaults(func=report_main)
+
+    dp = argparse.ArgumentParser(prog="foon sweep diff", description=doc[3])
+    dp.add_argument("a", metavar="A", help="the baseline sweep directory")
+    dp.add_argument("b", metavar="B", help="the sweep compared with it")
+    dp.add_argument("--alpha", type=float, default=0.05, help="significance level (default 0.05)")
+    dp.add_argument("--test", choices=("fisher", "barnard"), default="fisher", help="test of two rates")
+    dp.add_argument("--plans-fixed", action="store_true", help="exit 1 when a plan digest changed")
+    dp.add_argument("--json", action="store_true", help="machine-readable output")
+    dp.set_defaults(func=diff_main)
+    p.modes = {"report": rp, "diff": dp}
+
+
+def main(args: argparse.Namespace) -> int:
+    from executor.offline.sweep import Inputs, Settings, parse_list, parse_seeds, run_sweep
+    from foon.errors import FoonError
+    from foon.retrieval import METHODS, SEMANTICS
+
+    if not args.out:
+        raise FoonError("give --out DIR (the sweep directory; the same DIR resumes)", "--out")
+    methods = parse_list(args.methods, METHODS, "--methods")
+    semantics = parse_list(args.semantics, SEMANTICS, "--semantics")
+    seeds = parse_seeds(args.seeds)
+    settings = Settings(
+        success=args.success, max_retries=args.max_retries, max_replans=args.max_replans, record=args.record
+    )
+    inputs = Inputs(
+        files=tuple(args.files),
+        kitchen=args.kitchen,
+        motions=args.motions,
+        utensils=args.utensils,
+        goals=args.goals,
+        only=tuple(args.goal),
+    )
+    with _Bar(quiet=args.json) as bar:
+        res = run_sweep(
+            inputs,
+            args.out,
+            methods=methods,
+            semantics=semantics,
+            seeds=seeds,
+            settings=settings,
+            backend=args.backend,
+            workers=args.workers,
+            address=args.address,
+            progress=bar.update,
+        )
+    if args.json:
+        from foon.commands.common import print_json
+
+        print_json(res.to_dict())
+    else:
+        _print_result(res)
+    if res.interrupted:
+        return 130
+    return 1 if res.counts.get("error") else 0
+
+
+class _Bar:
+    """Rich progress: cases done, cases/min, ETA, failures and errors so far."""
+
+    def __init__(self, quiet: bool) -> None:
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+        from foon.commands.common import err_console
+
+        self.progress = Progress(
+            TextColumn("sweep"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[rate]}"),
+            TimeRemainingColumn(),
+            TextColumn("{task.fields[fail]}"),
+            console=err_console,
+            disable=quiet,
+            transient=False,
+        )
+        self.task: Any = None
+        self.ran0: int | None = None
+
+    def __enter__(self) -> _Bar:
+        self.progress.__enter__()
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.progress.__exit__(*exc)
+
+    def update(self, p: Any) -> None:
+        if self.task is None:
+            self.task = self.progress.add_task("sweep", total=p.total, completed=p.skipped, rate="", fail="")
+        ran = p.done - p.skipped
+        rate = f"{60 * ran / p.elapsed_s:.0f} cases/min" if ran and p.elapsed_s > 0 else ""
+        fail = f"[red]{p.failures} not succeeded[/red]" if p.failures else "0 not succeeded"
+        if p.errors:
+            fail += f", [bold red]{p.errors} errors[/bold red]"
+        self.progress.update(self.task, completed=p.done, rate=rate, fail=fail)
+
+
+def _print_result(res: Any) -> None:
+    from rich.markup import escape
+
+    from foon.commands.common import console
+
+    counts = ", ".join(f"{k} {v}" for k, v in sorted(res.counts.items())) or "nothing run"
+    head = "[yellow]interrupted[/yellow]" if res.interrupted else "[green]done[/green]"
+    rate = 60 * res.ran / (res.wall_s - res.setup_s) if res.ran and res.wall_s > res.setup_s else 0.0
+    console.print(
+        f"{head}: {res.ran} cases run, {res.skipped} already done, of {res.total} ({counts}); "
+        f"{res.wall_s:.1f} s on {res.workers} {res.backend} workers, {rate:.0f} cases/min after "
+        f"{res.setup_s:.1f} s of setup"
+    )
+    if res.interrupted:
+        console.print(f"run the same command to resume into {escape(str(res.out))}")
+    console.print(
+        f"results: {escape(str(res.out))}/runs.parquet; report: foon sweep report {escape(str(res.out))}"
+    )
+
+
+def report_main(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from executor.offline.sweep_report import build_report
+
+    rep = build_report(args.dir, Path(args.out) if args.out else None)
+    if args.json:
+        from foon.commands.common import print_json
+
+        print_json(rep.to_dict())
+    else:
+        _print_report(rep)
+    return 0
+
+
+def _print_report(rep: Any) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    from foon.commands.common import console
+
+    t = Table(title=f"sweep {rep.sweep}")
+    for col in ("goal", "method", "semantics", "n", "ok", "rate", "95% CI", "predicted", "errors"):
+        t.add_column(col, justify="left" if col in ("goal", "method", "semantics") else "right")
+    for c in rep.cells:
+        t.add_row(
+            escape(c["goal"]),
+            c["method"],
+            c["semantics"],
+            str(c["n"]),
+            str(c["successes"]),
+            _pct(c["rate"]),
+            f"{_pct(c['ci_low'])}-{_pct(c['ci_high'])}",
+            _pct(c["predicted"]),
+            str(c["errors"]) if c["errors"] else "",
+        )
+    console.print(t)
+    if rep.paired:
+        t = Table(title="paired on the same seeds (exact McNemar)")
+        for col in ("goal", "semantics", "A", "B", "pairs", "A only", "B only", "p"):
+            t.add_column(col, justify="left" if col in ("goal", "semantics", "A", "B") else "right")
+        for c in rep.paired:
+            t.add_row(
+                escape(c["goal"]),
+                c["semantics"],
+                c["method_a"],
+                c["method_b"],
+                str(c["pairs"]),
+                str(c["a_only"]),
+                str(c["b_only"]),
+                f"{c['p_value']:.3g}",
+            )
+        console.print(t)
+    if rep.motions:
+        t = Table(title="per motion: simulated vs table success rate (per attempt)")
+        for col in ("motion", "attempts", "simulated", "95% CI", "table"):
+            t.add_column(col, justify="left" if col == "motion" else "right")
+        for m in rep.motions:
+            t.add_row(
+                escape(m["motion"]),
+                str(m["attempts"]),
+                _pct(m["rate"]),
+                f"{_pct(m['ci_low'])}-{_pct(m['ci_high'])}",
+                _pct(m["table_rate"]),
+            )
+        console.print(t)
+    console.print(f"report: {escape(str(rep.markdown))}")
+
+
+def _pct(x: float | None) -> str:
+    return "-" if x is None else f"{100 * x:.0f}%"
+
+
+def diff_main(args: argparse.Namespace) -> int:
+    from executor.offline.sweep_report import diff_sweeps
+
+    d = diff_sweeps(args.a, args.b, alpha=args.alpha, test=args.test)
+    failed = d.dropped or (args.plans_fixed and d.plans_changed)
+    if args.json:
+        from foon.commands.common import print_json
+
+        print_json({**d.to_dict(), "plans_fixed": args.plans_fixed, "ok": not failed})
+    else:
+        _print_diff(d, args.plans_fixed)
+    return 1 if failed else 0
+
+
+def _print_diff(d: Any, plans_fixed: bool) -> None:
+    from rich.markup import escape
+    from rich.table import Table
+
+    from foon.commands.common import console
+
+    t = Table(title=f"sweep diff {d.a} -> {d.b} ({d.test}, alpha {d.alpha})")
+    for col in ("goal", "method", "semantics", "n", "A", "B", "change", "p", "plan", "verdict"):
+        t.add_column(
+            col, justify="left" if col in ("goal", "method", "semantics", "plan", "verdict") else "right"
+        )
+    for c in d.cells:
+        verdict = {"drop": "[red]drop[/red]", "rise": "[green]rise[/green]"}.get(c["verdict"], c["verdict"])
+        plan = "[yellow]changed[/yellow]" if c["plan_changed"] else "same"
+        t.add_row(
+            escape(c["goal"]),
+            c["method"],
+            c["semantics"],
+            str(c["n"]),
+            _pct(c["rate_a"]),
+            _pct(c["rate_b"]),
+            f"{100 * c['change']:+.0f} pts" if c["change"] is not None else "-",
+            f"{c['p_value']:.3g}" if c["p_value"] is not None else "-",
+            plan,
+            verdict,
+        )
+    console.print(t)
+    for note in d.notes:
+        console.print(f"[yellow]note[/yellow]: {escape(note)}")
+    bad = []
+    if d.dropped:
+        bad.append(f"{len(d.dropped)} significant drop(s)")
+    if plans_fixed and d.plans_changed:
+        bad.append(f"{len(d.plans_changed)} plan(s) changed")
+    console.print(f"[red]different[/red]: {', '.join(bad)}" if bad else "[green]no significant drop[/green]")
