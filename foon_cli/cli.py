@@ -27,6 +27,7 @@ COMMANDS: dict[str, str] = {
     "diff": "foon_cli.diff",
     "audit": "foon_cli.audit",
     "regress": "foon_cli.regress",
+    "sweep": "foon_cli.sweep",
 }
 
 

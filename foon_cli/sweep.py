@@ -119,7 +119,7 @@ def main(args: argparse.Namespace) -> int:
             progress=bar.update,
         )
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json(res.to_dict())
     else:
@@ -135,7 +135,7 @@ class _Bar:
     def __init__(self, quiet: bool) -> None:
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-        from foon.commands.common import err_console
+        from foon_cli.common import err_console
 
         self.progress = Progress(
             TextColumn("sweep"),
@@ -172,7 +172,7 @@ class _Bar:
 def _print_result(res: Any) -> None:
     from rich.markup import escape
 
-    from foon.commands.common import console
+    from foon_cli.common import console
 
     counts = ", ".join(f"{k} {v}" for k, v in sorted(res.counts.items())) or "nothing run"
     head = "[yellow]interrupted[/yellow]" if res.interrupted else "[green]done[/green]"
@@ -196,7 +196,7 @@ def report_main(args: argparse.Namespace) -> int:
 
     rep = build_report(args.dir, Path(args.out) if args.out else None)
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json(rep.to_dict())
     else:
@@ -208,7 +208,7 @@ def _print_report(rep: Any) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    from foon.commands.common import console
+    from foon_cli.common import console
 
     t = Table(title=f"sweep {rep.sweep}")
     for col in ("goal", "method", "semantics", "n", "ok", "rate", "95% CI", "predicted", "errors"):
@@ -268,7 +268,7 @@ def diff_main(args: argparse.Namespace) -> int:
     d = diff_sweeps(args.a, args.b, alpha=args.alpha, test=args.test)
     failed = d.dropped or (args.plans_fixed and d.plans_changed)
     if args.json:
-        from foon.commands.common import print_json
+        from foon_cli.common import print_json
 
         print_json({**d.to_dict(), "plans_fixed": args.plans_fixed, "ok": not failed})
     else:
@@ -280,7 +280,7 @@ def _print_diff(d: Any, plans_fixed: bool) -> None:
     from rich.markup import escape
     from rich.table import Table
 
-    from foon.commands.common import console
+    from foon_cli.common import console
 
     t = Table(title=f"sweep diff {d.a} -> {d.b} ({d.test}, alpha {d.alpha})")
     for col in ("goal", "method", "semantics", "n", "A", "B", "change", "p", "plan", "verdict"):

@@ -19,7 +19,7 @@ import pytest
 from test_sweep_stats import hand_wilson
 
 from executor.offline.sweep import JOURNAL, Inputs, Journal, Settings, load_tables, run_sweep
-from foon.cli import main as cli
+from foon_cli.cli import main as cli
 
 GOALS = ("smoothie", "whipped cream")
 METHODS = ("h1", "optimal")
@@ -94,7 +94,7 @@ def test_ray_gives_the_same_rows(sweep: Path, tmp_path: Path) -> None:
 
 
 def _foon(*args: str) -> list[str]:
-    return [sys.executable, "-c", "import sys; from foon.cli import main; sys.exit(main())", *args]
+    return [sys.executable, "-c", "import sys; from foon_cli.cli import main; sys.exit(main())", *args]
 
 
 @pytest.mark.slow

@@ -39,6 +39,7 @@ from pathlib import Path
 from typing import Any
 
 from foon.errors import FoonError
+from foon.fs import atomic_write_bytes, current_umask, slug
 
 FORMAT = "foon-sweep"
 FORMAT_VERSION = 1
@@ -163,78 +164,49 @@ def parse_list(text: str, allowed: Sequence[str], flag: str) -> tuple[str, ...]:
     return items
 
 
-# -- the adapter to the run API (the one place that knows how a problem is loaded and a tree run) ----
+# -- the adapter to the public API (the one place that knows how a problem is loaded and a tree run) ---
 
 
 def _resolved_paths(inp: Inputs) -> dict[str, Any]:
-    """The input paths as ``foon run`` resolves them: roles -> path (``foon`` -> list of paths)."""
-    import argparse
-
-    from foon import examples
-    from foon.commands.retrieve import resolve_inputs
+    """The input paths as the ``foon`` commands resolve them: role -> path (``foon`` -> paths)."""
+    from foon.problem import resolve_inputs
 
     if inp.files and not inp.goals:
         raise FoonError("give --goals FILE (the goals to sweep) when FOON files are given", "--goals")
-    ns = argparse.Namespace(
-        files=list(inp.files),
-        kitchen=inp.kitchen,
-        motions=inp.motions,
-        utensils=inp.utensils,
-        goals=inp.goals,
-        goal=None,
+    r = resolve_inputs(
+        inp.files, kitchen=inp.kitchen, motions=inp.motions, utensils=inp.utensils, goals=inp.goals
     )
-    r = resolve_inputs(ns)
     return {
         "foon": [str(p) for p in r.files],
         "kitchen": str(r.kitchen),
         "motions": str(r.motions) if r.motions else None,
         "utensils": str(r.utensils) if r.utensils else None,
-        "goals": str(r.goals) if r.goals else str(examples.GOALS),
+        "goals": str(r.goals) if r.goals else None,
     }
 
 
-def _load_world(paths: dict[str, Any]) -> dict[str, Any]:
-    """Parse the FOON and its companions (what a run needs besides the tree)."""
-    from foon.companions import load_kitchen, load_motion_table, load_utensils
-    from foon.loading import load_foon
+def _load_problem(paths: dict[str, Any]) -> Any:
+    import foon
 
-    return {
-        "foon": load_foon(paths["foon"]),
-        "kitchen": tuple(load_kitchen(paths["kitchen"])),
-        "motions": dict(load_motion_table(paths["motions"])) if paths.get("motions") else {},
-        "utensils": load_utensils(paths["utensils"]) if paths.get("utensils") else frozenset(),
-    }
-
-
-def _digests(paths: dict[str, Any]) -> tuple[Any, ...]:
-    from foon.tasktree import InputDigest
-
-    out = [InputDigest.of("foon", p) for p in paths["foon"]]
-    for role in ("kitchen", "motions", "utensils", "goals"):
-        if paths.get(role):
-            out.append(InputDigest.of(role, paths[role]))
-    return tuple(out)
-
-
-def _retrieve(world: dict[str, Any], goal: Any, method: str, semantics: str, inputs: Sequence[Any]) -> Any:
-    from foon.retrieval import retrieve
-
-    return retrieve(
-        world["foon"],
-        goal,
-        world["kitchen"],
-        method,
-        semantics,
-        world["motions"],
-        world["utensils"],
-        inputs=tuple(inputs),
+    return foon.load_problem(
+        paths["foon"],
+        goals=paths.get("goals"),
+        kitchen=paths["kitchen"],
+        motions=paths.get("motions"),
+        utensils=paths.get("utensils"),
     )
 
 
-def _run_config(settings: Settings, seed: int) -> Any:
-    from executor.runner import RunConfig
+def _retrieve(problem: Any, goal: Any, method: str, semantics: str) -> Any:
+    import foon
 
-    return RunConfig(
+    return foon.retrieve(problem, method, semantics, goal=goal)
+
+
+def _run_config(settings: Settings, seed: int) -> Any:
+    import executor
+
+    return executor.RunConfig(
         seed=seed,
         success=settings.success,
         max_retries=settings.max_retries,
@@ -242,22 +214,32 @@ def _run_config(settings: Settings, seed: int) -> Any:
     )
 
 
-def _execute(
-    world: dict[str, Any], tree: Any, config: Any, inputs: Sequence[Any], sinks: Sequence[Any]
-) -> Any:
-    from executor.runner import derive_run_id, execute
+def _run_id(tree: Any, problem: Any, config: Any) -> str:
+    from executor.runs import make_run_id
 
-    return execute(
-        tree,
-        foon=world["foon"],
-        kitchen=world["kitchen"],
-        motions=world["motions"],
-        utensils=world["utensils"],
-        config=config,
-        sinks=sinks,
-        inputs=tuple(inputs),
-        run_id=derive_run_id(tree, inputs, config),
-    )
+    return make_run_id(tree, problem, config)
+
+
+def _execute(problem: Any, tree: Any, config: Any, sinks: Sequence[Any], run_id: str) -> Any:
+    """``executor.run`` into our own sinks as well (the per-attempt rows come from the event stream)."""
+    from executor.runs import execute_with
+
+    return execute_with(tree, problem, config, sinks, run_id)
+
+
+def versions() -> dict[str, str]:
+    """The versions a row was computed with (read from the installed distributions)."""
+    import platform
+    from importlib import metadata
+
+    out = {}
+    for dist in ("foon", "mujoco", "numpy"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            out[dist] = "unknown"
+    out["python"] = platform.python_version()
+    return out
 
 
 # -- plans ------------------------------------------------------------------------------------------
@@ -379,14 +361,16 @@ class Worker:
     actor holds one)."""
 
     def __init__(self, payload: dict[str, Any]) -> None:
-        from executor.runner import versions
+        import dataclasses
+
         from foon.tasktree import TaskTree
 
         t0 = time.perf_counter()
         self._tmp = tempfile.TemporaryDirectory(prefix="foon-sweep-")
         paths = _local_paths(payload["files"], Path(self._tmp.name))
-        self.world = _load_world(paths)
-        self.inputs = tuple(_input_digest(d) for d in payload["inputs"])
+        # the driver's digests (and paths): a copy read here must not change the runs' ids
+        inputs = tuple(_input_digest(d) for d in payload["inputs"])
+        self.problem = dataclasses.replace(_load_problem(paths), inputs=inputs)
         self.settings = Settings(**payload["settings"])
         self.out = Path(payload["out"])
         self.trees = {tuple(k): TaskTree.from_json(t) for k, t in payload["trees"]}
@@ -407,7 +391,7 @@ class Worker:
             tree = self.trees[(goal, method, semantics)]
             config = _run_config(self.settings, seed)
             if self.settings.record == "none":
-                result = _execute(self.world, tree, config, self.inputs, [sink])
+                result = _execute(self.problem, tree, config, [sink], _run_id(tree, self.problem, config))
                 run_dir = ""
             else:
                 result, run_dir = self._recorded(tree, config, sink, case)
@@ -433,17 +417,16 @@ class Worker:
 
     def _recorded(self, tree: Any, config: Any, sink: _AttemptSink, case: tuple[Any, ...]) -> tuple[Any, str]:
         from executor.record.session import RecordingSession
-        from executor.runner import derive_run_id
 
         goal, method, semantics, seed = case
-        run_id = derive_run_id(tree, self.inputs, config)
-        name = f"{_slug(goal)}-{method}-{semantics}-s{seed}"
+        run_id = _run_id(tree, self.problem, config)
+        name = f"{slug(goal)}-{method}-{semantics}-s{seed}"
         directory = self.out / RUN_DIRS / name
         session = RecordingSession(
             directory, run_id=run_id, rrd=self.settings.record == "all", mcap=True, camera=False
         )
         try:
-            result = _execute(self.world, tree, config, self.inputs, [*session.sinks, sink])
+            result = _execute(self.problem, tree, config, [*session.sinks, sink], run_id)
         except BaseException:
             session.abandon()
             raise
@@ -462,10 +445,6 @@ def describe_error(e: BaseException) -> str:
         parts = Path(f.filename).parts
         where = f" ({'/'.join(parts[-2:])}:{f.lineno} in {f.name})"
     return f"{type(e).__name__}: {e}{where}"[:2000]
-
-
-def _slug(text: str) -> str:
-    return re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "goal"
 
 
 def _input_digest(d: dict[str, str]) -> Any:
@@ -603,32 +582,11 @@ def compact(out: Path, records: Sequence[dict[str, Any]]) -> None:
             pq.write_table(table, tmp)
             with open(tmp, "rb") as f:
                 os.fsync(f.fileno())
-            os.chmod(tmp, 0o666 & ~_umask())
+            os.chmod(tmp, 0o666 & ~current_umask())
             os.replace(tmp, out / name)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Exclusive temporary file beside ``path``, fsync, rename: never a half-written file."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fchmod(f.fileno(), 0o666 & ~_umask())
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def _atomic_json(path: Path, data: Any) -> None:
@@ -795,58 +753,47 @@ def plan_sweep(
 ) -> tuple[dict[str, Any], list[Plan], list[Case], dict[str, Any]]:
     """Load the inputs, retrieve every plan once and list the cases.
 
-    Returns (paths, plans, cases, manifest inputs part)."""
-    from foon.companions import load_goals
-    from foon.goals import resolve_goal
+    Returns (paths, plans, cases, the manifest's inputs and goals)."""
+    from foon.problem import resolve_goals
 
     paths = _resolved_paths(inputs)
-    world = _load_world(paths)
-    digests = _digests(paths)
-    known = load_goals(paths["goals"])
-    if not known:
-        raise FoonError("no goals in the goals file", paths["goals"])
-    if inputs.only:
-        chosen = []
-        for spec in inputs.only:
-            found = resolve_goal(spec, world["foon"], known)
-            if not found:
-                raise FoonError(f"no goal matches {spec!r}", "--goal")
-            chosen.extend(g.obj for g in found)
-        goals = list(dict.fromkeys(chosen))
-    else:
-        goals = list(known)
+    problem = _load_problem(paths)
+    if not problem.goals and not inputs.only:
+        raise FoonError("no goals in the goals file", paths.get("goals") or "--goals")
+    found = resolve_goals(problem, inputs.only)
+    for spec in inputs.only:
+        if not resolve_goals(problem, [spec]):
+            raise FoonError(f"no goal matches {spec!r}", "--goal")
+    goals = list(dict.fromkeys(g.obj for g in found))
     keys = goal_keys(goals)
     if len(keys) * len(methods) * len(semantics) * len(seeds) > MAX_CASES:
         raise FoonError(f"more than {MAX_CASES} cases")
+    table = problem.motions or {}
     plans: list[Plan] = []
     for key, goal in zip(keys, goals, strict=True):
         for m in methods:
             for s in semantics:
-                plans.append(_plan(world, key, goal, m, s, digests, default_rate, retries))
+                plans.append(_plan(problem, table, key, goal, m, s, default_rate, retries))
     cases = [Case(p.goal, p.method, p.semantics, seed) for p in plans for seed in seeds]
-    return (
-        paths,
-        plans,
-        cases,
-        {
-            "inputs": [d.to_dict() for d in digests],
-            "goals": dict(zip(keys, [g.to_dict() for g in goals], strict=True)),
-        },
-    )
+    part = {
+        "inputs": [d.to_dict() for d in problem.inputs],
+        "goals": {k: g.to_dict() for k, g in zip(keys, goals, strict=True)},
+    }
+    return paths, plans, cases, part
 
 
 def _plan(
-    world: dict[str, Any],
+    problem: Any,
+    table: dict[str, float],
     key: str,
     goal: Any,
     method: str,
     semantics: str,
-    digests: Any,
     default_rate: float,
     retries: int,
 ) -> Plan:
     try:
-        tree = _retrieve(world, goal, method, semantics, digests)
+        tree = _retrieve(problem, goal, method, semantics)
     except FoonError:
         raise
     except Exception as e:  # a retrieval bug is a row per seed, not the end of the sweep
@@ -864,8 +811,8 @@ def _plan(
         tree=tj,
         digest=plan_digest(tj),
         length=len(tree.units),
-        predicted=predicted_success(motions, world["motions"], default_rate),
-        predicted_retries=predicted_success(motions, world["motions"], default_rate, retries + 1),
+        predicted=predicted_success(motions, table, default_rate),
+        predicted_retries=predicted_success(motions, table, default_rate, retries + 1),
         motions=motions,
     )
 
@@ -945,7 +892,7 @@ def run_sweep(
     """Run (or resume) a sweep into ``out``; see the module docstring. Ctrl-C stops dispatching, waits
     for the cases in flight, compacts and re-raises ``KeyboardInterrupt``... unless it is caught: the
     returned result says ``interrupted`` when the caller's ``progress`` raised it."""
-    from executor.runner import RunConfig, versions
+    import executor
 
     t0 = time.perf_counter()
     if backend not in BACKENDS:
@@ -958,7 +905,7 @@ def run_sweep(
         if not 0 <= s < MAX_SEEDS:
             raise FoonError(f"--seeds: {s} is not in [0, {MAX_SEEDS})", "--seeds")
     check_success_mode(settings.success)
-    default_rate = RunConfig().default_rate
+    default_rate = executor.RunConfig().default_rate
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise FoonError("--out must be a directory", str(out))
@@ -1044,7 +991,7 @@ def run_sweep(
                 finish({"row": row, "attempts": []})
         if runnable:
             payload = {
-                "files": _file_bytes(paths),
+                "files": _file_bytes({**paths, "goals": None}),  # workers get the trees, not goals
                 "inputs": part["inputs"],
                 "settings": asdict(settings),
                 "out": str(out.resolve()),
