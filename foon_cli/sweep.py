@@ -166,6 +166,8 @@ class _Bar:
         fail = f"[red]{p.failures} not succeeded[/red]" if p.failures else "0 not succeeded"
         if p.errors:
             fail += f", [bold red]{p.errors} errors[/bold red]"
+        if p.stopping:
+            fail += f" [yellow]stopping: {p.stopping} in flight (Ctrl-C: drop)"
         self.progress.update(self.task, completed=p.done, rate=rate, fail=fail)
 
 

@@ -383,7 +383,7 @@ class Worker:
     def run(self, case: tuple[str, str, str, int]) -> dict[str, Any]:
         """One case -> its journal record (a run row and its attempt rows). Never raises for the case's
         own errors: they become a row with status ``error``."""
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         goal, method, semantics, seed = case
         row: dict[str, Any] = {"goal": goal, "method": method, "semantics": semantics, "seed": seed}
         sink = _AttemptSink()
@@ -412,6 +412,7 @@ class Worker:
             row.update(status="error", reason="", error=describe_error(e))
         row["versions"] = self.versions
         row["case_wall_s"] = time.perf_counter() - t0
+        row["cpu_s"] = time.process_time() - c0  # below case_wall_s when the host is busy
         row["worker"] = f"{os.uname().nodename}:{os.getpid()}"
         return {"row": row, "attempts": sink.rows}
 
@@ -530,6 +531,7 @@ def _schemas() -> tuple[Any, Any]:
             pa.field("sim_s", pa.float64()),
             pa.field("wall_s", pa.float64()),
             pa.field("case_wall_s", pa.float64()),
+            pa.field("cpu_s", pa.float64()),
             pa.field("predicted", pa.float64()),
             pa.field("predicted_retries", pa.float64()),
             pa.field("plan_digest", pa.string()),
@@ -621,6 +623,7 @@ class LocalBackend:
         from concurrent.futures import ProcessPoolExecutor
 
         self.workers = workers
+        self.window = workers  # cases submitted at once: one each, so Ctrl-C waits for one case a worker
         self.pool = ProcessPoolExecutor(
             max_workers=workers,
             mp_context=multiprocessing.get_context("spawn"),
@@ -649,6 +652,17 @@ class LocalBackend:
                 ) from None
         return out
 
+    def cancel_queued(self) -> None:
+        for f in list(self.inflight):
+            if f.cancel():
+                del self.inflight[f]
+
+    def abandon(self) -> None:
+        """Stop the workers now (a second Ctrl-C): the cases in flight are lost."""
+        for proc in list(getattr(self.pool, "_processes", {}).values()):  # no public call before 3.14
+            proc.terminate()
+        self.inflight.clear()
+
     def close(self) -> None:
         self.pool.shutdown(wait=True, cancel_futures=True)
 
@@ -674,6 +688,7 @@ class RayBackend:
             )
         cpus = int(ray.cluster_resources().get("CPU", 1))
         self.workers = workers or max(1, cpus)
+        self.window = 2 * self.workers  # one running and one queued on each actor: no idle round trip
         actor = ray.remote(num_cpus=1)(Worker)
         ref = ray.put(payload)
         self.actors = [actor.remote(ref) for _ in range(self.workers)]
@@ -698,6 +713,12 @@ class RayBackend:
                 ) from None
         return out
 
+    def cancel_queued(self) -> None:
+        pass  # a queued actor call finishes in about a case's time: waiting is simpler than cancelling
+
+    def abandon(self) -> None:
+        self.inflight.clear()
+
     def close(self) -> None:
         for a in self.actors:
             with contextlib.suppress(Exception):
@@ -720,6 +741,7 @@ class Progress:
     errors: int
     elapsed_s: float
     last: dict[str, Any] | None = None  # the row just finished
+    stopping: int = 0  # after Ctrl-C: the cases in flight being waited for
 
 
 @dataclass(frozen=True)
@@ -734,6 +756,7 @@ class SweepResult:
     backend: str
     setup_s: float  # from the call to the first dispatched case (loading, retrieval, worker start)
     case_wall_s: float  # summed over the cases this call ran, inside the workers
+    case_cpu_s: float  # the CPU time of those, summed
     sim_wall_s: float  # summed executor wall time of those cases (their own simulation)
     counts: dict[str, int]
 
@@ -944,11 +967,11 @@ def run_sweep(
     counts: Counter[str] = Counter(r["row"]["status"] for r in prior)
     state = {"done": skipped, "errors": counts["error"], "fail": skipped - counts["succeeded"]}
     ran = 0
-    case_wall = sim_wall = 0.0
+    case_wall = sim_wall = case_cpu = 0.0
     t_dispatch = time.perf_counter()
 
     def finish(rec: dict[str, Any]) -> None:
-        nonlocal ran, case_wall, sim_wall
+        nonlocal ran, case_wall, sim_wall, case_cpu
         row = rec["row"]
         p = by_cell[(row["goal"], row["method"], row["semantics"])]
         row.update(
@@ -963,6 +986,7 @@ def run_sweep(
         counts[row["status"]] += 1
         case_wall += row.get("case_wall_s") or 0.0
         sim_wall += row.get("wall_s") or 0.0
+        case_cpu += row.get("cpu_s") or 0.0
         state["done"] += 1
         state["fail"] += row["status"] != "succeeded"
         state["errors"] += row["status"] == "error"
@@ -1005,10 +1029,9 @@ def run_sweep(
             n_workers = pool.workers
             t_dispatch = time.perf_counter()
             queue = iter(runnable)
-            window = 2 * pool.workers
             for c in queue:
                 pool.submit(c.key)
-                if len(pool.inflight) >= window:
+                if len(pool.inflight) >= pool.window:
                     break
             while pool.inflight:
                 try:
@@ -1021,8 +1044,14 @@ def run_sweep(
                     if interrupted:  # a second Ctrl-C: stop waiting for the cases in flight
                         raise
                     interrupted = True  # stop dispatching; let the cases in flight finish and be kept
+                    pool.cancel_queued()
+                    if progress:
+                        progress(_progress(state, len(cases), skipped, t0, None, len(pool.inflight)))
     except KeyboardInterrupt:
         interrupted = True
+        if pool is not None:
+            with contextlib.suppress(Exception):
+                pool.abandon()  # a second Ctrl-C: the cases in flight are lost, nothing else
     finally:
         if pool is not None:
             with contextlib.suppress(Exception):
@@ -1040,13 +1069,17 @@ def run_sweep(
         backend=backend,
         setup_s=t_dispatch - t0,
         case_wall_s=case_wall,
+        case_cpu_s=case_cpu,
         sim_wall_s=sim_wall,
         counts=dict(counts),
     )
 
 
-def _progress(state: dict[str, int], total: int, skipped: int, t0: float, row: Any) -> Progress:
+def _progress(
+    state: dict[str, int], total: int, skipped: int, t0: float, row: Any, stopping: int = 0
+) -> Progress:
     return Progress(
+        stopping=stopping,
         done=state["done"],
         total=total,
         skipped=skipped,
