@@ -17,7 +17,18 @@ a plan changed, with ``--plans-fixed``), 0 otherwise, 2 on bad input.
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
+
+from rich.markup import escape
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from executor.offline.sweep import Inputs, Settings, parse_list, parse_seeds, run_sweep
+from executor.offline.sweep_report import build_report, diff_sweeps
+from foon.errors import FoonError
+from foon.retrieval import METHODS, SEMANTICS
+from foon_cli.common import console, err_console, print_json
 
 MODES = ("report", "diff")
 
@@ -85,9 +96,6 @@ def register(sub: Any) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from executor.offline.sweep import Inputs, Settings, parse_list, parse_seeds, run_sweep
-    from foon.errors import FoonError
-    from foon.retrieval import METHODS, SEMANTICS
 
     if not args.out:
         raise FoonError("give --out DIR (the sweep directory; the same DIR resumes)", "--out")
@@ -119,8 +127,6 @@ def main(args: argparse.Namespace) -> int:
             progress=bar.update,
         )
     if args.json:
-        from foon_cli.common import print_json
-
         print_json(res.to_dict())
     else:
         _print_result(res)
@@ -133,9 +139,6 @@ class _Bar:
     """Rich progress: cases done, cases/min, ETA, failures and errors so far."""
 
     def __init__(self, quiet: bool) -> None:
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
-
-        from foon_cli.common import err_console
 
         self.progress = Progress(
             TextColumn("sweep"),
@@ -172,9 +175,6 @@ class _Bar:
 
 
 def _print_result(res: Any) -> None:
-    from rich.markup import escape
-
-    from foon_cli.common import console
 
     counts = ", ".join(f"{k} {v}" for k, v in sorted(res.counts.items())) or "nothing run"
     head = "[yellow]interrupted[/yellow]" if res.interrupted else "[green]done[/green]"
@@ -192,14 +192,9 @@ def _print_result(res: Any) -> None:
 
 
 def report_main(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
-    from executor.offline.sweep_report import build_report
 
     rep = build_report(args.dir, Path(args.out) if args.out else None)
     if args.json:
-        from foon_cli.common import print_json
-
         print_json(rep.to_dict())
     else:
         _print_report(rep)
@@ -207,10 +202,6 @@ def report_main(args: argparse.Namespace) -> int:
 
 
 def _print_report(rep: Any) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-
-    from foon_cli.common import console
 
     t = Table(title=f"sweep {rep.sweep}")
     for col in ("goal", "method", "semantics", "n", "ok", "rate", "95% CI", "predicted", "errors"):
@@ -265,13 +256,10 @@ def _pct(x: float | None) -> str:
 
 
 def diff_main(args: argparse.Namespace) -> int:
-    from executor.offline.sweep_report import diff_sweeps
 
     d = diff_sweeps(args.a, args.b, alpha=args.alpha, test=args.test)
     failed = d.dropped or (args.plans_fixed and d.plans_changed)
     if args.json:
-        from foon_cli.common import print_json
-
         print_json({**d.to_dict(), "plans_fixed": args.plans_fixed, "ok": not failed})
     else:
         _print_diff(d, args.plans_fixed)
@@ -279,10 +267,6 @@ def diff_main(args: argparse.Namespace) -> int:
 
 
 def _print_diff(d: Any, plans_fixed: bool) -> None:
-    from rich.markup import escape
-    from rich.table import Table
-
-    from foon_cli.common import console
 
     t = Table(title=f"sweep diff {d.a} -> {d.b} ({d.test}, alpha {d.alpha})")
     for col in ("goal", "method", "semantics", "n", "A", "B", "change", "p", "plan", "verdict"):

@@ -26,20 +26,37 @@ plans; a DIR started with other inputs or settings is refused.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import hashlib
 import json
+import multiprocessing
 import os
+import platform
 import re
+import signal
 import tempfile
 import time
+import traceback
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+import executor
+import foon
+from executor import success
 from foon.errors import FoonError
 from foon.fs import atomic_write_bytes, current_umask, slug
+from foon.model import motion_base
+from foon.problem import resolve_goals, resolve_inputs
+from foon.tasktree import InputDigest, TaskTree
 
 FORMAT = "foon-sweep"
 FORMAT_VERSION = 1
@@ -169,7 +186,6 @@ def parse_list(text: str, allowed: Sequence[str], flag: str) -> tuple[str, ...]:
 
 def _resolved_paths(inp: Inputs) -> dict[str, Any]:
     """The input paths as the ``foon`` commands resolve them: role -> path (``foon`` -> paths)."""
-    from foon.problem import resolve_inputs
 
     if inp.files and not inp.goals:
         raise FoonError("give --goals FILE (the goals to sweep) when FOON files are given", "--goals")
@@ -186,8 +202,6 @@ def _resolved_paths(inp: Inputs) -> dict[str, Any]:
 
 
 def _load_problem(paths: dict[str, Any]) -> Any:
-    import foon
-
     return foon.load_problem(
         paths["foon"],
         goals=paths.get("goals"),
@@ -198,14 +212,10 @@ def _load_problem(paths: dict[str, Any]) -> Any:
 
 
 def _retrieve(problem: Any, goal: Any, method: str, semantics: str) -> Any:
-    import foon
-
     return foon.retrieve(problem, method, semantics, goal=goal)
 
 
 def _run_config(settings: Settings, seed: int) -> Any:
-    import executor
-
     return executor.RunConfig(
         seed=seed,
         success=settings.success,
@@ -215,22 +225,20 @@ def _run_config(settings: Settings, seed: int) -> Any:
 
 
 def _run_id(tree: Any, problem: Any, config: Any) -> str:
-    from executor.runs import make_run_id
+    from executor.runs import make_run_id  # the simulator: imported by workers, not by report/diff
 
     return make_run_id(tree, problem, config)
 
 
 def _execute(problem: Any, tree: Any, config: Any, sinks: Sequence[Any], run_id: str) -> Any:
     """``executor.run`` into our own sinks as well (the per-attempt rows come from the event stream)."""
-    from executor.runs import execute_with
+    from executor.runs import execute_with  # the simulator: imported by workers, not by report/diff
 
     return execute_with(tree, problem, config, sinks, run_id)
 
 
 def versions() -> dict[str, str]:
     """The versions a row was computed with (read from the installed distributions)."""
-    import platform
-    from importlib import metadata
 
     out = {}
     for dist in ("foon", "mujoco", "numpy"):
@@ -260,8 +268,6 @@ def predicted_success(
 ) -> float:
     """The product of the motions' table rates (``default_rate`` for a motion not in the table); with
     ``attempts`` > 1, of each motion's chance to succeed within that many attempts."""
-    from foon.model import motion_base
-
     p = 1.0
     for m in motions:
         r = float(table.get(motion_base(m), default_rate))
@@ -361,10 +367,6 @@ class Worker:
     actor holds one)."""
 
     def __init__(self, payload: dict[str, Any]) -> None:
-        import dataclasses
-
-        from foon.tasktree import TaskTree
-
         t0 = time.perf_counter()
         self._tmp = tempfile.TemporaryDirectory(prefix="foon-sweep-")
         paths = _local_paths(payload["files"], Path(self._tmp.name))
@@ -417,7 +419,7 @@ class Worker:
         return {"row": row, "attempts": sink.rows}
 
     def _recorded(self, tree: Any, config: Any, sink: _AttemptSink, case: tuple[Any, ...]) -> tuple[Any, str]:
-        from executor.record.session import RecordingSession
+        from executor.record.session import RecordingSession  # only with --record (Rerun, MCAP sinks)
 
         goal, method, semantics, seed = case
         run_id = _run_id(tree, self.problem, config)
@@ -437,8 +439,6 @@ class Worker:
 
 def describe_error(e: BaseException) -> str:
     """``Type: message (file:line in function)`` of the innermost frame, bounded to 2,000 characters."""
-    import traceback
-
     where = ""
     frames = traceback.extract_tb(e.__traceback__)
     if frames:
@@ -449,8 +449,6 @@ def describe_error(e: BaseException) -> str:
 
 
 def _input_digest(d: dict[str, str]) -> Any:
-    from foon.tasktree import InputDigest
-
     return InputDigest(d["role"], d["path"], d["sha256"])
 
 
@@ -511,8 +509,6 @@ class Journal:
 
 
 def _schemas() -> tuple[Any, Any]:
-    import pyarrow as pa
-
     keys = [
         pa.field("goal", pa.string()),
         pa.field("method", pa.string()),
@@ -565,9 +561,6 @@ def _schemas() -> tuple[Any, Any]:
 
 def compact(out: Path, records: Sequence[dict[str, Any]]) -> None:
     """Write ``runs.parquet`` and ``attempts.parquet`` from the journal records (each atomically)."""
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
     runs_schema, att_schema = _schemas()
     order = sorted(records, key=lambda r: tuple(r["row"][k] for k in KEY))
     run_rows = [{f.name: r["row"].get(f.name) for f in runs_schema} for r in order]
@@ -601,8 +594,6 @@ _WORKER: Worker | None = None
 
 
 def _pool_init(payload: dict[str, Any]) -> None:
-    import signal
-
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the driver handles Ctrl-C and drains the pool
     global _WORKER
     _WORKER = Worker(payload)
@@ -619,9 +610,6 @@ class LocalBackend:
     name = "local"
 
     def __init__(self, payload: dict[str, Any], workers: int) -> None:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
-
         self.workers = workers
         self.window = workers  # cases submitted at once: one each, so Ctrl-C waits for one case a worker
         self.pool = ProcessPoolExecutor(
@@ -636,9 +624,6 @@ class LocalBackend:
         self.inflight[self.pool.submit(_pool_run, case)] = case
 
     def next_done(self) -> list[dict[str, Any]]:
-        from concurrent.futures import FIRST_COMPLETED, wait
-        from concurrent.futures.process import BrokenProcessPool
-
         done, _ = wait(list(self.inflight), return_when=FIRST_COMPLETED)
         out = []
         for f in done:
@@ -777,8 +762,6 @@ def plan_sweep(
     """Load the inputs, retrieve every plan once and list the cases.
 
     Returns (paths, plans, cases, the manifest's inputs and goals)."""
-    from foon.problem import resolve_goals
-
     paths = _resolved_paths(inputs)
     problem = _load_problem(paths)
     if not problem.goals and not inputs.only:
@@ -876,8 +859,6 @@ def _first_difference(a: Any, b: Any) -> str:
 
 def check_success_mode(mode: str) -> None:
     """A success mode this version's run loop knows (checked before anything runs)."""
-    from executor import success
-
     known = getattr(success, "MODES", SUCCESS_MODES)
     if mode not in known:
         raise FoonError(
@@ -915,8 +896,6 @@ def run_sweep(
     """Run (or resume) a sweep into ``out``; see the module docstring. Ctrl-C stops dispatching, waits
     for the cases in flight, compacts and re-raises ``KeyboardInterrupt``... unless it is caught: the
     returned result says ``interrupted`` when the caller's ``progress`` raised it."""
-    import executor
-
     t0 = time.perf_counter()
     if backend not in BACKENDS:
         raise FoonError(f"--backend: unknown {backend!r} (choose from {', '.join(BACKENDS)})")
@@ -1108,8 +1087,6 @@ def load_tables(out: str | Path) -> tuple[Any, Any, dict[str, Any]]:
     """``(runs, attempts, manifest)`` of a sweep directory as pyarrow tables. When the journal holds
     more cases than ``runs.parquet`` (a sweep killed before compacting), the tables are rebuilt from it
     first."""
-    import pyarrow.parquet as pq
-
     out = Path(out)
     manifest = read_manifest(out)
     runs_path = out / RUNS

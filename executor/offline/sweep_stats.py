@@ -25,7 +25,7 @@ class Interval:
 
 def wilson(successes: int, n: int, confidence: float = 0.95) -> Interval:
     """Wilson score interval of ``successes`` / ``n`` (NaN bounds when ``n`` is 0)."""
-    from scipy.stats import binomtest
+    from scipy.stats import binomtest  # heavy (about 1 s of imports): loaded by the report alone
 
     if n == 0:
         return Interval(math.nan, math.nan)
@@ -37,7 +37,7 @@ def wilson(successes: int, n: int, confidence: float = 0.95) -> Interval:
 
 def mcnemar_exact(a_only: int, b_only: int) -> float:
     """Two-sided exact McNemar p-value from the discordant pair counts (1.0 when there are none)."""
-    from scipy.stats import binomtest
+    from scipy.stats import binomtest  # heavy (about 1 s of imports): loaded by the report alone
 
     n = a_only + b_only
     if n == 0:
@@ -48,7 +48,7 @@ def mcnemar_exact(a_only: int, b_only: int) -> float:
 def two_rates(k_a: int, n_a: int, k_b: int, n_b: int, test: str = "fisher") -> float:
     """Two-sided p-value that ``k_a / n_a`` and ``k_b / n_b`` are the same rate (1.0 if a side is
     empty or the rows are identical)."""
-    from scipy.stats import barnard_exact, fisher_exact
+    from scipy.stats import barnard_exact, fisher_exact  # heavy: loaded by the report alone
 
     if test not in TESTS:
         raise ValueError(f"unknown test {test!r} (expected one of {', '.join(TESTS)})")
