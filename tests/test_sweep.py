@@ -261,3 +261,15 @@ def test_course_sweep(course_dir: Path, tmp_path: Path) -> None:
         assert r["status"] in ("succeeded", "failed", "aborted", "unreachable", "error")
         assert bool(r["error"]) == (r["status"] == "error")
         assert r["status"] != "unreachable" or r["reason"]
+
+
+def test_recorded_cases_have_their_run_directory(sweep: Path, tmp_path: Path) -> None:
+    out = tmp_path / "rec"
+    run_sweep(small(GOALS[:1]), out, methods=("h1",), seeds=(1,), workers=1, settings=Settings(record="mcap"))
+    (row,) = pq.read_table(out / "runs.parquet").to_pylist()
+    run_dir = out / row["run_dir"]
+    assert {p.name for p in run_dir.iterdir()} >= {"run.mcap", "summary.json", "task_tree.json"}
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert (summary["run_id"], summary["status"]) == (row["run_id"], row["status"])
+    want = [r for r in rows(sweep) if (r["goal"], r["method"], r["seed"]) == (GOALS[0], "h1", 1)]
+    assert [{k: row[k] for k in SAME}] == want  # recording changes nothing in the outcome

@@ -330,7 +330,7 @@ def _plot_motions(motions: list[dict[str, Any]]) -> Any:
     ax.invert_yaxis()
     ax.set_xlabel("success rate per attempt")
     ax.set_title("Per motion: simulated vs table rate")
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncols=2, frameon=False)
     ax.grid(axis="x", alpha=0.3)
     return fig
 
@@ -399,7 +399,15 @@ def markdown(rep: Report, images: dict[str, str]) -> str:
                 f"| {m['motion']} | {m['attempts']} | {_pct(m['rate'])} | {_pct(m['ci_low'])} – "
                 f"{_pct(m['ci_high'])} | {_pct(m['table_rate'])} | {_pct(m['physical_rate'])} |"
             )
-        lines += ["", f"![per motion]({images['motions']})", ""]
+        lines += [
+            "",
+            "The intervals treat attempts as independent. They are not quite: a draw depends on the seed, "
+            "the FU's position and the attempt only, so runs of the same seed by different methods share "
+            "draws; read these intervals as optimistic.",
+            "",
+            f"![per motion]({images['motions']})",
+            "",
+        ]
     return "\n".join(lines)
 
 
