@@ -273,3 +273,18 @@ def test_recorded_cases_have_their_run_directory(sweep: Path, tmp_path: Path) ->
     assert (summary["run_id"], summary["status"]) == (row["run_id"], row["status"])
     want = [r for r in rows(sweep) if (r["goal"], r["method"], r["seed"]) == (GOALS[0], "h1", 1)]
     assert [{k: row[k] for k in SAME}] == want  # recording changes nothing in the outcome
+
+
+def test_one_sweep_at_a_time_per_directory(sweep: Path, tmp_path: Path) -> None:
+    from executor.offline.sweep import _lock
+    from foon.errors import FoonError
+
+    copy = tmp_path / "copy"
+    shutil.copytree(sweep, copy)
+    fd = _lock(copy)  # as a running sweep holds it
+    try:
+        with pytest.raises(FoonError, match="another foon sweep"):
+            run_sweep(small(), copy, methods=METHODS, seeds=SEEDS)
+    finally:
+        os.close(fd)
+    assert run_sweep(small(), copy, methods=METHODS, seeds=SEEDS).skipped == 24

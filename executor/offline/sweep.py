@@ -27,7 +27,9 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import fcntl
 import hashlib
+import importlib.util
 import json
 import multiprocessing
 import os
@@ -62,6 +64,7 @@ FORMAT = "foon-sweep"
 FORMAT_VERSION = 1
 MANIFEST = "sweep.json"
 JOURNAL = "journal.jsonl"
+LOCK = ".lock"
 RUNS = "runs.parquet"
 ATTEMPTS = "attempts.parquet"
 RUN_DIRS = "runs"  # recorded runs (``record`` other than "none")
@@ -462,14 +465,17 @@ class Journal:
         self.path = path
         self.fd: int | None = None
 
-    def read(self) -> list[dict[str, Any]]:
+    def read(self, repair: bool = False) -> list[dict[str, Any]]:
         """Every complete record, the first of each case only. A torn last line (the writer was killed
-        mid-write) is cut off the file so the next append starts on a fresh line."""
+        mid-write) is ignored; with ``repair`` (the writer, holding the lock) it is cut off the file so
+        the next append starts on a fresh line."""
         if not self.path.exists():
             return []
         data = self.path.read_bytes()
         end = data.rfind(b"\n") + 1
-        if end < len(data):
+        if end < len(data) and not repair:
+            data = data[:end]
+        elif end < len(data):
             with open(self.path, "r+b") as f:
                 f.truncate(end)
                 os.fsync(f.fileno())
@@ -857,6 +863,17 @@ def _first_difference(a: Any, b: Any) -> str:
     return f"{a!r} then, {b!r} now"
 
 
+def _lock(out: Path) -> int:
+    """An exclusive lock on ``DIR/.lock`` for the sweep's lifetime: one writer per journal."""
+    fd = os.open(out / LOCK, os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise FoonError("another foon sweep is running into this directory", str(out)) from None
+    return fd
+
+
 def check_success_mode(mode: str) -> None:
     """A success mode this version's run loop knows (checked before anything runs)."""
     known = getattr(success, "MODES", SUCCESS_MODES)
@@ -893,12 +910,15 @@ def run_sweep(
     address: str | None = None,
     progress: Callable[[Progress], None] | None = None,
 ) -> SweepResult:
-    """Run (or resume) a sweep into ``out``; see the module docstring. Ctrl-C stops dispatching, waits
-    for the cases in flight, compacts and re-raises ``KeyboardInterrupt``... unless it is caught: the
-    returned result says ``interrupted`` when the caller's ``progress`` raised it."""
+    """Run (or resume) a sweep into ``out``; see the module docstring. ``progress`` is called once at the
+    start and after each finished case. Ctrl-C (``KeyboardInterrupt``) stops dispatching and waits for
+    the cases in flight (a second one drops them); the journal is compacted and the result says
+    ``interrupted``. Bad input raises :class:`FoonError` before anything is written."""
     t0 = time.perf_counter()
     if backend not in BACKENDS:
         raise FoonError(f"--backend: unknown {backend!r} (choose from {', '.join(BACKENDS)})")
+    if backend == "ray" and importlib.util.find_spec("ray") is None:
+        raise FoonError("--backend ray needs Ray: pip install 'foon[ray]'", "--backend")
     if workers is not None and workers < 1:
         raise FoonError("--workers must be 1 or more")
     if not seeds:
@@ -933,8 +953,9 @@ def run_sweep(
     if (out / MANIFEST).exists():
         _check_manifest(read_manifest(out), manifest, out)
     out.mkdir(parents=True, exist_ok=True)
+    lock = _lock(out)
     journal = Journal(out / JOURNAL)
-    records = journal.read()
+    records = journal.read(repair=True)
     finished = {tuple(r["row"][k] for k in KEY) for r in records}
     _atomic_json(out / MANIFEST, manifest)
 
@@ -1036,7 +1057,10 @@ def run_sweep(
             with contextlib.suppress(Exception):
                 pool.close()
         journal.close()
-        compact(out, records)  # every case the journal holds, this command's and earlier ones'
+        try:
+            compact(out, records)  # every case the journal holds, this command's and earlier ones'
+        finally:
+            os.close(lock)  # releases the lock
     return SweepResult(
         out=out,
         total=len(cases),
