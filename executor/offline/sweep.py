@@ -663,7 +663,7 @@ class RayBackend:
 
     name = "ray"
 
-    def __init__(self, payload: dict[str, Any], workers: int | None, address: str | None) -> None:
+    def __init__(self, payload: dict[str, Any], workers: int | None, address: str | None, most: int) -> None:
         try:
             import ray  # optional extra: pip install 'foon[ray]'
         except ImportError:
@@ -678,7 +678,7 @@ class RayBackend:
                 configure_logging=False,
             )
         cpus = int(ray.cluster_resources().get("CPU", 1))
-        self.workers = workers or max(1, cpus)
+        self.workers = min(workers or max(1, cpus), most)
         self.window = 2 * self.workers  # one running and one queued on each actor: no idle round trip
         actor = ray.remote(num_cpus=1)(Worker)
         ref = ray.put(payload)
@@ -1025,7 +1025,7 @@ def run_sweep(
             if backend == "local":
                 pool = LocalBackend(payload, min(want, len(runnable)))
             else:
-                pool = RayBackend(payload, workers and min(workers, len(runnable)), address)
+                pool = RayBackend(payload, workers, address, most=len(runnable))
             n_workers = pool.workers
             t_dispatch = time.perf_counter()
             queue = iter(runnable)
