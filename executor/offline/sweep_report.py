@@ -124,7 +124,7 @@ def motion_stats(attempts: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
                 "rate": k / n,
                 "ci_low": ci.low,
                 "ci_high": ci.high,
-                "table_rate": _mean([a["rate"] for a in at]),
+                "table_rate": round(_mean([a["rate"] for a in at]) or 0.0, 9),
                 "physical_rate": sum(bool(a["physical_ok"]) for a in at) / n,
             }
         )
