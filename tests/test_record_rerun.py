@@ -126,9 +126,29 @@ def test_state_lines_lanes_timing_and_run_summary(recorded) -> None:
     assert current == [x for e in starts for x in (f"{e.index}: {e.motion}", "")]  # "" resets the lane
 
 
-def test_blueprint_is_stored(recorded) -> None:
+def blueprint_views(path: Path) -> dict[str, tuple[str, str]]:
+    """The stored blueprint's views: display name -> (view class, space origin)."""
+    reader = RrdReader(path)
+    (bp,) = reader.blueprints()
+    views = {}
+    for chunk in reader.stream(store=bp).to_chunks():
+        rb = chunk.to_record_batch()
+        if "ViewBlueprint:display_name" in rb.schema.names:
+            (name,) = rb.column("ViewBlueprint:display_name").to_pylist()[0]
+            (cls,) = rb.column("ViewBlueprint:class_identifier").to_pylist()[0]
+            (origin,) = rb.column("ViewBlueprint:space_origin").to_pylist()[0]
+            views[name] = (cls, origin)
+    return views
+
+
+def test_blueprint_is_stored_with_every_view(recorded) -> None:
     path, _ = recorded
-    assert RrdReader(path).blueprints()
+    views = blueprint_views(path)
+    assert views["Scene"] == ("3D", "/scene")
+    assert views["Task tree"] == ("Graph", "/task_tree/graph")
+    assert views["Plan"][0] == "TextDocument" and views["Log"][0] == "TextLog"
+    assert views["States"][0] == "StateTimeline"
+    assert sum(cls == "BarChart" for cls, _ in views.values()) == 1  # sim seconds per FU
 
 
 def test_same_seed_compares_equal_unordered(tmp_path: Path) -> None:

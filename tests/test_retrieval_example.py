@@ -61,10 +61,14 @@ def test_every_method_on_the_example(planner: Planner, label: str) -> None:
         assert t.check.ok is ok, (method, semantics, t.check.message)
 
 
-def test_the_example_separates_the_methods() -> None:
-    """Across the three goals every pair of strict methods returns different trees somewhere."""
+def test_the_example_separates_the_methods(planner: Planner) -> None:
+    """Across the three goals every pair of strict methods retrieves different trees somewhere."""
+    goals = load_goals(examples.GOALS)
+    trees = {
+        m: [planner.retrieve(g, m, "strict").units for g in goals] for m in ("ids", "h1", "h2", "optimal")
+    }
     for a, b in [("ids", "h1"), ("h1", "h2"), ("ids", "h2"), ("h1", "optimal"), ("ids", "optimal")]:
-        assert any(EXPECTED[g][(a, "strict")] != EXPECTED[g][(b, "strict")] for g in EXPECTED), (a, b)
+        assert trees[a] != trees[b], (a, b)
 
 
 def test_optimal_scores_on_the_example(planner: Planner) -> None:
