@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from executor.offline.sweep import Inputs, Settings, parse_seeds, run_sweep
+from executor.sweep import Inputs, Settings, parse_seeds, run_sweep
 
 METHODS = ("h1", "h2", "optimal")
 

@@ -24,8 +24,7 @@ from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from executor.offline.sweep import Inputs, Settings, parse_list, parse_seeds, run_sweep
-from executor.offline.sweep_report import build_report, diff_sweeps
+from executor.sweep import Inputs, Settings, build_report, diff_sweeps, parse_list, parse_seeds, run_sweep
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
 from foon_cli.common import console, err_console, print_json

@@ -18,7 +18,7 @@ import pyarrow.parquet as pq
 import pytest
 from test_sweep_stats import hand_wilson
 
-from executor.offline.sweep import JOURNAL, Inputs, Journal, Settings, load_tables, run_sweep
+from executor.sweep import JOURNAL, Inputs, Journal, Settings, load_tables, run_sweep
 from foon_cli.cli import main as cli
 
 GOALS = ("smoothie", "whipped cream")
@@ -240,7 +240,7 @@ def test_course_sweep(course_dir: Path, tmp_path: Path) -> None:
         utensils=str(course_dir / "utensils.txt"),
         goals=str(course_dir / "goal_nodes.json"),
     )
-    from executor.offline.sweep import plan_sweep
+    from executor.sweep import plan_sweep
 
     _, plans, _, _ = plan_sweep(inputs, ("h2",), ("strict",), (0,), 0.5)
     assert len(plans) == len(goals)
@@ -276,12 +276,12 @@ def test_recorded_cases_have_their_run_directory(sweep: Path, tmp_path: Path) ->
 
 
 def test_one_sweep_at_a_time_per_directory(sweep: Path, tmp_path: Path) -> None:
-    from executor.offline.sweep import _lock
+    from executor.sweep.engine import lock_directory
     from foon.errors import FoonError
 
     copy = tmp_path / "copy"
     shutil.copytree(sweep, copy)
-    fd = _lock(copy)  # as a running sweep holds it
+    fd = lock_directory(copy)  # as a running sweep holds it
     try:
         with pytest.raises(FoonError, match="another foon sweep"):
             run_sweep(small(), copy, methods=METHODS, seeds=SEEDS)

@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from executor.offline.sweep import parse_seeds, predicted_success
-from executor.offline.sweep_stats import mcnemar_exact, two_rates, wilson
+from executor.sweep import parse_seeds, predicted_success
+from executor.sweep.stats import mcnemar_exact, two_rates, wilson
 from foon.errors import FoonError
 
 Z = 1.959963984540054  # the 97.5 % normal quantile

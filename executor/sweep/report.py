@@ -17,9 +17,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from executor.offline.sweep import atomic_write_bytes, load_tables
-from executor.offline.sweep_stats import mcnemar_exact, two_rates, wilson
+from executor.sweep.results import load_tables
+from executor.sweep.stats import mcnemar_exact, two_rates, wilson
 from foon.errors import FoonError
+from foon.fs import atomic_write_bytes
 
 REPORT_DIR = "report"
 PLOTS = {

@@ -1,0 +1,427 @@
+"""The sweep itself: plan the cases, skip the finished ones, run the rest, record, compact.
+
+See :mod:`executor.sweep` for what a sweep is and how its results are kept."""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import importlib.util
+import json
+import os
+import time
+from collections import Counter
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import executor
+from executor import success
+from executor.sweep.backends import LocalBackend, RayBackend
+from executor.sweep.results import Journal, atomic_json, compact, read_manifest
+from executor.sweep.spec import (
+    BACKENDS,
+    FORMAT,
+    FORMAT_VERSION,
+    JOURNAL,
+    KEY,
+    LOCK,
+    MANIFEST,
+    MAX_CASES,
+    MAX_SEEDS,
+    SUCCESS_MODES,
+    Case,
+    Inputs,
+    Plan,
+    Settings,
+)
+from executor.sweep.worker import (
+    describe_error,
+    file_bytes,
+    goal_keys,
+    load_problem,
+    plan_digest,
+    predicted_success,
+    resolved_paths,
+    retrieve,
+    versions,
+)
+from foon.errors import FoonError
+from foon.problem import resolve_goals
+
+# -- the sweep --------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Progress:
+    """What the driver reports after each finished case (and once at the start)."""
+
+    done: int  # cases finished, this run and earlier ones
+    total: int
+    skipped: int  # finished before this run (resumed)
+    failures: int  # finished cases that did not succeed (errors included)
+    errors: int
+    elapsed_s: float
+    last: dict[str, Any] | None = None  # the row just finished
+    stopping: int = 0  # after Ctrl-C: the cases in flight being waited for
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    out: Path
+    total: int
+    ran: int  # cases run by this call
+    skipped: int
+    interrupted: bool
+    wall_s: float
+    workers: int
+    backend: str
+    setup_s: float  # from the call to the first dispatched case (loading, retrieval, worker start)
+    case_wall_s: float  # summed over the cases this call ran, inside the workers
+    case_cpu_s: float  # the CPU time of those, summed
+    sim_wall_s: float  # summed executor wall time of those cases (their own simulation)
+    counts: dict[str, int]
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["out"] = str(self.out)
+        return d
+
+
+def plan_sweep(
+    inputs: Inputs,
+    methods: Sequence[str],
+    semantics: Sequence[str],
+    seeds: Sequence[int],
+    default_rate: float,
+    retries: int = 2,
+) -> tuple[dict[str, Any], list[Plan], list[Case], dict[str, Any]]:
+    """Load the inputs, retrieve every plan once and list the cases.
+
+    Returns (paths, plans, cases, the manifest's inputs and goals)."""
+    paths = resolved_paths(inputs)
+    problem = load_problem(paths)
+    if not problem.goals and not inputs.only:
+        raise FoonError("no goals in the goals file", paths.get("goals") or "--goals")
+    found = resolve_goals(problem, inputs.only)
+    for spec in inputs.only:
+        if not resolve_goals(problem, [spec]):
+            raise FoonError(f"no goal matches {spec!r}", "--goal")
+    goals = list(dict.fromkeys(g.obj for g in found))
+    keys = goal_keys(goals)
+    if len(keys) * len(methods) * len(semantics) * len(seeds) > MAX_CASES:
+        raise FoonError(f"more than {MAX_CASES} cases")
+    table = problem.motions or {}
+    plans: list[Plan] = []
+    for key, goal in zip(keys, goals, strict=True):
+        for m in methods:
+            for s in semantics:
+                plans.append(_plan(problem, table, key, goal, m, s, default_rate, retries))
+    cases = [Case(p.goal, p.method, p.semantics, seed) for p in plans for seed in seeds]
+    part = {
+        "inputs": [d.to_dict() for d in problem.inputs],
+        "goals": {k: g.to_dict() for k, g in zip(keys, goals, strict=True)},
+    }
+    return paths, plans, cases, part
+
+
+def _plan(
+    problem: Any,
+    table: dict[str, float],
+    key: str,
+    goal: Any,
+    method: str,
+    semantics: str,
+    default_rate: float,
+    retries: int,
+) -> Plan:
+    try:
+        tree = retrieve(problem, goal, method, semantics)
+    except FoonError:
+        raise
+    except Exception as e:  # a retrieval bug is a row per seed, not the end of the sweep
+        return Plan(key, method, semantics, "error", reason=describe_error(e))
+    if not tree.executable or not tree.units:
+        reason = tree.check.message if not tree.executable else "no FU makes the goal (already present?)"
+        return Plan(key, method, semantics, "unreachable", reason=reason)
+    tj = tree.to_json()
+    motions = tuple(u.motion.name for u in tree.units)
+    return Plan(
+        key,
+        method,
+        semantics,
+        "ok",
+        tree=tj,
+        digest=plan_digest(tj),
+        length=len(tree.units),
+        predicted=predicted_success(motions, table, default_rate),
+        predicted_retries=predicted_success(motions, table, default_rate, retries + 1),
+        motions=motions,
+    )
+
+
+def _check_manifest(old: dict[str, Any], new: dict[str, Any], out: Path) -> None:
+    if old.get("format") != FORMAT:
+        raise FoonError(f"not a sweep manifest (format {old.get('format')!r})", str(out / MANIFEST))
+    for part in ("inputs", "settings"):
+        if old.get(part) != new[part]:
+            raise FoonError(
+                f"{out} holds a sweep with other {part} ({_first_difference(old.get(part), new[part])}); "
+                "give another --out",
+                str(out / MANIFEST),
+            )
+    before = {(p["goal"], p["method"], p["semantics"]): p["digest"] for p in old.get("plans", [])}
+    for p in new["plans"]:
+        k = (p["goal"], p["method"], p["semantics"])
+        if k in before and before[k] != p["digest"]:
+            raise FoonError(
+                f"the plan of {' / '.join(k)} changed since {out} was started (digest {before[k]} -> "
+                f"{p['digest']}); give another --out",
+                str(out / MANIFEST),
+            )
+
+
+def _first_difference(a: Any, b: Any) -> str:
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in sorted(set(a) | set(b)):
+            if a.get(k) != b.get(k):
+                return f"{k}: {a.get(k)!r} then, {b.get(k)!r} now"
+    if isinstance(a, list) and isinstance(b, list):
+        for x, y in zip(a, b, strict=False):
+            if x != y:
+                return f"{x} then, {y} now"
+        return f"{len(a)} entries then, {len(b)} now"
+    return f"{a!r} then, {b!r} now"
+
+
+def lock_directory(out: Path) -> int:
+    """An exclusive lock on ``DIR/.lock`` for the sweep's lifetime: one writer per journal."""
+    fd = os.open(out / LOCK, os.O_RDWR | os.O_CREAT, 0o666)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise FoonError("another foon sweep is running into this directory", str(out)) from None
+    return fd
+
+
+def check_success_mode(mode: str) -> None:
+    """A success mode this version's run loop knows (checked before anything runs)."""
+    known = getattr(success, "MODES", SUCCESS_MODES)
+    if mode not in known:
+        raise FoonError(
+            f"--success {mode}: this version's success model does not have it (it has {', '.join(known)})",
+            "--success",
+        )
+
+
+def run_sweep(
+    inputs: Inputs,
+    out: str | Path,
+    *,
+    methods: Sequence[str] = ("h1", "h2", "optimal"),
+    semantics: Sequence[str] = ("strict",),
+    seeds: Sequence[int] = tuple(range(50)),
+    settings: Settings | None = None,
+    backend: str = "local",
+    workers: int | None = None,
+    address: str | None = None,
+    progress: Callable[[Progress], None] | None = None,
+) -> SweepResult:
+    """Run (or resume) a sweep into ``out``; see the module docstring. ``progress`` is called once at the
+    start and after each finished case. Ctrl-C (``KeyboardInterrupt``) stops dispatching and waits for
+    the cases in flight (a second one drops them); the journal is compacted and the result says
+    ``interrupted``. Bad input raises :class:`FoonError` before anything is written."""
+    t0 = time.perf_counter()
+    if backend not in BACKENDS:
+        raise FoonError(f"--backend: unknown {backend!r} (choose from {', '.join(BACKENDS)})")
+    if backend == "ray" and importlib.util.find_spec("ray") is None:
+        raise FoonError("--backend ray needs Ray: pip install 'foon[ray]'", "--backend")
+    if workers is not None and workers < 1:
+        raise FoonError("--workers must be 1 or more")
+    if not seeds:
+        raise FoonError("--seeds: no seeds", "--seeds")
+    for s in seeds:
+        if not 0 <= s < MAX_SEEDS:
+            raise FoonError(f"--seeds: {s} is not in [0, {MAX_SEEDS})", "--seeds")
+    settings = settings if settings is not None else Settings()
+    check_success_mode(settings.success)
+    default_rate = executor.RunConfig().default_rate
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise FoonError("--out must be a directory", str(out))
+    paths, plans, cases, part = plan_sweep(
+        inputs, methods, semantics, seeds, default_rate, settings.max_retries
+    )
+    manifest = {
+        "format": FORMAT,
+        "version": FORMAT_VERSION,
+        "inputs": part["inputs"],
+        "settings": {**asdict(settings), "default_rate": default_rate},
+        "axes": {
+            "goals": list(part["goals"]),
+            "methods": list(methods),
+            "semantics": list(semantics),
+            "seeds": _ranges(seeds),
+        },
+        "goals": part["goals"],
+        "plans": [p.to_manifest() for p in plans],
+        "cases": len(cases),
+        "versions": versions(),
+    }
+    if (out / MANIFEST).exists():
+        _check_manifest(read_manifest(out), manifest, out)
+    out.mkdir(parents=True, exist_ok=True)
+    lock = lock_directory(out)
+    journal = Journal(out / JOURNAL)
+    records = journal.read(repair=True)
+    finished = {tuple(r["row"][k] for k in KEY) for r in records}
+    atomic_json(out / MANIFEST, manifest)
+
+    by_cell = {p.cell: p for p in plans}
+    todo = [c for c in cases if c.key not in finished]
+    skipped = len(cases) - len(todo)
+    wanted = {c.key for c in cases}
+    prior = [r for r in records if tuple(r["row"][k] for k in KEY) in wanted]
+    counts: Counter[str] = Counter(r["row"]["status"] for r in prior)
+    state = {"done": skipped, "errors": counts["error"], "fail": skipped - counts["succeeded"]}
+    ran = 0
+    case_wall = sim_wall = case_cpu = 0.0
+    t_dispatch = time.perf_counter()
+
+    def finish(rec: dict[str, Any]) -> None:
+        nonlocal ran, case_wall, sim_wall, case_cpu
+        row = rec["row"]
+        p = by_cell[(row["goal"], row["method"], row["semantics"])]
+        row.update(
+            predicted=p.predicted,
+            predicted_retries=p.predicted_retries,
+            plan_digest=p.digest,
+            plan_length=p.length,
+        )
+        journal.append(rec)
+        records.append(rec)
+        ran += 1
+        counts[row["status"]] += 1
+        case_wall += row.get("case_wall_s") or 0.0
+        sim_wall += row.get("wall_s") or 0.0
+        case_cpu += row.get("cpu_s") or 0.0
+        state["done"] += 1
+        state["fail"] += row["status"] != "succeeded"
+        state["errors"] += row["status"] == "error"
+        if progress:
+            progress(_progress(state, len(cases), skipped, t0, row))
+
+    if progress:
+        progress(_progress(state, len(cases), skipped, t0, None))
+    interrupted = False
+    pool: Any = None
+    n_workers = 0
+    try:
+        runnable = []
+        for c in todo:
+            p = by_cell[(c.goal, c.method, c.semantics)]
+            if p.status == "ok":
+                runnable.append(c)
+            else:  # nothing to run: the row says why
+                row = {
+                    **asdict(c),
+                    "status": p.status,
+                    "reason": p.reason if p.status == "unreachable" else "",
+                    "error": p.reason if p.status == "error" else "",
+                    "versions": json.dumps(manifest["versions"], sort_keys=True),
+                }
+                finish({"row": row, "attempts": []})
+        if runnable:
+            payload = {
+                "files": file_bytes({**paths, "goals": None}),  # workers get the trees, not goals
+                "inputs": part["inputs"],
+                "settings": asdict(settings),
+                "out": str(out.resolve()),
+                "trees": [[list(p.cell), p.tree] for p in plans if p.status == "ok"],
+            }
+            want = workers or os.cpu_count() or 1
+            if backend == "local":
+                pool = LocalBackend(payload, min(want, len(runnable)))
+            else:
+                pool = RayBackend(payload, workers, address, most=len(runnable))
+            n_workers = pool.workers
+            t_dispatch = time.perf_counter()
+            queue = iter(runnable)
+            for c in queue:
+                pool.submit(c.key)
+                if len(pool.inflight) >= pool.window:
+                    break
+            while pool.inflight:
+                try:
+                    for rec in pool.next_done():
+                        finish(rec)
+                        nxt = next(queue, None)
+                        if nxt is not None and not interrupted:
+                            pool.submit(nxt.key)
+                except KeyboardInterrupt:
+                    if interrupted:  # a second Ctrl-C: stop waiting for the cases in flight
+                        raise
+                    interrupted = True  # stop dispatching; let the cases in flight finish and be kept
+                    pool.cancel_queued()
+                    if progress:
+                        progress(_progress(state, len(cases), skipped, t0, None, len(pool.inflight)))
+    except KeyboardInterrupt:
+        interrupted = True
+        if pool is not None:
+            with contextlib.suppress(Exception):
+                pool.abandon()  # a second Ctrl-C: the cases in flight are lost, nothing else
+    finally:
+        if pool is not None:
+            with contextlib.suppress(Exception):
+                pool.close()
+        journal.close()
+        try:
+            compact(out, records)  # every case the journal holds, this command's and earlier ones'
+        finally:
+            os.close(lock)  # releases the lock
+    return SweepResult(
+        out=out,
+        total=len(cases),
+        ran=ran,
+        skipped=skipped,
+        interrupted=interrupted,
+        wall_s=time.perf_counter() - t0,
+        workers=n_workers,
+        backend=backend,
+        setup_s=t_dispatch - t0,
+        case_wall_s=case_wall,
+        case_cpu_s=case_cpu,
+        sim_wall_s=sim_wall,
+        counts=dict(counts),
+    )
+
+
+def _progress(
+    state: dict[str, int], total: int, skipped: int, t0: float, row: Any, stopping: int = 0
+) -> Progress:
+    return Progress(
+        stopping=stopping,
+        done=state["done"],
+        total=total,
+        skipped=skipped,
+        failures=state["fail"],
+        errors=state["errors"],
+        elapsed_s=time.perf_counter() - t0,
+        last=row,
+    )
+
+
+def _ranges(seeds: Sequence[int]) -> str:
+    """``0-49,60``: the seed list as the ``--seeds`` syntax."""
+    parts: list[str] = []
+    i = 0
+    s = list(seeds)
+    while i < len(s):
+        j = i
+        while j + 1 < len(s) and s[j + 1] == s[j] + 1:
+            j += 1
+        parts.append(str(s[i]) if i == j else f"{s[i]}-{s[j]}")
+        i = j + 1
+    return ",".join(parts)
