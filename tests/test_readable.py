@@ -14,7 +14,7 @@ from mcap.reader import make_reader
 from executor.record import drawing as D
 from executor.record import layout as L
 from executor.record.mcap_sink import KEY_FRAME_NS, TfEncoder
-from executor.record.rerun_sink import tree_graph
+from executor.record.tree_view import tree_graph
 from foon.tasktree import TaskTree
 
 GOLDEN = Path(__file__).resolve().parents[1] / "recordings" / "golden"

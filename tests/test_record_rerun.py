@@ -14,7 +14,8 @@ from record_events import finished_motions, make_events
 from rerun.chunk import RrdReader
 
 from executor.record import layout as L
-from executor.record.rerun_sink import RerunSink, recording_id_for, tree_graph
+from executor.record.rerun_sink import RerunSink, recording_id_for
+from executor.record.tree_view import tree_graph
 
 RERUN = Path(sys.executable).parent / "rerun"
 

@@ -34,7 +34,7 @@ import re
 import uuid
 from datetime import timedelta
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 import orjson
@@ -62,13 +62,11 @@ from executor.record import drawing as D
 from executor.record import event_columns as EC
 from executor.record import layout as L
 from executor.record.base import Recorder, pose_changes
+from executor.record.tree_view import FU_NODE_COLOR, describe, state_text, tree_graph, tree_markdown
 
 APP_ID = "foon"
 TIMELINE_SIM = "sim_time"
 LEVELS = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR", "fatal": "CRITICAL"}
-FU_NODE_COLOR = (230, 160, 40, 255)
-OBJ_NODE_COLOR = (90, 150, 220, 255)
-GOAL_NODE_COLOR = (60, 180, 90, 255)
 LABEL_POINT_RADIUS = 0.002  # m: the (nearly invisible) point that carries a body's label
 _BUILTIN: dict[str, Any] = {"TextLog": rr.TextLog, "StateChange": rr.StateChange}
 
@@ -224,7 +222,7 @@ class RerunSink(Recorder):
 
     def on_run_started(self, ev: RunStarted) -> None:
         self.at(0)
-        goal = _describe(ev.goal)
+        goal = describe(ev.goal)
         lines = [
             f"# Run `{ev.run_id}`",
             "",
@@ -335,8 +333,8 @@ class RerunSink(Recorder):
         self.rec.flush()  # the FU is in the file: a killed run keeps every finished FU
 
     def on_state_transition(self, ev: StateTransition) -> None:
-        before = _describe(ev.before) if ev.before else "∅"
-        after = _describe(ev.after) if ev.after else "consumed"
+        before = describe(ev.before) if ev.before else "∅"
+        after = describe(ev.after) if ev.after else "consumed"
         line = f"[FU {ev.index}] {ev.label}: {before} → {after}"
         name, fields = self.event_fields(ev)
         self.later(L.ENTITY_STATE, ev.sim_ns, {"TextLog": {"text": line, "level": "INFO"}, name: fields})
@@ -344,8 +342,8 @@ class RerunSink(Recorder):
         if lane is None:
             lane = self._lane_path(ev.label)
             if ev.before:  # the state it had from the start: the lane begins at t = 0
-                self.later(lane, 0, {"StateChange": {"state": _state_text(ev.before)}})
-        state = _state_text(ev.after) if ev.after else "consumed"
+                self.later(lane, 0, {"StateChange": {"state": state_text(ev.before)}})
+        state = state_text(ev.after) if ev.after else "consumed"
         self.later(lane, ev.sim_ns, {"StateChange": {"state": state}})
 
     def _lane_path(self, label: str) -> str:
@@ -440,7 +438,7 @@ class RerunSink(Recorder):
             f"* sim time: {ev.sim_ns / 1e9:.3f} s, steps: {ev.steps}, goal made: {ev.goal_made}",
             "",
             "## Final state",
-            *(f"* {_describe(o)}" for o in ev.final_state),
+            *(f"* {describe(o)}" for o in ev.final_state),
         ]
         self.rec.log(
             L.ENTITY_RUN,
@@ -467,93 +465,3 @@ class RerunSink(Recorder):
 
 def _time_columns(sim_ns: np.ndarray) -> list[rr.TimeColumn]:
     return [rr.TimeColumn(TIMELINE_SIM, duration=sim_ns.astype("timedelta64[ns]"))]
-
-
-def _describe(o: dict[str, Any]) -> str:
-    parts = list(o.get("states") or ())
-    if o.get("ingredients"):
-        parts.append("contains {" + ",".join(o["ingredients"]) + "}")
-    if o.get("container"):
-        parts.append(f"in [{o['container']}]")
-    return f"{o['label']} ({'; '.join(parts)})" if parts else o["label"]
-
-
-def _state_text(o: dict[str, Any]) -> str:
-    d = _describe(o)
-    return d[len(o["label"]) :].strip(" ()") or "present"
-
-
-class TreeGraph(NamedTuple):
-    """The task-tree graph: nodes (objects and FUs), their layers and directed edges."""
-
-    ids: list[str]
-    labels: list[str]
-    colors: list[tuple[int, ...]]
-    edges: list[tuple[str, str]]
-    layers: list[int]  # row of each node, top to bottom: objects even, FUs odd
-
-
-def node_label(o: dict[str, Any]) -> str:
-    """A graph node's label: the object's label, then its states, contents and container on lines
-    of their own (the full description is the node id and the plan's text)."""
-    parts = []
-    if o.get("states"):
-        parts.append(", ".join(o["states"]))
-    if o.get("ingredients"):
-        parts.append("contains " + ", ".join(o["ingredients"]))
-    if o.get("container"):
-        parts.append(f"in {o['container']}")
-    return D.wrap_label(o["label"], parts)
-
-
-def tree_graph(tree: dict[str, Any]) -> TreeGraph:
-    """Nodes and directed edges (input → FU → output) of a task tree JSON, layered by dependency
-    depth: an FU one layer (odd) after its deepest input made by an earlier FU (layer 1 when
-    none is), an object it makes in the layer after it, and an object from the kitchen in the
-    layer just above the first FU that uses it; objects and FUs alternate."""
-    ids: list[str] = []
-    labels: list[str] = []
-    colors: list[tuple[int, ...]] = []
-    layer_of: dict[str, int] = {}
-    goal = _describe(tree["goal"])
-
-    def node(nid: str, label: str, color: tuple[int, ...], layer: int) -> None:
-        if nid not in layer_of:
-            layer_of[nid] = layer
-            ids.append(nid)
-            labels.append(label)
-            colors.append(color)
-
-    edges: list[tuple[str, str]] = []
-    for k, u in enumerate(tree["units"]):
-        fu = f"fu{k}"
-        ins = [(_describe(o), o) for o in u["inputs"]]
-        depth = max((layer_of[d] for d, _ in ins if d in layer_of), default=0)
-        fu_layer = depth + 1 if depth % 2 == 0 else depth + 2
-        for d, o in ins:
-            node(d, node_label(o), GOAL_NODE_COLOR if d == goal else OBJ_NODE_COLOR, fu_layer - 1)
-        node(fu, f"{k}: {u['motion']}", FU_NODE_COLOR, fu_layer)
-        edges.extend((d, fu) for d, _ in ins)
-        for o in u["outputs"]:
-            d = _describe(o)
-            node(d, node_label(o), GOAL_NODE_COLOR if d == goal else OBJ_NODE_COLOR, fu_layer + 1)
-            edges.append((fu, d))
-    return TreeGraph(ids, labels, colors, edges, [layer_of[i] for i in ids])
-
-
-def tree_markdown(ev: TaskTreeReady) -> str:
-    t = ev.tree
-    head = "Task tree" if ev.revision == 0 else f"Task tree (replan {ev.revision})"
-    lines = [
-        f"# {head}",
-        "",
-        f"goal: **{_describe(t['goal'])}** — method `{t.get('method')}`, semantics `{t.get('semantics')}`, "
-        f"{len(t['units'])} FUs",
-        "",
-    ]
-    for k, u in enumerate(t["units"]):
-        ins = ", ".join(_describe(o) for o in u["inputs"])
-        outs = ", ".join(_describe(o) for o in u["outputs"])
-        lines.append(f"{k}. **{u['motion']}**: {ins} → {outs}")
-    lines += ["", "```", ev.foon_text.rstrip("\n"), "```"]
-    return "\n".join(lines)
