@@ -23,8 +23,9 @@ ends, is interrupted or resumes. ``sweep.json`` holds the inputs' digests, the s
 plans; a DIR started with other inputs or settings is refused.
 """
 
+from executor.sweep.compare import diff_sweeps
 from executor.sweep.engine import SweepResult, plan_sweep, run_sweep
-from executor.sweep.report import build_report, diff_sweeps
+from executor.sweep.report import build_report
 from executor.sweep.results import Journal, load_tables, read_manifest
 from executor.sweep.spec import JOURNAL, Inputs, Settings, parse_list, parse_seeds
 from executor.sweep.worker import predicted_success
