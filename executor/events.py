@@ -144,11 +144,19 @@ class FUAttempt(Event):
     sampled_ok: bool
     physical_ok: bool
     outcome: str  # "succeeded" | "failed"
-    why: str  # human-readable reason, e.g. "draw 0.93 >= rate 0.80" or "knob angle 0.3 < 1.2"
+    why: str  # human-readable reason, e.g. "draw 0.93 >= rate 0.80" or "41% of the particles spilled"
     sim_ns_start: int
     sim_ns_end: int
     steps: int
     wall_s: float = 0.0
+    # the physical measure of the primitive's check (e.g. "landed share" 0.59 against 0.5)
+    measure: str = ""
+    value: float | None = None
+    threshold: float | None = None
+    symbolic: bool = False  # the unit has no physical effect the simulation models: nothing ran
+    # the seeded physical perturbation of the attempt (physical mode): aim and grasp errors (m, x y),
+    # pour tilt error (rad), and the motion's calibrated scale sigma (m)
+    perturbation: dict[str, Any] | None = None
 
 
 @dataclass(frozen=True)

@@ -6,7 +6,7 @@ runs) and ``FUAttempt``, then on success one ``StateTransition`` per changed obj
 ``FUFinished``. An FU still failing after ``max_retries`` retries triggers a replan — strict retrieval
 from the current world state with every failed FU so far excluded — announced by ``Replanned`` and,
 when a plan was found, ``TaskTreeReady(k)``; at most ``max_replans`` times. ``LogMessage`` events say
-what is worth knowing (unknown labels, unknown motions, a family run as generic, no GL for the
+what is worth knowing (unknown labels, unknown motions, a unit run as symbolic, no GL for the
 camera). ``RunFinished`` is last; the sinks are not closed here (the caller owns them).
 
 The run ends ``succeeded`` (the goal is in the world state), ``failed`` (an FU failed and no replan
@@ -15,8 +15,9 @@ present: the FU and the input are named).
 
 A replanned tree may use labels that have no body in the scene (the scene is built once, from the
 first tree, so that ``SceneBuilt`` and the pose arrays stay valid for the whole run): their roles are
-left empty, which makes the primitive fall back as ``executor.primitives`` documents, and a warning
-names those labels.
+left empty, which makes the unit symbolic as ``executor.motion.families`` documents, and a warning
+names those labels. Objects a unit makes appear in the scene when it succeeds
+(:func:`executor.scene.appear`).
 """
 
 from __future__ import annotations
@@ -52,8 +53,11 @@ from executor.events import (
     StateTransition,
     TaskTreeReady,
 )
-from executor.primitives import Driver, family_of, resolve_roles, run_primitive
-from executor.scene import Scene, build_scene, scene_labels
+from executor.motion.driver import Driver
+from executor.motion.families import cut_labels, family_of, resolve_roles
+from executor.motion.perturb import Noise, unit_key
+from executor.motion.primitives import run_primitive
+from executor.scene import Scene, appear, build_scene, scene_labels
 from executor.success import SuccessModel
 from executor.world import World
 from foon.errors import FoonError
@@ -72,7 +76,7 @@ class RunConfig:
     is not in the motion table (0.5: a coin flip, neither trusted nor ruled out)."""
 
     seed: int = 0
-    success: str = "sampled"  # "sampled" | "always"
+    success: str = "physical"  # "physical" | "sampled" | "always" (executor.success)
     max_retries: int = 2
     max_replans: int = 2
     camera: bool = False
@@ -221,6 +225,7 @@ class _Run:
         self.records: list[FUResult] = []
         self.attempts = 0
         self.unknown_motions: set[str] = set()
+        self.occurrences: dict[int, int] = {}  # unit key -> how many times it has run
 
     # -- plumbing --------------------------------------------------------------------------------
     def emit(self, ev: Event) -> None:
@@ -251,7 +256,13 @@ class _Run:
                 wall_time_start=time.time(),
             )
         )
-        scene = build_scene(self.tree.units, self.kitchen, self.utensils, timestep=cfg.timestep)
+        scene = build_scene(
+            self.tree.units,
+            self.kitchen,
+            self.utensils,
+            timestep=cfg.timestep,
+            cut_labels=cut_labels(self.tree.units),
+        )
         self.scene = scene
         initial = tuple(o.to_dict() for o in self.kitchen)  # the World's state at t = 0
         self.emit(SceneBuilt(scene.bodies, cfg.timestep, scene.model_sha256, scene.unknown_labels, initial))
@@ -436,13 +447,21 @@ class _Run:
         ok = False
         why = ""
         attempt = 0
+        key = unit_key(unit)
+        occurrence = self.occurrences.get(key, 0)
+        self.occurrences[key] = occurrence + 1
         for attempt in range(cfg.max_retries + 1):
             a_ns, a_step, a_w = drv.sim_ns, drv.step, self.wall()
+            noise = self.success.noise(unit.motion.name, roles.family, key, occurrence, attempt)
+            drv.noise = noise
             check = run_primitive(drv, roles)
+            drv.noise = Noise()
             batch = self.sampler.flush()
             if batch is not None:
                 self.emit(batch)
-            dec = self.success.decide(unit.motion.name, index, attempt, check.ok, check.why)
+            dec = self.success.decide(
+                unit.motion.name, key, occurrence, attempt, check.ok, check.why, check.symbolic
+            )
             self.attempts += 1
             why = dec.why
             self.emit(
@@ -460,6 +479,20 @@ class _Run:
                     sim_ns_end=drv.sim_ns,
                     steps=drv.step - a_step,
                     wall_s=self.wall() - a_w,
+                    measure=check.measure,
+                    value=None if check.symbolic else check.value,
+                    threshold=None if check.symbolic else check.threshold,
+                    symbolic=check.symbolic,
+                    perturbation=(
+                        {
+                            "aim": list(noise.aim),
+                            "grasp": list(noise.grasp),
+                            "tilt": noise.tilt,
+                            "sigma": noise.sigma,
+                        }
+                        if cfg.success == "physical" and not check.symbolic
+                        else None
+                    ),
                 )
             )
             if dec.ok:
@@ -479,6 +512,8 @@ class _Run:
                         step=drv.step,
                     )
                 )
+            for o in unit.outputs:  # objects the unit makes appear now
+                appear(self.scene, o.label, o.container)
         outcome = "succeeded" if ok else "failed"
         self.emit(
             FUFinished(

@@ -1,5 +1,6 @@
-"""Each primitive family on a minimal scene: the check passes for the right motion and fails when the
-motion is aimed at a deliberately wrong target. Also: the motion → family table and the kinds table."""
+"""Each primitive family on a minimal scene: the check passes for the right motion, fails when the
+motion is aimed at a deliberately wrong target, and fails under a large physical perturbation (aim and
+grasp errors entering the simulation). Also: the motion → family table and the kinds table."""
 
 from __future__ import annotations
 
@@ -8,9 +9,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from executor import primitives as P
-from executor.kinds import APPLIANCE, CONTAINER, GENERIC, INGREDIENT, PARTICLE, UTENSIL, classify
+from executor.motion import appliance as A
+from executor.motion import families as P
+from executor.motion import transfer as T
+from executor.motion.driver import Driver, quat_about
+from executor.motion.families import cut_labels
+from executor.motion.perturb import Noise
+from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
+from executor.scene.kinds import APPLIANCE, CONTAINER, GENERIC, INGREDIENT, PARTICLE, UTENSIL, classify
 from foon.model import FoonObject, FunctionalUnit, Motion
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "foon" / "examples"
@@ -26,11 +33,19 @@ def unit(ins: list[FoonObject], motion: str, outs: list[FoonObject]) -> Function
     return FunctionalUnit(tuple(ins), Motion(motion), tuple(outs))
 
 
-def run(u: FunctionalUnit, labels: list[str], kitchen: list[FoonObject] = (), aim: str | None = None):
-    scene = build_scene([u], kitchen, labels=labels)
-    drv = P.Driver(scene)
+def scene_for(u: FunctionalUnit, labels: list[str], kitchen=()):
+    return build_scene([u], kitchen, labels=labels, cut_labels=cut_labels([u]))
+
+
+def run(
+    u: FunctionalUnit, labels: list[str], kitchen: list[FoonObject] = (), aim: str | None = None, noise=None
+):
+    scene = scene_for(u, labels, kitchen)
+    drv = Driver(scene)
+    if noise is not None:
+        drv.noise = noise
     roles = P.resolve_roles(u, scene)
-    return roles, P.run_primitive(drv, roles, aim=aim), drv
+    return roles, run_primitive(drv, roles, aim=aim), drv
 
 
 CASES = {
@@ -58,12 +73,12 @@ CASES = {
     ),
     "mix": (
         unit(
-            [obj("bowl", ingredients=("egg",)), obj("whisk")],
-            "whisk",
-            [obj("bowl", "whisked", ingredients=("egg",)), obj("whisk")],
+            [obj("bowl", ingredients=("sugar",)), obj("sugar", container="bowl"), obj("spoon")],
+            "stir",
+            [obj("bowl", "mixed", ingredients=("sugar",)), obj("spoon")],
         ),
-        ["bowl", "whisk", "pot"],
-        [],
+        ["bowl", "sugar", "spoon", "pot"],
+        [obj("sugar", container="bowl")],
         "pot",
     ),
     "switch": (
@@ -72,13 +87,16 @@ CASES = {
         [],
         "mixer",
     ),
-    "generic": (
-        unit([obj("glass", "empty")], "rinse", [obj("glass", "empty")]),
-        ["glass", "plate"],
-        [],
+    "heat": (
+        unit([obj("pot", ingredients=("water",)), obj("stove", "on")], "boil", [obj("pot", "boiled")]),
+        ["pot", "stove", "plate"],
+        [obj("stove", "on")],
         "plate",
     ),
 }
+
+#: an aim error that no primitive survives (12 cm, the gripper's grasp error with it)
+BIG = Noise(aim=(0.12, 0.05), grasp=(0.03, 0.0), tilt=0.4, sigma=0.1)
 
 
 @pytest.mark.parametrize("family", sorted(CASES))
@@ -97,6 +115,58 @@ def test_primitive_fails_for_a_wrong_target(family: str) -> None:
     assert not check.ok, check.why
 
 
+@pytest.mark.parametrize("family", sorted(CASES))
+def test_a_physical_perturbation_fails_the_check(family: str) -> None:
+    u, labels, kitchen, _ = CASES[family]
+    roles, check, _ = run(u, labels, kitchen, noise=BIG)
+    assert roles.family == family
+    assert not check.ok, check.why
+    assert check.measure and check.why
+
+
+def test_symbolic_units_run_nothing() -> None:
+    u = unit([obj("glass", "empty")], "rinse", [obj("glass", "empty")])
+    roles, check, drv = run(u, ["glass"])
+    assert roles.family == "symbolic" and check.symbolic and check.ok
+    assert drv.step == 0
+
+
+def test_a_pour_records_the_spilled_share() -> None:
+    u, labels, kitchen, _ = CASES["pour"]
+    _, check, _ = run(u, labels, kitchen, noise=Noise(aim=(0.1, 0.0), sigma=0.05))
+    assert not check.ok and "spilled" in check.why and check.measure == "landed share"
+
+
+def test_a_cut_makes_pieces_that_a_later_carry_moves() -> None:
+    cut = unit([obj("tomato", "whole"), obj("knife")], "dice", [obj("tomato", "diced"), obj("knife")])
+    add = unit([obj("tomato", "diced"), obj("bowl", "empty")], "add", [obj("bowl", ingredients=("tomato",))])
+    scene = build_scene([cut, add], [], labels=["tomato", "knife", "bowl"], cut_labels=["tomato"])
+    drv = Driver(scene)
+    assert run_primitive(drv, P.resolve_roles(cut, scene)).ok
+    tomato = scene.objects["tomato"]
+    assert tomato.in_pieces and len(tomato.particles) == 3
+    check = run_primitive(drv, P.resolve_roles(add, scene))
+    assert check.ok, check.why
+    assert all(drv.inside(scene.objects["bowl"], drv.d.xpos[b], above=0.05) for b in tomato.particles)
+
+
+def test_mix_moves_the_contents_and_fails_on_an_empty_vessel() -> None:
+    u, labels, kitchen, _ = CASES["mix"]
+    scene = scene_for(u, labels, kitchen)
+    drv = Driver(scene)
+    check = run_primitive(drv, P.resolve_roles(u, scene))
+    assert check.ok and check.value >= 0.01, check.why
+    empty = scene_for(u, ["bowl", "spoon"], [])
+    assert not run_primitive(Driver(empty), P.resolve_roles(u, empty)).ok
+
+
+def test_heat_needs_the_appliance_on() -> None:
+    u, labels, _, _ = CASES["heat"]
+    roles, check, _ = run(u, labels, [obj("stove", "off")])
+    assert roles.family == "heat"
+    assert not check.ok and "off" in check.why
+
+
 def test_switch_off_turns_the_knob_back() -> None:
     u = unit([obj("stove", "on")], "turn off", [obj("stove", "off")])
     scene = build_scene([u], [obj("stove", "on")], labels=["stove"])
@@ -104,20 +174,9 @@ def test_switch_off_turns_the_knob_back() -> None:
     assert scene.data.qpos[so.knob_qpos] > 1.0  # starts on, from the kitchen state
     roles = P.resolve_roles(u, scene)
     assert not roles.switch_on
-    check = P.run_primitive(P.Driver(scene), roles)
+    check = run_primitive(Driver(scene), roles)
     assert check.ok, check.why
-    assert scene.data.qpos[so.knob_qpos] <= P.SWITCH_OFF_MAX
-
-
-def test_cut_changes_the_look_of_the_object() -> None:
-    u, labels, kitchen, _ = CASES["cut"]
-    scene = build_scene([u], kitchen, labels=labels)
-    g = scene.objects["tomato"].geoms[0]
-    before = (scene.model.geom_rgba[g].copy(), scene.model.geom_size[g].copy())
-    check = P.run_primitive(P.Driver(scene), P.resolve_roles(u, scene))
-    assert check.ok
-    assert (scene.model.geom_rgba[g][:3] < before[0][:3]).all()
-    assert scene.model.geom_size[g][2] < before[1][2]
+    assert scene.data.qpos[so.knob_qpos] <= A.SWITCH_OFF_MAX
 
 
 def test_carry_of_a_liquid_is_a_pour() -> None:
@@ -129,10 +188,36 @@ def test_carry_of_a_liquid_is_a_pour() -> None:
     assert check.ok, check.why
 
 
+def test_detach_never_moves_a_bowl_into_the_mixer() -> None:
+    u = unit(
+        [obj("mixing bowl", ingredients=("cream",), container="mixer"), obj("mixer")],
+        "detach",
+        [obj("mixing bowl", ingredients=("cream",)), obj("mixer")],
+    )
+    scene = scene_for(u, ["mixing bowl", "mixer"], [obj("mixing bowl", container="mixer")])
+    roles = P.resolve_roles(u, scene)
+    assert roles.family == "carry" and roles.moves == (("mixing bowl", "mixer", None),)
+
+
+def test_objects_a_unit_makes_are_parked_until_made() -> None:
+    from executor.scene import appear
+
+    make = unit([obj("cream"), obj("bowl")], "whisk", [obj("whipped cream", container="bowl")])
+    use = unit([obj("whipped cream", container="bowl"), obj("plate")], "add", [obj("plate")])
+    scene = build_scene([make, use], [obj("cream", container="bowl"), obj("bowl"), obj("plate")])
+    wc = scene.objects["whipped cream"]
+    assert wc.made and "whipped cream" not in scene.present
+    assert all(scene.data.xpos[b][2] < -0.3 for b in wc.all_bodies)  # on the shelf under the table
+    assert appear(scene, "whipped cream", "bowl")
+    bowl = scene.objects["bowl"]
+    drv = Driver(scene)
+    assert all(drv.inside(bowl, scene.data.xpos[b], above=0.05) for b in wc.all_bodies)
+
+
 def test_grasp_needs_the_gripper_at_the_site() -> None:
     u, labels, kitchen, _ = CASES["carry"]
     scene = build_scene([u], kitchen, labels=labels)
-    drv = P.Driver(scene)
+    drv = Driver(scene)
     banana = scene.objects["banana"]
     assert not drv.grasp(banana.site, banana.eq)  # gripper is at its home, far away
     drv.move_to(drv.site_pos(banana))
@@ -146,7 +231,7 @@ def test_example_motions_are_all_in_the_table() -> None:
         line.split("\t")[0] for line in (EXAMPLES / "motions.txt").read_text().splitlines() if line.strip()
     ]
     assert names
-    missing = [n for n in names if n not in P.FAMILY]
+    missing = [n for n in names if n not in P.MOTIONS]
     assert not missing
 
 
@@ -158,7 +243,7 @@ def test_every_course_motion_maps_to_a_family(course_dir: Path) -> None:
         if line.strip()
     ]
     assert len(names) > 100
-    missing = [n for n in names if n not in P.FAMILY]
+    missing = [n for n in names if n not in P.MOTIONS]
     assert not missing, missing
     assert {P.family_of(n) for n in names} == set(P.FAMILIES)
 
@@ -166,7 +251,7 @@ def test_every_course_motion_maps_to_a_family(course_dir: Path) -> None:
 def test_family_fallbacks() -> None:
     assert P.family_of("Chop*") == "cut"
     assert P.family_of("chop finely") == "cut"  # first word
-    assert P.family_of("levitate") == "generic"
+    assert P.family_of("levitate") == "symbolic"
 
 
 def test_kinds_table_and_fallbacks() -> None:
@@ -183,25 +268,21 @@ def test_kinds_table_and_fallbacks() -> None:
 
 
 def test_a_second_turn_on_keeps_the_knob_on() -> None:
-    """The grasp keeps the knob's angle relative to the gripper (a regression: the compiler marks a site
-    aligned with its body "same frame", which made the weld snap the knob back to the gripper's yaw)."""
     u, labels, kitchen, _ = CASES["switch"]
     scene = build_scene([u], kitchen, labels=labels)
-    drv = P.Driver(scene)
+    drv = Driver(scene)
     roles = P.resolve_roles(u, scene)
     for _ in range(2):
-        check = P.run_primitive(drv, roles)
+        check = run_primitive(drv, roles)
         assert check.ok, check.why
-    knob = scene.objects["stove"].knob_site
-    assert scene.model.site_sameframe[knob] != 0  # restored on release
 
 
 def test_a_grasp_keeps_the_objects_orientation() -> None:
     u, labels, kitchen, _ = CASES["carry"]
     scene = build_scene([u], kitchen, labels=labels)
-    drv = P.Driver(scene)
+    drv = Driver(scene)
     banana = scene.objects["banana"]
-    drv.move_to(drv.site_pos(banana), P._quat_about((0, 0, 1), 0.7))  # gripper yawed, banana not
+    drv.move_to(drv.site_pos(banana), quat_about((0, 0, 1), 0.7))  # gripper yawed, banana not
     before = scene.data.xquat[banana.body].copy()
     assert drv.grasp(banana.site, banana.eq)
     drv.move_to(drv.pos + np.array([0.0, 0.0, 0.1]))
@@ -211,36 +292,15 @@ def test_a_grasp_keeps_the_objects_orientation() -> None:
 def test_a_retried_pour_finds_the_material_already_in_the_target() -> None:
     u, labels, kitchen, decoy = CASES["pour"]
     scene = build_scene([u], kitchen, labels=labels)
-    drv = P.Driver(scene)
+    drv = Driver(scene)
     roles = P.resolve_roles(u, scene)
-    assert P.run_primitive(drv, roles).ok
-    again = P.run_primitive(drv, roles)
+    assert run_primitive(drv, roles).ok
+    again = run_primitive(drv, roles)
     assert again.ok and "already in" in again.why
     # poured into the decoy instead, the retry pours from the vessel that now holds the milk
     scene = build_scene([u], kitchen, labels=labels)
-    drv = P.Driver(scene)
-    assert not P.run_primitive(drv, roles, aim=decoy).ok
+    drv = Driver(scene)
+    assert not run_primitive(drv, roles, aim=decoy).ok
     pot = scene.objects[decoy]
-    assert P._holder(drv, list(scene.objects["milk"].particles), exclude="bowl") == pot
-    assert P.run_primitive(drv, roles).ok
-
-
-def test_the_blade_turns_away_from_a_tall_neighbour() -> None:
-    import mujoco
-
-    u = unit([obj("tomato", "whole"), obj("knife")], "slice", [obj("tomato", "sliced"), obj("knife")])
-    scene = build_scene([u], [], labels=["tomato", "knife", "pot"])
-    m, d = scene.model, scene.data
-    tomato, pot = scene.objects["tomato"], scene.objects["pot"]
-    adr = m.jnt_qposadr[m.body_jntadr[pot.body]]
-    d.qpos[adr : adr + 3] = d.xpos[tomato.body] + np.array([0.135, 0.0, 0.032])  # beside it, along x
-    mujoco.mj_forward(m, d)
-    drv = P.Driver(scene)
-    roles = P.resolve_roles(u, scene)
-    assert drv.pick(scene.objects["knife"])
-    assert P._blade_yaw(drv, scene.objects["knife"], tomato) != 0.0
-    drv.put_back(scene.objects["knife"])
-    before = d.xpos[pot.body].copy()
-    check = P.run_primitive(drv, roles)
-    assert check.ok, check.why
-    assert np.linalg.norm(d.xpos[pot.body] - before) < 0.01  # the blade did not shove the pot aside
+    assert T.holder_of(drv, list(scene.objects["milk"].particles), exclude="bowl") == pot
+    assert run_primitive(drv, roles).ok

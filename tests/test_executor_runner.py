@@ -196,15 +196,46 @@ def test_determinism_two_runs() -> None:
 
 
 def test_success_draws_are_seeded() -> None:
-    assert draw(3, 4, 1) == draw(3, 4, 1)
-    assert draw(3, 4, 1) != draw(3, 4, 2) and draw(3, 4, 1) != draw(4, 4, 1)
+    """Sampled draws are keyed on the unit's identity, its occurrence and the attempt (not the FU's
+    position); physical mode draws nothing."""
+    assert draw(3, 4, 0, 1) == draw(3, 4, 0, 1)
+    assert draw(3, 4, 0, 1) != draw(3, 4, 0, 2) and draw(3, 4, 0, 1) != draw(4, 4, 0, 1)
+    assert draw(3, 4, 0, 1) != draw(3, 4, 1, 1) and draw(3, 4, 0, 1) != draw(3, 5, 0, 1)
     m = SuccessModel("sampled", {"pour": 0.9}, 0.5, 3)
-    d = m.decide("Pour*", 4, 1, True, "ok")
-    assert d.rate == 0.9 and d.draw == draw(3, 4, 1) and d.ok == (d.draw < 0.9)
-    assert not m.decide("pour", 4, 1, False, "no").ok  # physics must pass too
+    d = m.decide("Pour*", 4, 0, 1, True, "ok")
+    assert d.rate == 0.9 and d.draw == draw(3, 4, 0, 1) and d.ok == (d.draw < 0.9)
+    assert not m.decide("pour", 4, 0, 1, False, "no").ok  # physics must pass too
     assert m.rate("levitate") == 0.5
-    always = SuccessModel("always", {}, 0.5, 0).decide("x", 0, 0, True, "ok")
+    always = SuccessModel("always", {}, 0.5, 0).decide("x", 0, 0, 0, True, "ok")
     assert always.draw is None and always.ok
+    phys = SuccessModel("physical", {"pour": 0.9}, 0.5, 0)
+    assert phys.decide("pour", 4, 0, 0, False, "spilled").draw is None
+    assert not phys.decide("pour", 4, 0, 0, False, "spilled").ok
+
+
+def test_the_same_fu_gets_the_same_draw_in_two_plans() -> None:
+    """Paired comparisons: an FU's draws depend on the unit's identity and occurrence, not its position."""
+    from executor.motion.perturb import unit_key
+
+    tree = tree_for("salad", "h2")
+    _, events = run(tree, success="sampled", seed=4)
+    key = {e.index: unit_key(tree.units[e.plan_index]) for e in events if isinstance(e, FUStarted)}
+    attempts = [a for a in events if isinstance(a, FUAttempt) and not a.symbolic]
+    assert attempts
+    for a in attempts:
+        assert a.draw == draw(4, key[a.index], 0, a.attempt)
+
+
+def test_physical_mode_records_no_draw_and_physical_reasons() -> None:
+    tree = tree_for("salad", "h2")
+    _, events = run(tree, seed=3, success="physical")
+    attempts = [e for e in events if isinstance(e, FUAttempt)]
+    assert attempts and all(a.draw is None for a in attempts)
+    for a in attempts:
+        if not a.symbolic:
+            assert a.perturbation is not None and a.measure
+        if a.outcome == "failed":
+            assert a.why and "draw" not in a.why
 
 
 def test_same_tree_same_model_digest() -> None:
@@ -236,7 +267,9 @@ def test_unknown_label_is_a_generic_box_reported_once() -> None:
     assert any(b.label == "zorblax" and b.kind == "generic" for b in scene.bodies)
     logs = [e.message for e in sink.events if isinstance(e, LogMessage)]
     assert sum("zorblax" in m for m in logs) == 1
-    assert sum("levitate" in m for m in logs) == 1  # unknown motion: default rate, said once
+    # unknown motion: default rate, said once (and the FU is symbolic: no primitive for it)
+    assert sum("levitate" in m and "motion table" in m for m in logs) == 1
+    assert any("levitate" in m and "symbolic" not in m and "no physical effect" in m for m in logs)
 
 
 def test_camera_without_gl_warns_and_continues(monkeypatch: pytest.MonkeyPatch) -> None:

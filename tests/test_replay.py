@@ -104,9 +104,9 @@ def test_resim_of_a_fresh_run_is_bit_identical(run: tuple[Path, list[Event]]) ->
 def test_resim_names_the_divergence_when_the_model_changes(
     run: tuple[Path, list[Event]], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import executor.scene
+    import executor.scene.bodies
 
-    monkeypatch.setattr(executor.scene, "PIECE_DENSITY", executor.scene.PIECE_DENSITY * 1.5)
+    monkeypatch.setattr(executor.scene.bodies, "PIECE_DENSITY", executor.scene.bodies.PIECE_DENSITY * 1.5)
     res = resim(read_mcap(run[0], keep_raw=True))
     assert not res.identical
     assert res.first_divergence and res.first_divergence.startswith("message ")

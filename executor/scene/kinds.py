@@ -1,12 +1,16 @@
 """What a FOON label is physically: the label → kind table and its fallbacks.
 
-A kind says how the scene builder draws a label (``executor.scene``) and which roles it can take in a
-motion primitive (``executor.primitives``):
+A kind says how the scene builder draws a label (``executor.scene.builder``) and which roles it can take
+in a motion primitive (``executor.motion``):
 
-* ``container`` — an open vessel with a floor and four walls (bowl, pot, cup, jar, blender…); flat
-  ones (board, plate, tray) have low walls;
+* ``container`` — an open vessel with a floor and four walls (bowl, pot, cup, jar, blender jar…);
+  flat ones (board, plate, tray) have low walls, and sheets (foil, wrap, parchment, napkin) are a thin
+  slab with no walls at all (:attr:`KindSpec.flat`);
 * ``utensil`` — a thin free body the gripper carries as a tool (knife, spoon, whisk…);
-* ``appliance`` — a static box with a knob on a hinge joint (mixer, stove, oven…);
+* ``appliance`` — a static box with a knob on a hinge joint (mixer, stove, oven, blender base…); what
+  is ``in [appliance]`` stands on its top (the pot on the stove, the jar on the blender);
+* ``fixture`` — a static part of the kitchen that holds things but is never carried (sink, scale, the
+  table itself): a static open vessel or slab;
 * ``ingredient`` — a small free body (a piece of food);
 * ``particle`` — a liquid or powder: a few small spheres inside their container (or a piece when it
   has no container in the scene);
@@ -30,6 +34,7 @@ UTENSIL = "utensil"
 APPLIANCE = "appliance"
 INGREDIENT = "ingredient"
 PARTICLE = "particle"
+FIXTURE = "fixture"
 GENERIC = "generic"
 
 
@@ -47,6 +52,16 @@ class KindSpec:
     rgba: tuple[float, float, float, float]
     rule: str = "table"
     wall: float = 0.006
+
+    @property
+    def flat(self) -> bool:
+        """A sheet (foil, wrap, parchment): too thin for walls, drawn as a slab."""
+        return self.kind in (CONTAINER, FIXTURE) and self.size[2] < 2 * self.wall
+
+    @property
+    def floor(self) -> float:
+        """Half thickness of a vessel's floor (the whole slab of a sheet)."""
+        return self.size[2] if self.flat else self.wall
 
     @property
     def known(self) -> bool:
@@ -67,6 +82,10 @@ def _u(hx: float, hy: float, hz: float, rgba: tuple[float, float, float, float])
 
 def _a(hx: float, hy: float, hz: float, rgba: tuple[float, float, float, float]) -> KindSpec:
     return KindSpec(APPLIANCE, (hx, hy, hz), rgba)
+
+
+def _f(hx: float, hy: float, hz: float, rgba: tuple[float, float, float, float]) -> KindSpec:
+    return KindSpec(FIXTURE, (hx, hy, hz), rgba)
 
 
 def _i(h: float, rgba: tuple[float, float, float, float]) -> KindSpec:
@@ -149,10 +168,14 @@ TABLE: dict[str, KindSpec] = {
     "bin": _c(0.09, 0.09, 0.08, DARK),
     "trash bin": _c(0.09, 0.09, 0.08, DARK),
     "mortar": _c(0.05, 0.05, 0.035, (0.5, 0.5, 0.5, 1.0)),
-    "blender": _c(0.07, 0.07, 0.10, GLASS),
     "blender jar": _c(0.07, 0.07, 0.10, GLASS),
     "blender cup": _c(0.05, 0.05, 0.08, GLASS),
     "food processor": _c(0.08, 0.08, 0.08, GLASS),
+    "teapot": _c(0.06, 0.06, 0.07, CERAMIC),
+    "baking dish": _c(0.12, 0.09, 0.03, CERAMIC),
+    "spray bottle": _c(0.03, 0.03, 0.07, PLASTIC),
+    "glass tray": _c(0.14, 0.10, 0.012, GLASS),
+    "pizza pan": _c(0.13, 0.13, 0.01, STEEL),
     "food processor bowl": _c(0.08, 0.08, 0.06, GLASS),
     "rice cooker": _c(0.09, 0.09, 0.08, WHITE),
     # flat vessels
@@ -162,7 +185,7 @@ TABLE: dict[str, KindSpec] = {
     "tray": _c(0.14, 0.10, 0.012, STEEL),
     "baking tray": _c(0.14, 0.10, 0.012, STEEL),
     "wire rack": _c(0.14, 0.10, 0.01, STEEL),
-    "surface": _c(0.14, 0.10, 0.008, WOOD),
+    "surface": _c(0.14, 0.10, 0.012, WOOD),
     "parchment": _c(0.12, 0.09, 0.004, WHITE),
     "parchment paper": _c(0.12, 0.09, 0.004, WHITE),
     "napkin": _c(0.08, 0.08, 0.004, WHITE),
@@ -170,6 +193,18 @@ TABLE: dict[str, KindSpec] = {
     "foil": _c(0.12, 0.09, 0.004, STEEL),
     "saran wrap": _c(0.12, 0.09, 0.004, GLASS),
     "wrap": _c(0.12, 0.09, 0.004, GLASS),
+    "plastic wrap": _c(0.12, 0.09, 0.004, GLASS),
+    "aluminium": _c(0.12, 0.09, 0.004, STEEL),
+    "wrapper": _c(0.06, 0.06, 0.003, WHITE),
+    "dumpling wrapper": _c(0.04, 0.04, 0.002, WHITE),
+    "spring roll sheet": _c(0.07, 0.07, 0.002, WHITE),
+    "wrapping paper": _c(0.12, 0.09, 0.003, WHITE),
+    "sheet": _c(0.12, 0.09, 0.003, WHITE),
+    "baking try": _c(0.14, 0.10, 0.012, STEEL),  # sic, as written in the data
+    # fixtures: static, never carried
+    "table": _f(0.14, 0.10, 0.004, WOOD),
+    "sink": _f(0.12, 0.10, 0.05, STEEL),
+    "scale": _f(0.08, 0.08, 0.01, DARK),
     # utensils and tools
     "knife": _KNIFE,
     "pizza cutter": _KNIFE,
@@ -178,6 +213,17 @@ TABLE: dict[str, KindSpec] = {
     "grater": _u(0.07, 0.03, 0.008, STEEL),
     "spoon": _SPOON,
     "tablespoon": _SPOON,
+    "table spoon": _SPOON,
+    "teaspoon": _u(0.06, 0.01, 0.005, STEEL),
+    "serving spoon": _SPOON,
+    "tong": _u(0.09, 0.015, 0.008, STEEL),
+    "chopstick": _u(0.10, 0.004, 0.004, WOOD),
+    "pestle": _u(0.05, 0.015, 0.015, (0.5, 0.5, 0.5, 1.0)),
+    "mandoline": _u(0.10, 0.04, 0.01, PLASTIC),
+    "scrapper": _u(0.06, 0.03, 0.005, PLASTIC),  # sic, as written in the data
+    "garlic pres": _u(0.07, 0.02, 0.01, STEEL),  # sic
+    "pan cover": _u(0.09, 0.09, 0.008, STEEL),
+    "egg beater": _u(0.08, 0.015, 0.015, STEEL),
     "ladle": _u(0.09, 0.02, 0.008, STEEL),
     "scoop": _SPOON,
     "spatula": _u(0.09, 0.02, 0.005, DARK),
@@ -208,6 +254,7 @@ TABLE: dict[str, KindSpec] = {
     "spray": _u(0.025, 0.025, 0.06, STEEL),
     "spray can": _u(0.025, 0.025, 0.06, STEEL),
     # appliances
+    "blender": _a(0.08, 0.08, 0.05, DARK),  # the motor base; the jar stands on it
     "mixer": _a(0.08, 0.06, 0.07, (0.9, 0.3, 0.3, 1.0)),
     "hand mixer": _a(0.07, 0.05, 0.06, (0.9, 0.3, 0.3, 1.0)),
     "stove": _a(0.15, 0.12, 0.04, DARK),
@@ -277,13 +324,26 @@ TABLE: dict[str, KindSpec] = {
     "bacon": _MEAT,
     "fish": _i(0.03, (0.85, 0.6, 0.55, 1.0)),
     "ice": _i(0.015, (0.85, 0.95, 1.0, 0.7)),
+    "bell pepper": _VEG,
+    "green pepper": _VEG,
+    "red pepper": _VEG,
+    "sweet pepper": _VEG,
+    "chili pepper": _i(0.015, (0.85, 0.1, 0.1, 1.0)),
+    "jalapeno": _i(0.015, (0.2, 0.6, 0.2, 1.0)),
+    "green chilli": _i(0.015, (0.2, 0.6, 0.2, 1.0)),
+    "tea bag": _i(0.02, (0.85, 0.8, 0.7, 1.0)),
+    "avocado": _VEG,
+    "zucchini": _VEG,
+    "watermelon": _i(0.04, (0.3, 0.6, 0.3, 1.0)),
+    "tofu": _i(0.025, WHITE),
+    "item": _i(0.025, (0.6, 0.6, 0.6, 1.0)),
 }
 
 #: Keyword rules on any word of the label, in order: the first rule with a matching word wins.
 KEYWORDS: tuple[tuple[frozenset[str], KindSpec], ...] = tuple(
     (frozenset(words.split()), spec)
     for words, spec in (
-        ("bowl pot jar cup mug glass glas bottle jug pitcher carton can", _BOWL),
+        ("bowl pot jar cup mug glass glas bottle jug pitcher carton can teapot", _BOWL),
         ("pan skillet wok", _PAN),
         ("board plate tray sheet dish platter", _FLAT),
         ("knife cutter slicer peeler", _KNIFE),
@@ -302,15 +362,24 @@ KEYWORDS: tuple[tuple[frozenset[str], KindSpec], ...] = tuple(
         ("berry berries fruit apple pear peach mango grape grapes melon cherry pineapple", _FRUIT),
         ("onion tomato potato carrot lettuce cabbage celery olive olives bean beans peas corn", _VEG),
         ("broccoli spinach mushroom mushrooms leaves greens cilantro scallion scallions dill mint", _VEG),
-        ("rosemary chives ginger zest", _VEG),
+        ("rosemary chives chive ginger zest radish shallot arugula escarole sprout sprouts", _VEG),
+        ("zucchini avocado jalapeno chipotle pickle seaweed lentil soybean edamame pea galangal", _VEG),
+        ("coriander tarragon marjoram nutmeg clove cornmeal cornflour oat bulgur breadcrumb yeast", _POWDER),
+        ("parmesan mozzarella cheddar gruyere ricotta gouda feta", _FRUIT),
+        ("blueberry cranberry raisin walnut peanut flaxseed", _FRUIT),
+        ("tuna turkey anchovy rib ribs beefsteak porkchop patty", _MEAT),
         ("chicken beef pork bacon ham sausage meat steak fish shrimp salmon", _MEAT),
         ("bread toast bun tortilla dough pasta noodles macaroni spaghetti sandwich burger pizza", _BREAD),
-        ("muffin cake pancake waffle cookie pie", _BREAD),
+        ("muffin cake pancake waffle cookie pie noodle linguine penne ramen raman loaf biscuit", _BREAD),
+        ("dumpling gyoza quesadilla enchilada omelette frittata croquette kofta hashbrown brownie", _BREAD),
+        ("salad coleslaw onigiri fudge matzo crouton wafer", _BREAD),
         ("cheese butter egg eggs chocolate nut nuts almond almonds", _FRUIT),
     )
 )
 
 _VESSEL_WORDS = frozenset(("bowl", "pot", "jar", "cup", "glass", "bottle", "pan", "tray", "board", "plate"))
+#: a utensils-list label is a utensil unless its name says vessel or fixture
+_FIXTURE_WORDS = frozenset(("table", "counter", "countertop", "sink"))
 _GENERIC = KindSpec(GENERIC, (0.03, 0.03, 0.03), (0.55, 0.55, 0.55, 1.0), rule="fallback")
 
 
@@ -327,6 +396,8 @@ def classify(label: str, utensils: Iterable[str] = ()) -> KindSpec:
         if any(w in keys for w in words):
             return _with_rule(kspec, "keyword")
     if lab in {norm(u) for u in utensils}:
+        if any(w in _FIXTURE_WORDS for w in words):
+            return _with_rule(TABLE["table"], "utensils list")
         base = _BOWL if any(w in _VESSEL_WORDS for w in words) else _SPOON
         return _with_rule(base, "utensils list")
     return _GENERIC

@@ -1,0 +1,146 @@
+"""Appliances: ``switch`` (the finger pushes the knob's lever round its hinge) and ``heat`` (the subject
+stands on a switched-on appliance while its temperature integrates).
+
+Heating model (documented, simple, and run in compressed time): the appliance is a heat source at
+:data:`SOURCE_C` when its knob is on (angle ≥ :data:`SWITCH_ON_MIN`). During :data:`HEAT_S` simulated
+seconds the subject's temperature follows ``dT/dt = (f·(SOURCE_C − T) − (1 − f)·LOSS·(T − ROOM_C)) / TAU``
+where ``f`` is the share of the subject's footprint that rests on the appliance's top (0 when it is not
+on it, or when the knob is off). It succeeds when ``T`` reaches the motion's threshold
+(:data:`NEED_C`: melt 50 °C … broil 170 °C). One simulated second stands for about a minute of cooking.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from executor.motion.checks import PrimitiveCheck, fail
+from executor.motion.driver import TRAVEL_Z, Driver
+from executor.motion.tooling import Finger
+from executor.motion.transfer import carry_one
+from executor.scene.bodies import KNOB_LEVER, KNOB_ON
+from executor.scene.model import SceneObject
+
+SWITCH_ON_MIN = 1.2
+SWITCH_OFF_MAX = 0.3
+SWEEP_START = 0.8  # rad behind the lever where the finger comes down
+FINGER_LIFT = 0.025  # m: the finger's centre above the knob (its lower end overlaps the lever)
+
+ROOM_C = 20.0
+SOURCE_C = 200.0
+TAU = 1.0  # s
+LOSS = 0.2
+HEAT_S = 3.0
+NEED_C = {
+    "melt": 50.0,
+    "heat": 60.0,
+    "brew": 85.0,
+    "simmer": 85.0,
+    "cook": 90.0,
+    "press and cook": 90.0,
+    "cook and flip": 90.0,
+    "boil": 100.0,
+    "bake": 150.0,
+    "toast": 150.0,
+    "fry": 160.0,
+    "fry and flip": 160.0,
+    "broil": 170.0,
+}
+DEFAULT_NEED_C = 90.0
+
+
+def knob_angle(drv: Driver, app: SceneObject) -> float:
+    return float(drv.d.qpos[app.knob_qpos]) if app.knob_qpos is not None else 0.0
+
+
+def is_on(drv: Driver, app: SceneObject) -> bool:
+    return knob_angle(drv, app) >= SWITCH_ON_MIN
+
+
+def switch(drv: Driver, app: SceneObject, on: bool, aim: SceneObject) -> PrimitiveCheck:
+    """Push ``app``'s knob lever round to on (or off) with the finger, circling the knob of ``aim``."""
+    if app.knob_body is None or aim.knob_body is None:
+        return fail(f"{app.label} has no knob", "knob angle (rad)")
+    k = drv.aim(drv.d.xpos[aim.knob_body])
+    theta = float(drv.d.qpos[aim.knob_qpos]) if aim.knob_qpos is not None else 0.0
+    goal = KNOB_ON if on else 0.0
+    rho = 0.75 * KNOB_LEVER
+    if on:
+        a0, a1 = theta - SWEEP_START, goal + 0.15
+    else:
+        a0, a1 = theta + SWEEP_START, goal - 0.05
+    z = k[2] + FINGER_LIFT
+
+    def at(a: float) -> tuple[float, float, float]:
+        return (k[0] + rho * math.cos(a), k[1] + rho * math.sin(a), z)
+
+    drv.goto_above(np.array(at(a0)), quat=(1, 0, 0, 0))
+    with Finger(drv):
+        drv.move_to(at(a0), speed=0.3)
+        n = max(2, int(abs(a1 - a0) / 0.15))
+        for i in range(1, n + 1):
+            drv.move_to(at(a0 + (a1 - a0) * i / n), speed=0.15)
+        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+    drv.dwell(0.05)
+    a = knob_angle(drv, app)
+    if on:
+        ok = a >= SWITCH_ON_MIN
+        why = f"knob of {app.label} turned to {a:.2f} rad (on needs ≥ {SWITCH_ON_MIN})"
+        if not ok and abs(a - theta) < 0.05:
+            why = f"finger missed the knob lever of {app.label} (knob stayed at {a:.2f} rad)"
+        return PrimitiveCheck(ok, why, a, SWITCH_ON_MIN, "knob angle (rad)")
+    ok = a <= SWITCH_OFF_MAX
+    why = f"knob of {app.label} turned to {a:.2f} rad (off needs ≤ {SWITCH_OFF_MAX})"
+    if not ok and abs(a - theta) < 0.05:
+        why = f"finger missed the knob lever of {app.label} (knob stayed at {a:.2f} rad)"
+    return PrimitiveCheck(ok, why, a, SWITCH_OFF_MAX, "knob angle (rad)")
+
+
+def on_top_share(drv: Driver, subj: SceneObject, app: SceneObject) -> float:
+    """Share of ``subj``'s footprint resting on ``app``'s top (0 when it is not down on it)."""
+    d = drv.d
+    p, q = d.xpos[subj.body], d.xpos[app.body]
+    sx, sy, sz = subj.spec.size
+    ax, ay, az = app.spec.size
+    bottom, top = p[2] - sz, q[2] + az
+    if not -0.01 <= bottom - top <= 0.02:
+        return 0.0
+    ox = max(0.0, min(p[0] + sx, q[0] + ax) - max(p[0] - sx, q[0] - ax))
+    oy = max(0.0, min(p[1] + sy, q[1] + ay) - max(p[1] - sy, q[1] - ay))
+    return float(ox * oy / (4 * sx * sy))
+
+
+def heat(drv: Driver, subj: SceneObject, app: SceneObject, motion: str, aim: SceneObject) -> PrimitiveCheck:
+    """Set ``subj`` down on ``app`` (aimed at ``aim``), then integrate its temperature (module docstring)."""
+    need = NEED_C.get(motion, DEFAULT_NEED_C)
+    if subj.free:
+        placed = carry_one(drv, subj, app, aim)
+        if placed.measure == "grasp":
+            return placed
+    t = drv.temps.get(subj.label, ROOM_C)
+    dt = drv.m.opt.timestep
+    shares: list[float] = []
+    state = [t]
+
+    def integrate() -> None:
+        f = on_top_share(drv, subj, app) if is_on(drv, app) else 0.0
+        shares.append(f)
+        tt = state[0]
+        state[0] = tt + dt * (f * (SOURCE_C - tt) - (1 - f) * LOSS * (tt - ROOM_C)) / TAU
+
+    drv.dwell(HEAT_S, monitor=integrate)
+    t = state[0]
+    drv.temps[subj.label] = t
+    share = float(np.mean(shares)) if shares else 0.0
+    ok = t >= need
+    if not is_on(drv, app):
+        why = f"{app.label} is off: {subj.label} stayed at {t:.0f} °C (need {need:.0f} °C)"
+    elif ok:
+        why = f"{subj.label} reached {t:.0f} °C on {app.label} (need {need:.0f} °C)"
+    else:
+        why = (
+            f"{subj.label} reached only {t:.0f} °C (need {need:.0f} °C): "
+            f"{share:.0%} of it stood on {app.label}"
+        )
+    return PrimitiveCheck(ok, why, t, need, "temperature (°C)")

@@ -1,0 +1,234 @@
+"""The gripper driver: steps the simulation while moving the mocap gripper along minimum-jerk segments,
+grasps through weld equalities, and answers geometric questions about the scene's bodies.
+
+A driver carries the attempt's seeded physical perturbation (:class:`executor.motion.perturb.Noise`):
+every aimed point (:meth:`Driver.aim`) and every grasp approach is offset by it, so the perturbation
+enters the simulation as a commanded position error, and the outcome is what the physics makes of it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable
+
+import mujoco
+import numpy as np
+
+from executor.motion.perturb import Noise
+from executor.scene.model import Scene, SceneObject
+
+SPEED = 0.6  # m/s average speed of a travel segment
+ANG_SPEED = 2.5  # rad/s
+MIN_T = 0.12  # s, shortest segment
+TRAVEL_Z = 0.42  # gripper height while travelling
+GRASP_TOL = 0.02  # m: the gripper must be this close to a grasp site for the weld to engage
+
+Monitor = Callable[[], None]
+
+
+class Driver:
+    """Steps the simulation while moving the mocap gripper. ``observers`` run after every step."""
+
+    def __init__(self, scene: Scene, observers: Iterable[Callable[[Driver], None]] = ()) -> None:
+        self.scene = scene
+        self.m = scene.model
+        self.d = scene.data
+        self.step = 0
+        self.dt_ns = round(self.m.opt.timestep * 1e9)
+        self.observers = list(observers)
+        self.noise = Noise()
+        self.temps: dict[str, float] = {}  # label -> temperature (°C) of the heating model
+        self.last_grasp_miss = 0.0  # m: how far the gripper was from the grasp point at the last grasp
+        # eq, site, and the site's saved pos, quat and sameframe flag
+        self._held: tuple[int, int, np.ndarray, np.ndarray, int] | None = None
+
+    @property
+    def sim_ns(self) -> int:
+        return self.step * self.dt_ns
+
+    @property
+    def pos(self) -> np.ndarray:
+        return self.d.mocap_pos[self.scene.gripper_mocap].copy()
+
+    @property
+    def quat(self) -> np.ndarray:
+        return self.d.mocap_quat[self.scene.gripper_mocap].copy()
+
+    def advance(self, n: int, monitor: Monitor | None = None) -> None:
+        m, d = self.m, self.d
+        for _ in range(n):
+            mujoco.mj_step(m, d)
+            self.step += 1
+            if monitor is not None:
+                monitor()
+            for ob in self.observers:
+                ob(self)
+
+    def dwell(self, seconds: float, monitor: Monitor | None = None) -> None:
+        self.advance(max(1, round(seconds / self.m.opt.timestep)), monitor)
+
+    def move_to(
+        self,
+        pos: Iterable[float],
+        quat: Iterable[float] | None = None,
+        *,
+        speed: float = SPEED,
+        ang_speed: float = ANG_SPEED,
+        monitor: Monitor | None = None,
+    ) -> None:
+        """Minimum-jerk segment from the current mocap pose to ``pos`` (and ``quat``, wxyz)."""
+        p0, q0 = self.pos, self.quat
+        p1 = np.asarray(list(pos), dtype=float)
+        q1 = q0 if quat is None else _unit(np.asarray(list(quat), dtype=float))
+        if float(np.dot(q0, q1)) < 0:
+            q1 = -q1
+        ang = 2 * math.acos(min(1.0, abs(float(np.dot(q0, q1)))))
+        t = max(MIN_T, float(np.linalg.norm(p1 - p0)) / speed, ang / ang_speed)
+        n = max(1, round(t / self.m.opt.timestep))
+        mid = self.scene.gripper_mocap
+        m, d = self.m, self.d
+        for i in range(1, n + 1):
+            x = i / n
+            s = x * x * x * (10 - 15 * x + 6 * x * x)
+            d.mocap_pos[mid] = p0 + s * (p1 - p0)
+            d.mocap_quat[mid] = _unit(q0 + s * (q1 - q0))
+            mujoco.mj_step(m, d)
+            self.step += 1
+            if monitor is not None:
+                monitor()
+            for ob in self.observers:
+                ob(self)
+
+    def grasp(self, site: int, eq: int | None) -> bool:
+        """Engage the weld ``eq`` if the gripper is within :data:`GRASP_TOL` of ``site``; True if engaged."""
+        m, d = self.m, self.d
+        if eq is None or self._held is not None:
+            return False
+        grip = d.site_xpos[self.scene.gripper_site]
+        self.last_grasp_miss = float(np.linalg.norm(grip - d.site_xpos[site]))
+        if self.last_grasp_miss > GRASP_TOL:
+            return False
+        body = m.site_bodyid[site]
+        saved = (m.site_pos[site].copy(), m.site_quat[site].copy(), int(m.site_sameframe[site]))
+        # the compiler marks a site aligned with its body "same frame" and then ignores site_quat:
+        # clear the flag while the site carries the grasp's relative pose
+        m.site_sameframe[site] = 0
+        r = d.xmat[body].reshape(3, 3)
+        m.site_pos[site] = r.T @ (grip - d.xpos[body])
+        qinv = np.zeros(4)
+        mujoco.mju_negQuat(qinv, d.xquat[body])
+        rel = np.zeros(4)
+        mujoco.mju_mulQuat(rel, qinv, self.quat)
+        m.site_quat[site] = rel
+        d.eq_active[eq] = 1
+        self._held = (eq, site, *saved)
+        return True
+
+    def release(self) -> None:
+        if self._held is None:
+            return
+        eq, site, pos, quat, sameframe = self._held
+        self.d.eq_active[eq] = 0
+        self.m.site_pos[site] = pos
+        self.m.site_quat[site] = quat
+        self.m.site_sameframe[site] = sameframe
+        self._held = None
+
+    @property
+    def holding(self) -> bool:
+        return self._held is not None
+
+    # -- geometry helpers ----------------------------------------------------------------------
+    def site_pos(self, so: SceneObject) -> np.ndarray:
+        if so.body < 0:  # particles: their centroid
+            return self.d.xpos[list(so.particles)].mean(axis=0)
+        return self.d.site_xpos[so.site].copy()
+
+    def centre(self, so: SceneObject) -> np.ndarray:
+        """The body's origin (its centre), or the particles' centroid."""
+        if so.body < 0:
+            return self.d.xpos[list(so.particles)].mean(axis=0)
+        return self.d.xpos[so.body].copy()
+
+    def top_z(self, so: SceneObject) -> float:
+        """Highest point of ``so`` now (geom sizes included: a cut piece is flatter)."""
+        m, d = self.m, self.d
+        if so.body < 0:
+            return float(d.xpos[list(so.particles)][:, 2].max()) + float(m.geom_size[so.particle_geoms[0], 0])
+        return max(
+            float(d.geom_xpos[g][2] + abs(d.geom_xmat[g].reshape(3, 3)[2]) @ m.geom_size[g]) for g in so.geoms
+        )
+
+    def local(self, so: SceneObject, p: np.ndarray) -> np.ndarray:
+        r = self.d.xmat[so.body].reshape(3, 3)
+        return r.T @ (np.asarray(p) - self.d.xpos[so.body])
+
+    def inside(self, so: SceneObject, p: np.ndarray, above: float = 0.0) -> bool:
+        """Is point ``p`` within ``so``'s inner footprint, between its bottom and its top plus ``above``?"""
+        lx, ly, lz = self.local(so, p)
+        ix, iy = so.inner
+        hz = so.spec.size[2]
+        return abs(lx) <= ix and abs(ly) <= iy and -hz <= lz <= hz + above
+
+    def outside_by(self, so: SceneObject, p: np.ndarray) -> float:
+        """How far (m, in the plane) point ``p`` lies outside ``so``'s inner footprint (0 inside); for
+        particles, outside their footprint now."""
+        if so.body < 0:
+            xy = self.d.xpos[list(so.particles)][:, :2]
+            r = float(self.m.geom_size[so.particle_geoms[0], 0])
+            lo, hi = xy.min(axis=0) - r, xy.max(axis=0) + r
+            dx = max(0.0, lo[0] - p[0], p[0] - hi[0])
+            dy = max(0.0, lo[1] - p[1], p[1] - hi[1])
+            return float(math.hypot(dx, dy))
+        lx, ly, _ = self.local(so, p)
+        ix, iy = so.inner
+        return float(math.hypot(max(0.0, abs(lx) - ix), max(0.0, abs(ly) - iy)))
+
+    def goto_above(self, p: np.ndarray, quat: Iterable[float] | None = None) -> None:
+        self.move_to((p[0], p[1], TRAVEL_Z), quat)
+
+    def put_back(self, so: SceneObject) -> None:
+        """Carry what is held to ``so``'s home slot, set it down, release and rise."""
+        home = so.home
+        if so.made:  # a made object has no home on the table: its spot
+            x, y = self.scene.staging[so.label]
+            home = (x, y, so.spec.size[2])
+        self.goto_above(np.array(home), quat=(1, 0, 0, 0))
+        self.move_to((home[0], home[1], home[2] + so.spec.size[2] + 0.006))
+        self.release()
+        self.dwell(0.05)
+        self.move_to((home[0], home[1], TRAVEL_Z))
+
+    def aim(self, p: Iterable[float]) -> np.ndarray:
+        """``p`` offset (in x, y) by the attempt's aim error."""
+        q = np.array(list(p), dtype=float)
+        q[0] += self.noise.aim[0]
+        q[1] += self.noise.aim[1]
+        return q
+
+    def pick(self, so: SceneObject) -> bool:
+        """Approach ``so``'s grasp site from above (off by the attempt's grasp error), grasp, lift to
+        travel height. True if grasped."""
+        p = self.site_pos(so)
+        p[0] += self.noise.grasp[0]
+        p[1] += self.noise.grasp[1]
+        self.goto_above(p, quat=(1, 0, 0, 0))
+        self.move_to(p)
+        ok = self.grasp(so.site, so.eq)
+        self.move_to((p[0], p[1], TRAVEL_Z))
+        return ok
+
+
+def _unit(q: np.ndarray) -> np.ndarray:
+    return q / np.linalg.norm(q)
+
+
+def quat_about(axis: tuple[float, float, float], angle: float) -> np.ndarray:
+    ax = np.asarray(axis, dtype=float)
+    return np.array([math.cos(angle / 2), *(math.sin(angle / 2) * ax)])
+
+
+def qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    out = np.zeros(4)
+    mujoco.mju_mulQuat(out, a, b)
+    return out

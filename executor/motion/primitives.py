@@ -1,0 +1,110 @@
+"""Run a unit's primitive: dispatch on its family (:mod:`executor.motion.families`) to the transfer,
+tool and appliance primitives, and combine their checks.
+
+Every primitive returns a :class:`~executor.motion.checks.PrimitiveCheck` measured from the simulation
+(the landed share of a pour, the strokes through a cut object, the mean displacement of mixed contents,
+a knob's angle, a temperature). A ``symbolic`` unit runs nothing and says why.
+
+``aim`` is the label the motion is directed at instead of its target (a deliberately wrong target for
+tests); the check still judges the real roles.
+"""
+
+from __future__ import annotations
+
+from executor.motion import appliance, tooling, transfer
+from executor.motion.checks import PrimitiveCheck, fail
+from executor.motion.driver import Driver
+from executor.motion.families import CARRY, CUT, HEAT, MIX, POUR, SWITCH, SYMBOLIC, WHOLE_CUTS, Roles
+from executor.scene.appear import appear
+from executor.scene.kinds import PARTICLE, UTENSIL
+from executor.scene.model import SceneObject
+
+
+def run_primitive(drv: Driver, roles: Roles, *, aim: str | None = None) -> PrimitiveCheck:
+    """Execute the primitive of ``roles.family`` and return its physical check."""
+    if roles.family == SYMBOLIC:
+        return PrimitiveCheck(True, f"symbolic: {roles.note}", symbolic=True)
+    sc = drv.scene
+    for lab in {roles.subject, roles.tool, roles.source, roles.target, *(m[0] for m in roles.moves)}:
+        if lab is not None and lab not in sc.present:
+            appear(sc, lab)  # present in the world but not yet in the scene: it appears at its spot
+    try:
+        return _FAMILIES[roles.family](drv, roles, aim)
+    finally:
+        drv.release()
+
+
+def _obj(drv: Driver, label: str | None) -> SceneObject | None:
+    return drv.scene.obj(label)
+
+
+def _combine(checks: list[PrimitiveCheck]) -> PrimitiveCheck:
+    if len(checks) == 1:
+        return checks[0]
+    bad = [c for c in checks if not c.ok]
+    first = bad[0] if bad else checks[0]
+    why = "; ".join(c.why for c in checks)
+    return PrimitiveCheck(not bad, why, first.value, first.threshold, first.measure)
+
+
+def _transfer(
+    drv: Driver, move: tuple[str, str | None, str | None], aim: str | None, carry: bool
+) -> PrimitiveCheck:
+    subj, src, dst = (_obj(drv, lab) for lab in move)
+    assert subj is not None
+    aimed = _obj(drv, aim) if aim is not None else dst
+    liquid = subj.body < 0 or subj.kind == PARTICLE
+    if dst is not None and dst.kind == UTENSIL:  # scooped up, loaded on a brush: the tool dips in
+        return tooling.dip(drv, dst, subj, src)
+    if dst is None:
+        if liquid:
+            return fail(f"{subj.label} has nowhere to go", "landed share")
+        return transfer.carry_one(drv, subj, None, aimed)
+    assert aimed is not None
+    if carry and subj.in_pieces:
+        return transfer.carry_pieces(drv, subj, dst, aimed)
+    if carry and not liquid:
+        return transfer.carry_one(drv, subj, dst, aimed)
+    return transfer.pour(drv, subj, src, dst, aimed)
+
+
+def _carry(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
+    return _combine([_transfer(drv, m, aim, carry=True) for m in roles.moves])
+
+
+def _pour(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
+    return _combine([_transfer(drv, m, aim, carry=False) for m in roles.moves])
+
+
+def _cut(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
+    subj = _obj(drv, roles.subject)
+    assert subj is not None
+    aimed = _obj(drv, aim) or subj
+    return tooling.cut(drv, subj, _obj(drv, roles.tool), aimed, pieces=roles.motion not in WHOLE_CUTS)
+
+
+def _mix(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
+    vessel = _obj(drv, roles.target)
+    assert vessel is not None
+    checks = [_transfer(drv, m, None, carry=False) for m in roles.pre]  # ingredients from elsewhere first
+    if any(not c.ok for c in checks):
+        return _combine(checks)
+    aimed = _obj(drv, aim) or vessel
+    return _combine([*checks, tooling.mix(drv, vessel, _obj(drv, roles.tool), aimed)])
+
+
+def _switch(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
+    app = _obj(drv, roles.target)
+    assert app is not None
+    aimed = _obj(drv, aim) or app
+    return appliance.switch(drv, app, roles.switch_on, aimed)
+
+
+def _heat(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
+    subj, app = _obj(drv, roles.subject), _obj(drv, roles.target)
+    assert subj is not None and app is not None
+    aimed = _obj(drv, aim) or app
+    return appliance.heat(drv, subj, app, roles.motion, aimed)
+
+
+_FAMILIES = {CARRY: _carry, POUR: _pour, CUT: _cut, MIX: _mix, SWITCH: _switch, HEAT: _heat}

@@ -1,0 +1,260 @@
+"""Tool work: ``cut`` (a blade strokes through an object, which becomes pieces) and ``mix`` (a tool stirs
+a vessel's contents). Without a tool the gripper's finger is the tool: it collides while it works."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from executor.motion.checks import PrimitiveCheck, fail
+from executor.motion.driver import TRAVEL_Z, Driver, qmul, quat_about
+from executor.motion.transfer import contents, contents_particles
+from executor.scene.appear import split
+from executor.scene.builder import FINGER_GROUP
+from executor.scene.model import SceneObject, set_collision
+
+CUT_STROKES = 3
+CUT_DEPTH = 0.008  # m below the object's top that each stroke reaches
+CUT_HIT = 0.002  # m: a stroke touches the object when the blade comes this close
+CUT_NEED = 2  # strokes that must touch and pass through
+MIX_TURNS = 2
+MIX_MOVE = 0.01  # m: mean displacement of the contents that counts as mixed
+MIX_RIM_SLACK = 0.02
+MIX_REACH = 0.85  # share of the inner half width the stirring path reaches out to
+
+
+class Finger:
+    """The gripper's finger as the tool: it collides while the primitive works (context manager)."""
+
+    def __init__(self, drv: Driver) -> None:
+        self.drv = drv
+
+    def __enter__(self) -> Finger:
+        set_collision(self.drv.m, self.drv.scene.finger_geom, *FINGER_GROUP)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        set_collision(self.drv.m, self.drv.scene.finger_geom, 0, 0)
+
+
+def _geoms(so: SceneObject) -> tuple[int, ...]:
+    return so.particle_geoms if so.body < 0 else so.geoms
+
+
+def cut(
+    drv: Driver, subj: SceneObject, tool: SceneObject | None, aim: SceneObject, *, pieces: bool = True
+) -> PrimitiveCheck:
+    """Stroke the blade (tool, else the finger) down through ``subj``, aimed at ``aim``. Each stroke
+    counts when the blade touches the object and its edge passes within the object's footprint; with
+    :data:`CUT_NEED` such strokes the object becomes pieces (when ``pieces``: not for a peel)."""
+    sc = drv.scene
+    if tool is not None and not drv.pick(tool):
+        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+        return fail(
+            f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {tool.label}: no grasp",
+            "grasp",
+        )
+    if tool is not None:
+        low = drv.d.xpos[tool.body][2] - tool.spec.size[2]
+        drop = float(drv.d.site_xpos[sc.gripper_site][2] - low)
+        blade_geoms = tool.geoms
+    else:
+        drop = 0.03  # the finger's half length below the grip point
+        blade_geoms = (sc.finger_geom,)
+    who = tool.label if tool is not None else "finger"
+    hits = 0
+    worst = 0.0
+    best = [math.inf]
+
+    def watch() -> None:
+        m, d = drv.m, drv.d
+        for g1 in blade_geoms:
+            for g2 in _geoms(subj):
+                best[0] = min(best[0], mujoco.mj_geomDistance(m, d, g1, g2, 0.05, None))
+
+    with Finger(drv) if tool is None else _nothing():
+        c0 = drv.aim(drv.centre(aim))
+        drv.goto_above(c0)
+        for _ in range(CUT_STROKES):
+            c = drv.aim(drv.centre(aim))  # follow the object if a stroke pushed it
+            top = drv.top_z(aim)
+            drv.move_to((c[0], c[1], top + drop + 0.05))
+            best[0] = math.inf
+            drv.move_to((c[0], c[1], top + drop - CUT_DEPTH), speed=0.3, monitor=watch)
+            edge = _edge(drv, tool)
+            off = drv.outside_by(subj, edge)
+            worst = max(worst, off)
+            if best[0] <= CUT_HIT and off <= 0.0:
+                hits += 1
+        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+    if tool is not None:
+        drv.put_back(tool)
+    ok = hits >= CUT_NEED
+    if ok:
+        if pieces:
+            split(sc, subj.label)
+        why = f"{who} passed through {subj.label} in {hits}/{CUT_STROKES} strokes"
+    elif worst > 0:
+        why = f"{who} passed {100 * worst:.1f} cm beside {subj.label} ({hits}/{CUT_STROKES} strokes cut)"
+    else:
+        why = f"{who} did not reach {subj.label} ({hits}/{CUT_STROKES} strokes cut)"
+    return PrimitiveCheck(ok, why, float(hits), float(CUT_NEED), "strokes through the object")
+
+
+class _nothing:
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, *exc: object) -> None:
+        return None
+
+
+def _edge(drv: Driver, tool: SceneObject | None) -> np.ndarray:
+    """The blade's cutting point now: the tool's centre at its lowest height (the finger's tip)."""
+    d = drv.d
+    if tool is None:
+        p = d.site_xpos[drv.scene.gripper_site].copy()
+        p[2] -= 0.03
+        return p
+    p = d.xpos[tool.body].copy()
+    p[2] -= tool.spec.size[2]
+    return p
+
+
+def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneObject) -> PrimitiveCheck:
+    """Circle the tool (else the finger) through ``vessel``'s contents, aimed at ``aim``; succeeds when
+    the tool touched the contents and they moved (mean displacement ≥ :data:`MIX_MOVE`)."""
+    sc = drv.scene
+    bodies = [so.body for so in contents(drv, vessel)] + contents_particles(drv, vessel)
+    if not bodies:
+        return fail(f"{vessel.label} holds nothing to mix", "mean displacement (m)")
+    start_pos = drv.d.xpos[bodies].copy()
+    upright = quat_about((0, 1, 0), math.pi / 2)
+    if tool is not None:
+        if not drv.pick(tool):
+            drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+            return fail(
+                f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {tool.label}: no grasp",
+                "grasp",
+            )
+        drv.move_to(drv.pos, upright)
+        r = drv.d.xmat[tool.body].reshape(3, 3)
+        hx = tool.spec.size[0]
+        ends = [np.array([hx, 0, 0]), np.array([-hx, 0, 0])]
+        tip_local = min(ends, key=lambda e: float((drv.d.xpos[tool.body] + r @ e)[2]))
+        tool_geoms = tool.geoms
+
+        def tip() -> np.ndarray:
+            rr = drv.d.xmat[tool.body].reshape(3, 3)
+            return drv.d.xpos[tool.body] + rr @ tip_local
+
+    else:
+        tool_geoms = (sc.finger_geom,)
+
+        def tip() -> np.ndarray:
+            p = drv.d.site_xpos[sc.gripper_site].copy()
+            p[2] -= 0.03
+            return p
+
+    offset = drv.d.site_xpos[sc.gripper_site] - tip()
+    content_geoms = {int(g) for b in bodies for g in np.flatnonzero(drv.m.geom_bodyid == b)}
+    touched = [0]
+
+    def watch() -> None:
+        d = drv.d
+        for i in range(d.ncon):
+            con = d.contact[i]
+            g1, g2 = int(con.geom1), int(con.geom2)
+            if (g1 in tool_geoms and g2 in content_geoms) or (g2 in tool_geoms and g1 in content_geoms):
+                touched[0] += 1
+                return
+
+    c = drv.aim(drv.site_pos(aim))
+    floor = float(drv.d.xpos[aim.body][2] - aim.spec.size[2] + 2 * aim.spec.floor)
+    rim = float(drv.d.xpos[aim.body][2] + aim.spec.size[2])
+    depth = min(floor + 0.005, rim + MIX_RIM_SLACK - 0.008)  # the tip skims the floor: it pushes the contents
+    radius = MIX_REACH * min(aim.inner)
+    with Finger(drv) if tool is None else _nothing():
+        drv.goto_above(c)
+        start = np.array([c[0] + radius, c[1], depth]) + offset
+        drv.move_to((start[0], start[1], TRAVEL_Z))
+        drv.move_to(start, speed=0.3)
+        for k in range(1, 12 * MIX_TURNS + 1):
+            a = 2 * math.pi * k / 12
+            rr = radius * (0.35 + 0.65 * (k % 2))  # in and out: the tool sweeps the floor to the walls
+            p = np.array([c[0] + rr * math.cos(a), c[1] + rr * math.sin(a), depth]) + offset
+            drv.move_to(p, speed=0.35, monitor=watch)
+        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+    if tool is not None:
+        drv.move_to(drv.pos, (1, 0, 0, 0))
+        drv.put_back(tool)
+    moved = float(np.linalg.norm(drv.d.xpos[bodies] - start_pos, axis=1).mean())
+    still_in = sum(1 for b in bodies if drv.inside(vessel, drv.d.xpos[b], above=0.02)) / len(bodies)
+    who = tool.label if tool is not None else "finger"
+    ok = touched[0] > 0 and moved >= MIX_MOVE and still_in >= 0.5
+    if touched[0] == 0:
+        why = f"{who} never touched the contents of {vessel.label}"
+    elif moved < MIX_MOVE:
+        why = (
+            f"contents of {vessel.label} moved {100 * moved:.1f} cm on average (need {100 * MIX_MOVE:.0f} cm)"
+        )
+    elif still_in < 0.5:
+        why = f"{1 - still_in:.0%} of the contents were knocked out of {vessel.label}"
+    else:
+        why = f"{who} stirred {vessel.label}: contents moved {100 * moved:.1f} cm on average"
+    return PrimitiveCheck(ok, why, moved, MIX_MOVE, "mean displacement (m)")
+
+
+__all__ = ["cut", "mix", "qmul"]
+
+
+def dip(drv: Driver, tool: SceneObject, matter: SceneObject, source: SceneObject | None) -> PrimitiveCheck:
+    """Dip ``tool`` into the vessel holding ``matter`` (a scoop, a loaded brush): succeeds when the tool's
+    tip touched the matter. The matter stays where it is; a later transfer takes it from there."""
+    from executor.motion.transfer import holder_of
+
+    bodies = list(matter.particles) if matter.body < 0 else [matter.body]
+    vessel = holder_of(drv, bodies, exclude=None) or source
+    if vessel is None or vessel.body < 0:
+        return fail(f"no vessel holds {matter.label} for the {tool.label} to dip into", "contacts")
+    if not drv.pick(tool):
+        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+        return fail(
+            f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {tool.label}: no grasp",
+            "grasp",
+        )
+    upright = quat_about((0, 1, 0), math.pi / 2)
+    drv.move_to(drv.pos, upright)
+    r = drv.d.xmat[tool.body].reshape(3, 3)
+    hx = tool.spec.size[0]
+    ends = [np.array([hx, 0, 0]), np.array([-hx, 0, 0])]
+    tip_local = min(ends, key=lambda e: float((drv.d.xpos[tool.body] + r @ e)[2]))
+    tip = drv.d.xpos[tool.body] + r @ tip_local
+    offset = drv.d.site_xpos[drv.scene.gripper_site] - tip
+    geoms = {int(g) for b in bodies for g in np.flatnonzero(drv.m.geom_bodyid == b)}
+    touched = [0]
+
+    def watch() -> None:
+        d = drv.d
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
+            if (g1 in tool.geoms and g2 in geoms) or (g2 in tool.geoms and g1 in geoms):
+                touched[0] += 1
+                return
+
+    c = drv.aim(drv.centre(matter))
+    floor = float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor)
+    drv.goto_above(c + offset)
+    drv.move_to((c[0] + offset[0], c[1] + offset[1], floor + 0.006 + offset[2]), speed=0.2, monitor=watch)
+    drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z), monitor=watch)
+    drv.move_to(drv.pos, (1, 0, 0, 0))
+    drv.put_back(tool)
+    ok = touched[0] > 0
+    why = (
+        f"{tool.label} dipped into {matter.label}"
+        if ok
+        else f"{tool.label} missed {matter.label} in {vessel.label}"
+    )
+    return PrimitiveCheck(ok, why, float(touched[0]), 1.0, "contacts")

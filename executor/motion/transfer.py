@@ -1,0 +1,223 @@
+"""Transfers: ``carry`` (pick a body up, put it down in its target) and ``pour`` (tip a source vessel over
+its target: particles for liquids and powders, the body itself for a solid; the landed share is
+measured, the rest is spilled)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from executor.motion.checks import PrimitiveCheck, fail
+from executor.motion.driver import SPEED, TRAVEL_Z, Driver, qmul, quat_about
+from executor.scene.appear import spot_in
+from executor.scene.kinds import CONTAINER, PARTICLE
+from executor.scene.model import SceneObject
+
+SETTLE_SPEED = 0.05
+POUR_SHARE = 0.5  # share of the poured matter that must land in the target
+POUR_TILT = 2.2
+POUR_LEAD = 0.3  # pivot offset per metre of vessel height (measured: compensates the stream's drift)
+POUR_ANG_SPEED = 1.0  # rad/s: a slow tilt so the particles flow out instead of being flung
+
+
+def carry_one(
+    drv: Driver, subj: SceneObject, target: SceneObject | None, aim: SceneObject | None
+) -> PrimitiveCheck:
+    """Carry ``subj`` into ``target`` (aimed at ``aim``, normally the target; None: its table spot)."""
+    sc = drv.scene
+    if not subj.free:
+        return fail(f"{subj.label} cannot be picked up", "grasp")
+    # what already lies in the target: the subject may come to rest on it
+    heap = 0.0
+    if target is not None and target.body >= 0:
+        rim = float(drv.d.xpos[target.body][2] + target.spec.size[2])
+        heap = max(0.0, contents_top(drv, target) - rim)
+    if not drv.pick(subj):
+        return fail(
+            f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {subj.label}: no grasp",
+            "grasp",
+        )
+    hz = subj.spec.size[2]
+    if aim is not None:
+        drop = drop_point(drv, aim, subj)
+    else:
+        sx, sy = sc.staging[subj.label]
+        drop = (sx, sy, 2 * hz + 0.006)
+    drop = tuple(drv.aim(drop))
+    drv.goto_above(np.array(drop))
+    drv.move_to(drop)
+    drv.release()
+    drv.dwell(0.05)
+    drv.move_to((drop[0], drop[1], TRAVEL_Z))
+    drv.dwell(0.25)
+    p = drv.d.xpos[subj.body].copy()
+    v = float(np.linalg.norm(drv.d.cvel[subj.body][3:]))
+    if target is None:
+        sx, sy = sc.staging[subj.label]
+        dist = math.hypot(p[0] - sx, p[1] - sy)
+        ok = dist <= 0.08 and p[2] <= 2 * hz + 0.02 and v < SETTLE_SPEED
+        why = f"{subj.label} rests {100 * dist:.1f} cm from its table spot (≤ 8 cm)"
+        if v >= SETTLE_SPEED:
+            why += f", still moving at {v:.2f} m/s"
+        return PrimitiveCheck(ok, why, dist, 0.08, "distance from the spot (m)")
+    ins = drv.inside(target, p, above=heap + 2 * hz + 0.01)
+    ok = ins and v < SETTLE_SPEED
+    if ins:
+        why = (
+            f"{subj.label} rests in {target.label}" if ok else f"{subj.label} still moving in {target.label}"
+        )
+    else:
+        miss = drv.outside_by(target, p)
+        why = f"{subj.label} landed {100 * miss:.1f} cm outside {target.label}"
+    return PrimitiveCheck(ok, why, float(ins), 1.0, "inside the target")
+
+
+def carry_pieces(drv: Driver, matter: SceneObject, target: SceneObject, aim: SceneObject) -> PrimitiveCheck:
+    """Carry the pieces of a cut object one by one into ``target``; succeeds when most landed."""
+    checks = [carry_one(drv, part, target, aim) for part in matter.piece_parts]
+    landed = sum(1 for p in matter.piece_parts if drv.inside(target, drv.d.xpos[p.body], above=0.03))
+    share = landed / len(matter.piece_parts)
+    why = f"{landed}/{len(matter.piece_parts)} pieces of {matter.label} landed in {target.label}"
+    bad = next((c for c in checks if not c.ok), None)
+    if bad is not None and share < POUR_SHARE:
+        why += f" ({bad.why})"
+    return PrimitiveCheck(share >= POUR_SHARE, why, share, POUR_SHARE, "landed share")
+
+
+def drop_point(drv: Driver, vessel: SceneObject, subj: SceneObject) -> tuple[float, float, float]:
+    """Where to release ``subj`` over ``vessel``: a free spot on its floor, just above its rim and its
+    contents."""
+    p = spot_in(drv.scene, vessel, subj.spec.size, subj.label)
+    hz = subj.spec.size[2]
+    top = max(drv.top_z(vessel), contents_top(drv, vessel))
+    return (float(p[0]), float(p[1]), top + 2 * hz + 0.012)
+
+
+def contents_top(drv: Driver, vessel: SceneObject) -> float:
+    """Top of whatever lies in ``vessel`` now (its floor when empty)."""
+    top = float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor)
+    for so in contents(drv, vessel):
+        top = max(top, drv.top_z(so))
+    for b in contents_particles(drv, vessel):
+        top = max(top, float(drv.d.xpos[b][2]))
+    return top
+
+
+def contents(drv: Driver, vessel: SceneObject) -> list[SceneObject]:
+    """The free bodies (present) whose centre lies in ``vessel``."""
+    sc = drv.scene
+    return [
+        so
+        for so in sc.objects.values()
+        if so.label != vessel.label
+        and so.body >= 0
+        and so.free
+        and so.label in sc.present
+        and drv.inside(vessel, drv.d.xpos[so.body], above=2 * so.spec.size[2] + 0.01)
+    ]
+
+
+def contents_particles(drv: Driver, vessel: SceneObject) -> list[int]:
+    sc = drv.scene
+    out: list[int] = []
+    for so in sc.objects.values():
+        if so.label in sc.present:
+            out.extend(b for b in so.particles if drv.inside(vessel, drv.d.xpos[b], above=0.03))
+    return out
+
+
+def holder_of(drv: Driver, bodies: list[int], exclude: str | None) -> SceneObject | None:
+    """The free vessel holding most of ``bodies``."""
+    best, n_best = None, 0
+    for so in drv.scene.objects.values():
+        if so.kind != CONTAINER or so.label == exclude or not so.free or so.label not in drv.scene.present:
+            continue
+        n = sum(1 for b in bodies if drv.inside(so, drv.d.xpos[b]))
+        if n > n_best:
+            best, n_best = so, n
+    return best
+
+
+def pour(
+    drv: Driver, matter: SceneObject, source: SceneObject | None, target: SceneObject, aim: SceneObject
+) -> PrimitiveCheck:
+    """Pour ``matter`` (a liquid's particles, a solid body, or — when it is the source itself — a
+    vessel's contents) from ``source`` into ``target``, aiming at ``aim``."""
+    if matter.body < 0 or matter.kind == PARTICLE:
+        bodies = list(matter.particles)
+        what = f"pieces of {matter.label}" if matter.in_pieces else f"{matter.label} particles"
+    elif matter is source or (source is None and matter.kind == CONTAINER):
+        source = matter
+        bodies = contents_particles(drv, matter) + [so.body for so in contents(drv, matter)]
+        what = f"contents of {matter.label}"
+    else:
+        bodies = [matter.body]
+        what = matter.label
+    if matter.body >= 0 and matter.free and matter is not source:
+        return carry_one(drv, matter, target, aim)  # a solid: taken out and put in
+    held = holder_of(drv, bodies, exclude=target.label)
+    if source is None or source.kind != CONTAINER or not source.free or source is target:
+        source = held
+    elif held is not None and not any(drv.inside(source, drv.d.xpos[b], above=0.02) for b in bodies):
+        source = held  # the matter is not where the unit says: pour it from where it is
+    if source is not None and matter.in_pieces and source.spec.flat:
+        return carry_pieces(drv, matter, target, aim)  # pieces on a board are carried, not poured
+    if source is None:
+        landed = sum(1 for b in bodies if drv.inside(target, drv.d.xpos[b], above=0.03))
+        if bodies and landed >= POUR_SHARE * len(bodies):
+            return PrimitiveCheck(
+                True, f"{matter.label} already in {target.label}", 1.0, POUR_SHARE, "landed share"
+            )
+        if matter.in_pieces:
+            return carry_pieces(drv, matter, target, aim)
+        return fail(f"no vessel holds {matter.label} and it is not in {target.label}", "landed share")
+    tracked = [b for b in bodies if drv.inside(source, drv.d.xpos[b], above=0.02)]
+    if not tracked:
+        landed = sum(1 for b in bodies if drv.inside(target, drv.d.xpos[b], above=0.03))
+        if bodies and landed >= POUR_SHARE * len(bodies):  # e.g. a retry after a pour that succeeded
+            return PrimitiveCheck(
+                True, f"{matter.label} already in {target.label}", 1.0, POUR_SHARE, "landed share"
+            )
+        return fail(f"{source.label} holds none of the {what}", "landed share")
+    if not pour_from(drv, source, aim, lead=matter.kind == PARTICLE or matter.body < 0):
+        return fail(
+            f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {source.label}: no grasp",
+            "grasp",
+        )
+    landed = sum(1 for b in tracked if drv.inside(target, drv.d.xpos[b], above=0.01))
+    share = landed / len(tracked)
+    spilled = sum(1 for b in tracked if not drv.inside(source, drv.d.xpos[b], above=0.02)) - landed
+    why = (
+        f"{landed}/{len(tracked)} of the {what} landed in {target.label} ({share:.0%}, need {POUR_SHARE:.0%})"
+    )
+    if spilled > 0:
+        why += f"; {spilled / len(tracked):.0%} spilled"
+    return PrimitiveCheck(share >= POUR_SHARE, why, share, POUR_SHARE, "landed share")
+
+
+def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> bool:
+    """Pick ``src``, tilt it over ``dest`` (off by the attempt's aim and tilt errors), put it back."""
+    if not drv.pick(src):
+        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+        return False
+    c = drv.aim(drv.site_pos(dest))
+    top = drv.top_z(dest)
+    h = 2 * src.spec.size[2]
+    lip = max(src.inner) + 0.03  # the lower lip of the tilted mouth stays clear of the target's rim
+    high = top + h + lip
+    # tilting about +x points the mouth to -y: the particles leave the mouth moving towards -y, so the
+    # pivot is moved towards +y by a share of the vessel's height
+    y = c[1] + (POUR_LEAD * h if lead else 0.0)
+    drv.goto_above(np.array([c[0], y, high]))
+    drv.move_to((c[0], y, high), speed=SPEED)
+    level = qmul(quat_about((1, 0, 0), math.pi / 2), drv.quat)
+    drv.move_to((c[0], y, high), level, ang_speed=POUR_ANG_SPEED)
+    tilted = qmul(quat_about((1, 0, 0), POUR_TILT + drv.noise.tilt - math.pi / 2), drv.quat)
+    drv.move_to((c[0], y, top + lip), tilted, ang_speed=POUR_ANG_SPEED)
+    drv.dwell(0.6)
+    drv.move_to((c[0], y, high), level)
+    drv.move_to((c[0], y, high), (1, 0, 0, 0))
+    drv.put_back(src)
+    drv.dwell(0.2)
+    return True

@@ -1,0 +1,149 @@
+"""Bodies that enter or leave the scene during a run: a made object appears when the unit that makes it
+succeeds, a cut object is replaced by its pieces (from then on its label stands for the pieces, which
+later units pour, carry one by one, stir or cut again).
+
+A parked body rests on the shelf under the table, asleep, colliding only with the shelf and other parked
+bodies. To appear it is moved (``qpos``: which wakes it) to its place, at rest, and gets its collision bits
+back; to be parked it goes back to its shelf slot. Both end with ``mj_forward`` so that positions read
+before the next step are current. Everything is a pure function of the state: runs stay deterministic.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+
+import mujoco
+import numpy as np
+
+from executor.scene import bodies as B
+from executor.scene.kinds import APPLIANCE
+from executor.scene.model import Scene, SceneObject, set_collision
+
+
+def park_position(scene: Scene, body: int) -> tuple[float, float, float] | None:
+    return scene.park.get(body)
+
+
+def _place(scene: Scene, body: int, pos: Sequence[float], collide: bool) -> None:
+    m, d = scene.model, scene.data
+    j = int(m.body_jntadr[body])
+    if j < 0:
+        return  # static
+    qa, va = int(m.jnt_qposadr[j]), int(m.jnt_dofadr[j])
+    d.qpos[qa : qa + 3] = pos
+    d.qpos[qa + 3 : qa + 7] = (1.0, 0.0, 0.0, 0.0)
+    d.qvel[va : va + 6] = 0.0
+    for g in np.flatnonzero(m.geom_bodyid == body):
+        g = int(g)
+        if collide:
+            bits = scene.collide.get(g)
+            if bits is not None:
+                set_collision(m, g, *bits)
+        elif g in scene.collide:
+            set_collision(m, g, *B.PARKED)
+
+
+def spot_in(scene: Scene, holder: SceneObject | None, size: Sequence[float], label: str) -> np.ndarray:
+    """Where a body of half sizes ``size`` is put down: on ``holder``'s floor (or top), beside what
+    already lies there; on the table at ``label``'s staging spot when there is no holder."""
+    d = scene.data
+    hx, hy, hz = size
+    if holder is None or holder.body < 0:
+        x, y = scene.staging.get(label, (0.0, 0.0))
+        return np.array([x, y, hz + 0.001])
+    c = d.xpos[holder.body]
+    hs = holder.spec
+    base = c[2] - hs.size[2] + (2 * hs.size[2] if hs.kind == APPLIANCE or hs.flat else 2 * hs.floor)
+    ix, iy = holder.inner
+    k = sum(1 for b in _present_bodies(scene) if b != holder.body and _over(scene, holder, b))
+    sx, sy = max(0.0, ix - hx), max(0.0, iy - hy)
+    offs = [
+        (0.0, 0.0),
+        (sx, 0.0),
+        (-sx, 0.0),
+        (0.0, sy),
+        (0.0, -sy),
+        (sx, sy),
+        (-sx, -sy),
+        (sx, -sy),
+        (-sx, sy),
+    ]
+    ox, oy = offs[k % len(offs)]
+    return np.array([c[0] + ox / 2, c[1] + oy / 2, base + hz + 0.002 + (k // len(offs)) * 2 * hz])
+
+
+def _present_bodies(scene: Scene) -> list[int]:
+    """Free bodies in the scene now (not parked), pieces included, particles not."""
+    out = []
+    for so in scene.objects.values():
+        if so.label not in scene.present:
+            continue
+        if so.in_pieces:
+            out.extend(so.particles)
+        elif so.body >= 0 and so.free:
+            out.append(so.body)
+    return out
+
+
+def _over(scene: Scene, holder: SceneObject, body: int) -> bool:
+    d = scene.data
+    p = d.xpos[body] - d.xpos[holder.body]
+    ix, iy = holder.inner
+    return abs(p[0]) <= ix and abs(p[1]) <= iy and -0.01 <= p[2] <= 0.3
+
+
+def appear(scene: Scene, label: str, holder: str | None = None) -> bool:
+    """Bring the parked bodies of ``label`` into the scene, in ``holder`` (a label with a body that is
+    present) or at its table spot. False when ``label`` has no parked bodies (nothing to do)."""
+    so = scene.obj(label)
+    if so is None or not so.made or label in scene.present:
+        return False
+    h = scene.obj(holder) if holder in scene.present else None
+    if so.body >= 0:
+        _place(scene, so.body, spot_in(scene, h, so.spec.size, label), True)
+    else:
+        r = B.PARTICLE_RADIUS
+        base = spot_in(scene, h, (r, r, r), label)
+        for j, b in enumerate(so.particles):
+            off = np.array([((j % 3) - 1) * 2.2 * r, ((j // 3) % 2 - 0.5) * 2.2 * r, (j // 6) * 2.2 * r])
+            _place(scene, b, base + off, True)
+    scene.present.add(label)
+    mujoco.mj_forward(scene.model, scene.data)
+    return True
+
+
+def split(scene: Scene, label: str) -> bool:
+    """Replace ``label``'s body by its pieces, laid where it was, side by side along its x axis; the
+    whole body goes to the shelf. False when it has no pieces (or was split already)."""
+    so = scene.obj(label)
+    if so is None or not so.pieces or so.body < 0 or so.in_pieces:
+        return False
+    d, m = scene.data, scene.model
+    c = d.xpos[so.body].copy()
+    r = d.xmat[so.body].reshape(3, 3)
+    step = 2 * so.spec.size[0] / len(so.pieces)
+    bottom = c[2] - so.spec.size[2]
+    for j, b in enumerate(so.pieces):
+        g = so.piece_geoms[j]
+        phz = float(m.geom_size[g][2])
+        off = (j - (len(so.pieces) - 1) / 2) * (step + 0.004)
+        p = c + r @ np.array([off, 0.0, 0.0])
+        p[2] = bottom + phz + 0.001
+        _place(scene, b, p, True)
+    park = scene.park.get(so.body)
+    if park is not None:
+        _place(scene, so.body, park, False)
+    # from now on the label is its pieces: a material of several bodies, like a liquid's particles
+    scene.objects[label] = dataclasses.replace(
+        so,
+        body=-1,
+        site=-1,
+        eq=None,
+        geoms=(),
+        particles=so.pieces,
+        particle_geoms=so.piece_geoms,
+        in_pieces=True,
+    )
+    mujoco.mj_forward(m, d)
+    return True
