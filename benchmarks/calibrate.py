@@ -7,10 +7,12 @@ Usage::
     python benchmarks/calibrate.py [--data ../shared/foon-data] [--units 8] [--seeds 6] [--write]
     python benchmarks/calibrate.py --residuals-only [--goal-seeds 3] [--json]
 
-Curve: for each physical family, ``--units`` course units whose roles resolve to that family (every
-k-th such unit in file order, so the sample is fixed) are run on their own scene with the course kitchen,
-``--seeds`` perturbation draws at each scale of :data:`SIGMAS`; ``P(sigma)`` is the success share, made
-non-increasing. Residuals: every strict-reachable course goal (h2) run in ``physical`` mode for
+Curve: for each physical family, ``--units`` course units whose roles resolve to that family and whose
+primitive succeeds unperturbed on their own scene (every k-th such unit in file order, so the sample is
+fixed) are run with the course kitchen, ``--seeds`` perturbation draws at each scale of :data:`SIGMAS`;
+``P(sigma)`` is the success share, made non-increasing. Units that fail even unperturbed (a scene that
+cannot hold what the unit says) are left out of the curve; they still count in the residuals.
+Residuals: every strict-reachable course goal (h2) run in ``physical`` mode for
 ``--goal-seeds`` seeds; per family, the share of attempts that succeeded physically against the mean
 table rate of those attempts' motions (``n`` attempts).
 """
@@ -58,8 +60,15 @@ def sample_units(units, kitchen, utensils, per_family: int) -> dict[str, list]:
             by[r.family].append(u)
     out = {}
     for fam, us in by.items():
-        step = max(1, len(us) // per_family)
-        out[fam] = us[::step][:per_family]
+        step = max(1, len(us) // (3 * per_family))
+        picked = []
+        for u in us[::step]:  # units whose primitive works unperturbed: the curve measures the errors
+            scene = build_scene([u], kitchen, utensils, cut_labels=cut_labels([u]))
+            if run_primitive(Driver(scene), resolve_roles(u, scene)).ok:
+                picked.append(u)
+            if len(picked) == per_family:
+                break
+        out[fam] = picked
     return out
 
 
@@ -98,8 +107,9 @@ def write_table(curves: dict[str, list[tuple[float, float]]], meta: dict[str, An
         "CURVES: dict[str, tuple[tuple[float, float], ...]] = {",
     ]
     for fam in sorted(curves):
-        pts = ", ".join(f"({s}, {p})" for s, p in curves[fam])
-        lines.append(f'    "{fam}": ({pts}),')
+        lines.append(f'    "{fam}": (')
+        lines.extend(f"        ({s}, {p})," for s, p in curves[fam])
+        lines.append("    ),")
     lines.append("}")
     TABLE.write_text("\n".join(lines) + "\n", encoding="utf-8")
 

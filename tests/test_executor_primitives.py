@@ -304,3 +304,18 @@ def test_a_retried_pour_finds_the_material_already_in_the_target() -> None:
     pot = scene.objects[decoy]
     assert T.holder_of(drv, list(scene.objects["milk"].particles), exclude="bowl") == pot
     assert run_primitive(drv, roles).ok
+
+
+def test_sigma_inverts_the_calibration_curve(monkeypatch: pytest.MonkeyPatch) -> None:
+    from executor.motion import calibration as C
+
+    monkeypatch.setattr(C, "CURVES", {"pour": ((0.0, 1.0), (0.02, 0.8), (0.04, 0.2))})
+    C.sigma_for.cache_clear()
+    try:
+        assert C.sigma_for("pour", "pour", 1.0) == 0.0
+        assert C.sigma_for("pour", "pour", 0.9) == pytest.approx(0.01)
+        assert C.sigma_for("pour", "pour", 0.5) == pytest.approx(0.03)
+        assert C.sigma_for("pour", "pour", 0.1) == 0.04  # below the curve: its last scale
+        assert C.sigma_for("symbolic", "open", 0.3) == 0.0
+    finally:
+        C.sigma_for.cache_clear()

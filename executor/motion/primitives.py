@@ -57,6 +57,8 @@ def _transfer(
     if dst is not None and dst.kind == UTENSIL:  # scooped up, loaded on a brush: the tool dips in
         return tooling.dip(drv, dst, subj, src)
     if dst is None:
+        if subj.in_pieces:
+            return _combine([transfer.carry_one(drv, part, None, None) for part in subj.piece_parts])
         if liquid:
             return fail(f"{subj.label} has nowhere to go", "landed share")
         return transfer.carry_one(drv, subj, None, aimed)

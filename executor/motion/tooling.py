@@ -74,12 +74,19 @@ def cut(
             for g2 in _geoms(subj):
                 best[0] = min(best[0], mujoco.mj_geomDistance(m, d, g1, g2, 0.05, None))
 
+    def where() -> tuple[np.ndarray, float]:
+        if aim.in_pieces:  # cut again: the piece nearest to where the pieces lie
+            xs = drv.d.xpos[list(aim.particles)]
+            k = int(np.argmin(np.linalg.norm(xs - xs.mean(axis=0), axis=1)))
+            g = aim.particle_geoms[k]
+            return xs[k].copy(), float(xs[k][2] + drv.m.geom_size[g][2])
+        return drv.centre(aim), drv.top_z(aim)
+
     with Finger(drv) if tool is None else _nothing():
-        c0 = drv.aim(drv.centre(aim))
-        drv.goto_above(c0)
+        drv.goto_above(drv.aim(where()[0]))
         for _ in range(CUT_STROKES):
-            c = drv.aim(drv.centre(aim))  # follow the object if a stroke pushed it
-            top = drv.top_z(aim)
+            c0, top = where()  # follow the object if a stroke pushed it
+            c = drv.aim(c0)
             drv.move_to((c[0], c[1], top + drop + 0.05))
             best[0] = math.inf
             drv.move_to((c[0], c[1], top + drop - CUT_DEPTH), speed=0.3, monitor=watch)

@@ -18,6 +18,7 @@ SETTLE_SPEED = 0.05
 POUR_SHARE = 0.5  # share of the poured matter that must land in the target
 POUR_TILT = 2.2
 POUR_LEAD = 0.3  # pivot offset per metre of vessel height (measured: compensates the stream's drift)
+LIP_FREE = 0.03  # m: inner half width up to which the lead alone aims the stream (measured on bottles)
 POUR_ANG_SPEED = 1.0  # rad/s: a slow tilt so the particles flow out instead of being flung
 
 
@@ -156,6 +157,8 @@ def pour(
         what = matter.label
     if matter.body >= 0 and matter.free and matter is not source:
         return carry_one(drv, matter, target, aim)  # a solid: taken out and put in
+    if matter.in_pieces:
+        return carry_pieces(drv, matter, target, aim)  # pieces are picked out one by one
     held = holder_of(drv, bodies, exclude=target.label)
     if source is None or source.kind != CONTAINER or not source.free or source is target:
         source = held
@@ -209,6 +212,9 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
     # tilting about +x points the mouth to -y: the particles leave the mouth moving towards -y, so the
     # pivot is moved towards +y by a share of the vessel's height
     y = c[1] + (POUR_LEAD * h if lead else 0.0)
+    # a wide vessel's low lip swings out towards +y as it tilts (by |cos tilt| of its inner half width):
+    # beyond a bottle's width, move the pivot back so the lip, where the stream leaves, is over the target
+    y -= abs(math.cos(POUR_TILT)) * max(0.0, src.inner[1] - LIP_FREE)
     drv.goto_above(np.array([c[0], y, high]))
     drv.move_to((c[0], y, high), speed=SPEED)
     level = qmul(quat_about((1, 0, 0), math.pi / 2), drv.quat)

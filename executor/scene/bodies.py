@@ -139,10 +139,24 @@ def _appliance(spec: mujoco.MjSpec, name: str, s: KindSpec, pos: Sequence[float]
     knob.add_site(name=name + "_knob_site", pos=[0, 0, 0.01], size=[0.004, 0, 0])
 
 
+def particle_radius(holder: KindSpec | None) -> float:
+    """The particle radius for a vessel: :data:`PARTICLE_RADIUS`, smaller in a narrow one so that four
+    fit on each layer (a shot glass holds its particles instead of stacking them out of its mouth)."""
+    if holder is None:
+        return PARTICLE_RADIUS
+    inner = min(holder.size[0], holder.size[1]) - holder.wall
+    return max(0.004, min(PARTICLE_RADIUS, inner / 2.4))
+
+
 def add_particle(
-    spec: mujoco.MjSpec, name: str, rgba: Sequence[float], pos: Sequence[float], *, parked: bool = False
+    spec: mujoco.MjSpec,
+    name: str,
+    rgba: Sequence[float],
+    pos: Sequence[float],
+    *,
+    parked: bool = False,
+    r: float = PARTICLE_RADIUS,
 ) -> None:
-    r = PARTICLE_RADIUS
     pb = spec.worldbody.add_body(name=name, pos=list(pos))
     pb.add_freejoint()
     if parked:
@@ -156,7 +170,7 @@ def add_particle(
         conaffinity=SOLID[1],
         density=PARTICLE_DENSITY,
         condim=6,
-        friction=[0.3, 0.005, PARTICLE_ROLL],
+        friction=[0.3, 0.005 * r / PARTICLE_RADIUS, PARTICLE_ROLL * r / PARTICLE_RADIUS],
     )
 
 

@@ -317,7 +317,7 @@ def _held_position(
     x0, y0, z0 = homes[h]
     base = z0 - hs.size[2] + _floor_top(hs)
     if s.kind == PARTICLE:
-        return (x0, y0, base + B.PARTICLE_RADIUS)
+        return (x0, y0, base + B.particle_radius(hs))
     k = fill.get(h, 0)
     fill[h] = k + 1
     ix = (hs.size[0] - (0 if hs.kind == APPLIANCE or hs.flat else hs.wall)) - hx - 0.002
@@ -339,8 +339,8 @@ def _add_particles(
 ) -> None:
     """A liquid's or powder's spheres: in a grid on its vessel's floor (or parked, one slot each)."""
     s = plan.specs[lab]
-    r = B.PARTICLE_RADIUS
     parked = lab in plan.made
+    r = B.PARTICLE_RADIUS if parked else B.particle_radius(plan.specs[plan.holder[lab]])
     if parked:
         points = [pos] + [parking.take(f"{bname}_p{j}", (r, r, r)) for j in range(1, B.PARTICLES)]
         parking.at[f"{bname}_p0"] = pos
@@ -349,7 +349,7 @@ def _add_particles(
         points = particle_grid(plan.specs[plan.holder[lab]], pos, _particle_slot(plan, lab))
     for j, p in enumerate(points):
         pname = f"{bname}_p{j}"
-        B.add_particle(spec, pname, s.rgba, p, parked=parked)
+        B.add_particle(spec, pname, s.rgba, p, parked=parked, r=r)
         infos.append(BodyInfo(pname, lab, "particle", "sphere", (r,), s.rgba))
 
 
@@ -370,7 +370,7 @@ def particle_grid(
 ) -> list[tuple[float, float, float]]:
     """``count`` particle centres on the floor of a vessel of kind ``hs`` (floor centre given, the
     ``slot``-th material in it), row by row, then layer by layer."""
-    r = B.PARTICLE_RADIUS
+    r = B.particle_radius(hs)
     ix, iy = hs.size[0] - hs.wall, hs.size[1] - hs.wall
     per_row = max(1, int((2 * ix) // (2.2 * r)))
     per_layer = max(1, per_row * max(1, int((2 * iy) // (2.2 * r))))
