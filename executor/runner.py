@@ -459,8 +459,11 @@ class _Run:
             batch = self.sampler.flush()
             if batch is not None:
                 self.emit(batch)
+            why_physical = check.why
+            if noise.sigma > 0 and not check.ok:
+                why_physical += f" ({noise.describe()})"  # the perturbation that led there
             dec = self.success.decide(
-                unit.motion.name, key, occurrence, attempt, check.ok, check.why, check.symbolic
+                unit.motion.name, key, occurrence, attempt, check.ok, why_physical, check.symbolic
             )
             self.attempts += 1
             why = dec.why

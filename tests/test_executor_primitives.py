@@ -310,6 +310,7 @@ def test_sigma_inverts_the_calibration_curve(monkeypatch: pytest.MonkeyPatch) ->
     from executor.motion import calibration as C
 
     monkeypatch.setattr(C, "CURVES", {"pour": ((0.0, 1.0), (0.02, 0.8), (0.04, 0.2))})
+    monkeypatch.setattr(C, "SCALE", {})
     C.sigma_for.cache_clear()
     try:
         assert C.sigma_for("pour", "pour", 1.0) == 0.0
@@ -317,5 +318,8 @@ def test_sigma_inverts_the_calibration_curve(monkeypatch: pytest.MonkeyPatch) ->
         assert C.sigma_for("pour", "pour", 0.5) == pytest.approx(0.03)
         assert C.sigma_for("pour", "pour", 0.1) == 0.04  # below the curve: its last scale
         assert C.sigma_for("symbolic", "open", 0.3) == 0.0
+        monkeypatch.setattr(C, "SCALE", {"pour": 0.5})
+        C.sigma_for.cache_clear()
+        assert C.sigma_for("pour", "pour", 0.5) == pytest.approx(0.015)  # the second stage's factor
     finally:
         C.sigma_for.cache_clear()

@@ -103,3 +103,24 @@ def test_kinds_fixes() -> None:
     assert classify("blender").kind == APPLIANCE
     assert classify("blender jar").kind == CONTAINER
     assert classify("aluminium foil").flat and classify("parchment paper").flat
+
+
+def test_scene_with_fixtures_pieces_and_parked_bodies_matches_its_schema() -> None:
+    import json
+
+    import jsonschema
+
+    from executor.events import SceneBuilt
+    from foon.model import FoonObject, FunctionalUnit, Motion
+
+    o = FoonObject.make
+    cut = FunctionalUnit((o("tomato", ["whole"]), o("knife")), Motion("dice"), (o("tomato", ["diced"]),))
+    make = FunctionalUnit(
+        (o("tomato", ["diced"]), o("bowl"), o("sink")), Motion("mix"), (o("salsa", [], (), "bowl"),)
+    )
+    use = FunctionalUnit((o("salsa", [], (), "bowl"), o("plate")), Motion("pour"), (o("plate"),))
+    scene = build_scene([cut, make, use], [], cut_labels=["tomato"])
+    assert scene.objects["salsa"].made and scene.objects["sink"].kind == FIXTURE
+    ev = SceneBuilt(scene.bodies, 0.002, scene.model_sha256, scene.unknown_labels)
+    root = Path(__file__).resolve().parents[1] / "schemas" / "foon.Scene.schema.json"
+    jsonschema.validate(ev.to_dict(), json.loads(root.read_text(encoding="utf-8")))

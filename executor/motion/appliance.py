@@ -7,6 +7,8 @@ seconds the subject's temperature follows ``dT/dt = (f·(SOURCE_C − T) − (1 
 where ``f`` is the share of the subject's footprint that rests on the appliance's top (0 when it is not
 on it, or when the knob is off). It succeeds when ``T`` reaches the motion's threshold
 (:data:`NEED_C`: melt 50 °C … broil 170 °C). One simulated second stands for about a minute of cooking.
+The model has no phase change (boiling water is not held at 100 °C): it decides whether the contents got
+hot enough, not how hot they are.
 """
 
 from __future__ import annotations

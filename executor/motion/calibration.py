@@ -6,7 +6,9 @@ residuals on the course goals) holds, per family, the measured success rate ``P(
 family's primitive on sampled course units at a grid of error scales (Monte Carlo over seeded
 perturbations, made non-increasing). ``sigma_for`` inverts it by linear interpolation for the motion's
 table rate: a rate at or above ``P(0)`` gets no perturbation, a rate below the curve's end gets its
-last scale. A family with no curve (symbolic) gets none.
+last scale. A family with no curve (symbolic) gets none. ``SCALE`` (second stage, fitted on the course
+goals' residuals: a family whose course units fail more often unperturbed than the sampled ones needs a
+smaller error to meet its rates) multiplies the result.
 """
 
 from __future__ import annotations
@@ -14,12 +16,16 @@ from __future__ import annotations
 import itertools
 from functools import lru_cache
 
-from executor.motion.calibration_table import CURVES
+from executor.motion.calibration_table import CURVES, SCALE
 
 
 @lru_cache(maxsize=4096)
 def sigma_for(family: str, motion: str, rate: float) -> float:
     """The error scale (m) for ``motion`` of ``family`` at the table's ``rate``."""
+    return _invert(family, rate) * SCALE.get(family, 1.0)
+
+
+def _invert(family: str, rate: float) -> float:
     curve = CURVES.get(family)
     if not curve or rate >= curve[0][1]:
         return 0.0

@@ -79,3 +79,6 @@ CURVES: dict[str, tuple[tuple[float, float], ...]] = {
         (0.13, 0.0),
     ),
 }
+
+#: second stage: per-family factor on sigma, fitted on the course goals' residuals (``--scale``)
+SCALE: dict[str, float] = {"heat": 0.9, "pour": 0.5}

@@ -273,14 +273,28 @@ def resolve_roles(unit: FunctionalUnit, scene: Scene, family: str | None = None)
             (lab for lab in labels if kind[lab] not in (APPLIANCE, FIXTURE, UTENSIL, PARTICLE)), None
         )
         if appliance is None and subj is not None:
-            h = scene.holders.get(subj)
-            appliance = h if h is not None and objs[h].kind == APPLIANCE else None
+            appliance = _standing_on(scene, subj)
         if appliance is None:
             return sym(f"{name!r}: no heat source (appliance) in the unit")
         if subj is None:
             return sym(f"{name!r}: nothing to heat")
         return Roles(HEAT, subj, tool, None, appliance, motion=name)
     return sym(f"{name!r}: {SYMBOLIC_WHY}")
+
+
+def _standing_on(scene: Scene, label: str) -> str | None:
+    """The appliance ``label`` stands on now (its centre over the appliance's top), if any."""
+    so = scene.objects[label]
+    if so.body < 0:
+        return None
+    p = scene.data.xpos[so.body]
+    for app in scene.objects.values():
+        if app.kind != APPLIANCE:
+            continue
+        q, (ax, ay, az) = scene.data.xpos[app.body], app.spec.size
+        if abs(p[0] - q[0]) <= ax and abs(p[1] - q[1]) <= ay and 0 <= p[2] - (q[2] + az) <= 0.25:
+            return app.label
+    return None
 
 
 def _holds(scene: Scene, vessel: str) -> bool:

@@ -11,7 +11,7 @@ import numpy as np
 from executor.motion.checks import PrimitiveCheck, fail
 from executor.motion.driver import SPEED, TRAVEL_Z, Driver, qmul, quat_about
 from executor.scene.appear import spot_in
-from executor.scene.kinds import CONTAINER, PARTICLE
+from executor.scene.kinds import APPLIANCE, CONTAINER, PARTICLE
 from executor.scene.model import SceneObject
 
 SETTLE_SPEED = 0.05
@@ -65,9 +65,9 @@ def carry_one(
     ins = drv.inside(target, p, above=heap + 2 * hz + 0.01)
     ok = ins and v < SETTLE_SPEED
     if ins:
-        why = (
-            f"{subj.label} rests in {target.label}" if ok else f"{subj.label} still moving in {target.label}"
-        )
+        on = "on" if target.kind == APPLIANCE or target.spec.flat else "in"
+        state = "rests" if ok else "is still moving"
+        why = f"{subj.label} {state} {on} {target.label}"
     else:
         miss = drv.outside_by(target, p)
         why = f"{subj.label} landed {100 * miss:.1f} cm outside {target.label}"

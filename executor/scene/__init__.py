@@ -7,7 +7,7 @@ objects that appear while the run goes on (:mod:`.appear`).
 
 from __future__ import annotations
 
-from executor.scene.appear import appear, park_position, split
+from executor.scene.appear import appear, split
 from executor.scene.builder import build_scene
 from executor.scene.layout import scene_labels
 from executor.scene.model import Scene, SceneObject, model_digest
@@ -18,7 +18,6 @@ __all__ = [
     "appear",
     "build_scene",
     "model_digest",
-    "park_position",
     "scene_labels",
     "split",
 ]

@@ -21,10 +21,6 @@ from executor.scene.kinds import APPLIANCE
 from executor.scene.model import Scene, SceneObject, set_collision
 
 
-def park_position(scene: Scene, body: int) -> tuple[float, float, float] | None:
-    return scene.park.get(body)
-
-
 def _place(scene: Scene, body: int, pos: Sequence[float], collide: bool) -> None:
     m, d = scene.model, scene.data
     j = int(m.body_jntadr[body])

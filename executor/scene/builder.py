@@ -279,7 +279,7 @@ def _add_bodies(
             for j in range(PIECES):
                 pname = f"{bname}_piece{j}"
                 B.add_object(spec, pname, ps, parking.take(pname, ps.size), parked=True)
-                infos.append(BodyInfo(pname, lab, "piece", "box", ps.size, ps.rgba))
+                infos.append(BodyInfo(pname, lab, INGREDIENT, "box", ps.size, ps.rgba))  # a piece
     return homes, parking
 
 
