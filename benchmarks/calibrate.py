@@ -16,7 +16,8 @@ primitive succeeds unperturbed on their own scene (every k-th such unit in file 
 fixed) are run with the course kitchen, ``--seeds`` perturbation draws at each scale of :data:`SIGMAS`;
 ``P(sigma)`` is the success share, made non-increasing. Units that fail even unperturbed (a scene that
 cannot hold what the unit says) are left out of the curve; they still count in the residuals.
-Residuals: every strict-reachable course goal (h2) run in ``physical`` mode for
+Residuals: every strict-reachable course goal whose h2 plan has at most ``--max-steps`` FUs (40: longer
+plans take minutes of physics each) run in ``physical`` mode for
 ``--goal-seeds`` seeds; per family, the share of attempts that succeeded physically against the mean
 table rate of those attempts' motions (``n`` attempts).
 """
@@ -126,7 +127,7 @@ def write_table(
 
 
 def residuals(
-    data: Path, seeds: int, progress: Progress
+    data: Path, seeds: int, progress: Progress, max_steps: int = 40
 ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     c = data / "course"
     foon = load_foon([c / "FOON.txt"])
@@ -135,7 +136,7 @@ def residuals(
     trees = []
     for g in load_goals(c / "goal_nodes.json"):
         t = retrieve(foon, g, kitchen, method="h2", semantics="strict", motions=motions, utensils=utensils)
-        if t.check.ok and t.units:
+        if t.check.ok and t.units and len(t.units) <= max_steps:
             trees.append((g.label, t))
     fam_ok: dict[str, list[int]] = defaultdict(list)
     fam_rate: dict[str, list[float]] = defaultdict(list)
@@ -202,6 +203,7 @@ def main(argv: list[str] | None = None) -> int:
         help="second-stage factor on a family's sigma (fitted from the residuals; written with --write)",
     )
     ap.add_argument("--residuals-only", action="store_true")
+    ap.add_argument("--max-steps", type=int, default=40, help="course goals whose h2 plan has at most N FUs")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     console = Console(stderr=True)
@@ -233,7 +235,7 @@ def main(argv: list[str] | None = None) -> int:
                     importlib.reload(ct)
                     importlib.reload(cal)
         if a.write or a.residuals_only:
-            rows, speeds = residuals(a.data, a.goal_seeds, progress)
+            rows, speeds = residuals(a.data, a.goal_seeds, progress, a.max_steps)
             out["residuals"], out["speed"] = rows, speeds
     if a.json:
         print(json.dumps(out, indent=2))

@@ -311,36 +311,26 @@ def test_course_goals_execute_to_a_clear_end(course_dir) -> None:
     utensils = load_utensils(course_dir / "utensils.txt")
     planner = Planner(foon, kitchen, motions, utensils)
     ran = 0
-    scene_bugs: dict[str, str] = {}
     for goal in load_goals(course_dir / "goal_nodes.json"):
         tree = planner.retrieve(goal, "h1", "strict")
         if not tree.units or len(tree.units) > 40:  # plans of 50-150 steps: minutes of physics
             continue
         sink = ListSink()
-        try:
-            res = execute(
-                tree,
-                foon=foon,
-                kitchen=kitchen,
-                motions=motions,
-                utensils=utensils,
-                config=RunConfig(success="always", max_retries=1, max_replans=1),
-                sinks=[sink],
-            )
-        except (ValueError, KeyError) as e:  # the scene builder's, see below
-            scene_bugs[goal.label] = f"{type(e).__name__}: {str(e).splitlines()[0]}"
-            continue
+        res = execute(  # no scene-builder exception any more (wrap's foil, nested containers…)
+            tree,
+            foon=foon,
+            kitchen=kitchen,
+            motions=motions,
+            utensils=utensils,
+            config=RunConfig(success="always", max_retries=1, max_replans=1),
+            sinks=[sink],
+        )
         ran += 1
         assert res.status in runner_mod.STATUSES and res.reason
         assert isinstance(sink.events[-1], RunFinished)
         if res.status == "succeeded":
             assert goal in res.final_state
     assert ran >= 5
-    # Known scene-builder bugs (executor/scene.py, kinds.py: being rewritten under issue 10), met
-    # since strict plans reach the simulator for all 20 achievable course goals: a zero-size geom
-    # for aluminium foil (also in grilled cheese sandwich), no kind for "muffin cup" (chocolate chip
-    # muffin, a longer plan). When they are fixed this fails: drop the list.
-    assert sorted(scene_bugs) == ["wrap"], scene_bugs
 
 
 def test_events_are_json_ready() -> None:
