@@ -81,4 +81,4 @@ CURVES: dict[str, tuple[tuple[float, float], ...]] = {
 }
 
 #: second stage: per-family factor on sigma, fitted on the course goals' residuals (``--scale``)
-SCALE: dict[str, float] = {"heat": 0.9, "pour": 0.5}
+SCALE: dict[str, float] = {"heat": 0.9, "pour": 0.3}

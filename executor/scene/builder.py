@@ -32,8 +32,10 @@ import numpy as np
 
 from executor.events import BodyInfo
 from executor.scene import bodies as B
+from executor.scene.index import PIECES, index_objects, piece_spec
 from executor.scene.kinds import (
     APPLIANCE,
+    FIXTURE,
     GENERIC,
     INGREDIENT,
     PARTICLE,
@@ -49,7 +51,6 @@ GRIPPER_HOME = (-0.35, -0.35, 0.45)
 PARK_Z = -0.6  # parked bodies wait on a shelf this far under the table top
 PARK_Y = -1.0
 PARK_GAP = 0.02  # m between parked bodies
-PIECES = 3  # a cut object becomes this many pieces
 GRIPPER_RADIUS = 0.015
 FINGER = (0.006, 0.006, 0.03)  # half sizes of the finger below the grip point
 FINGER_GROUP = (7, 7)  # touches solids and knob levers (bit 4)
@@ -91,7 +92,7 @@ def build_scene(
     model = spec.compile()
     collide = _park_collisions(model, plan, names)
     data = mujoco.MjData(model)
-    objects = _index(model, plan, names, homes)
+    objects = index_objects(model, plan.names, plan.specs, plan.made, plan.cut, names, homes)
     _initial_knobs(data, objects, plan.starts)
     mujoco.mj_forward(model, data)
     staging = {lab: (so.home[0] + SPACING / 2, so.home[1] + SPACING / 2) for lab, so in objects.items()}
@@ -299,13 +300,6 @@ def _add_shelf(spec: mujoco.MjSpec, parking: _Parking) -> None:
     )
 
 
-def piece_spec(s: KindSpec) -> KindSpec:
-    """One of the :data:`PIECES` pieces a cut object becomes: a third of it along x, a shade darker."""
-    hx, hy, hz = s.size
-    rgba = (s.rgba[0] * 0.85, s.rgba[1] * 0.85, s.rgba[2] * 0.85, s.rgba[3])
-    return KindSpec(INGREDIENT, (hx / PIECES, hy, hz * 0.8), rgba, s.rule + ", piece", s.wall)
-
-
 def _held_position(
     plan: _Plan, lab: str, homes: Mapping[str, tuple[float, float, float]], fill: dict[str, int]
 ) -> tuple[float, float, float]:
@@ -395,7 +389,7 @@ def _add_welds(spec: mujoco.MjSpec, plan: _Plan, names: Mapping[str, str]) -> No
     for lab in plan.names:
         s = plan.specs[lab]
         bname = names[lab]
-        if s.kind == PARTICLE or s.kind == "fixture":
+        if s.kind in (PARTICLE, FIXTURE):
             continue
         if s.kind == APPLIANCE:
             B.add_weld(spec, f"grasp_{bname}_knob", f"{bname}_knob_site")
@@ -432,84 +426,6 @@ def _park_collisions(
             saved[g] = (int(model.geom_contype[g]), int(model.geom_conaffinity[g]))
             set_collision(model, g, *B.PARKED)
     return saved
-
-
-def _index(
-    model: mujoco.MjModel,
-    plan: _Plan,
-    names: Mapping[str, str],
-    homes: Mapping[str, tuple[float, float, float]],
-) -> dict[str, SceneObject]:
-    """The label → :class:`SceneObject` map of the compiled model."""
-    objects: dict[str, SceneObject] = {}
-    for lab in plan.names:
-        s = plan.specs[lab]
-        bname = names[lab]
-        made = lab in plan.made
-        if s.kind == PARTICLE:
-            pids = tuple(model.body(f"{bname}_p{j}").id for j in range(B.PARTICLES))
-            pgeoms = tuple(model.geom(f"{bname}_p{j}_g").id for j in range(B.PARTICLES))
-            objects[lab] = SceneObject(lab, s, -1, bname, -1, None, (), homes[lab], pids, pgeoms, made=made)
-            continue
-        bid = model.body(bname).id
-        geoms = tuple(int(g) for g in np.flatnonzero(model.geom_bodyid == bid))
-        site = model.site(bname + "_site").id
-        if s.kind == APPLIANCE:
-            jid = model.joint(bname + "_knob_hinge").id
-            objects[lab] = SceneObject(
-                lab,
-                s,
-                bid,
-                bname,
-                site,
-                None,
-                geoms,
-                homes[lab],
-                knob_body=model.body(bname + "_knob").id,
-                knob_site=model.site(bname + "_knob_site").id,
-                knob_eq=model.equality(f"grasp_{bname}_knob").id,
-                knob_qpos=int(model.jnt_qposadr[jid]),
-            )
-            continue
-        eq = None if s.kind == "fixture" else model.equality(f"grasp_{bname}").id
-        pieces: tuple[int, ...] = ()
-        pgeoms: tuple[int, ...] = ()
-        parts: list[SceneObject] = []
-        if lab in plan.cut:
-            ps = piece_spec(s)
-            for j in range(PIECES):
-                pn = f"{bname}_piece{j}"
-                pb = model.body(pn).id
-                parts.append(
-                    SceneObject(
-                        lab,
-                        ps,
-                        pb,
-                        pn,
-                        model.site(pn + "_site").id,
-                        model.equality(f"grasp_{pn}").id,
-                        (model.geom(pn + "_g").id,),
-                        homes[lab],
-                        made=True,
-                    )
-                )
-            pieces = tuple(p.body for p in parts)
-            pgeoms = tuple(p.geoms[0] for p in parts)
-        objects[lab] = SceneObject(
-            lab,
-            s,
-            bid,
-            bname,
-            site,
-            eq,
-            geoms,
-            homes[lab],
-            made=made,
-            pieces=pieces,
-            piece_geoms=pgeoms,
-            piece_parts=tuple(parts),
-        )
-    return objects
 
 
 def _initial_knobs(
