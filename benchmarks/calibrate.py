@@ -8,8 +8,10 @@ Usage::
         [--scale pour=0.5 --scale heat=0.6]
     python benchmarks/calibrate.py --residuals-only [--goal-seeds 5] [--json]
 
-The shipped table: ``--units 6 --seeds 4 --write --scale heat=0.6 --scale pour=0.5`` (the scales fitted by
-hand from one residual run at scale 1: pour 0.51 vs 0.70, heat 0.33 vs 0.50).
+The shipped table: ``--units 6 --seeds 4 --write --scale heat=0.9 --scale pour=0.3`` (the scales fitted by
+hand over residual runs: pour 0.51 vs 0.70 at 1, 0.60 vs 0.68 at 0.5; after the counted-kitchen retrieval
+0.37 vs 0.56 at 0.5, 0.38 vs 0.54 at 0.3, limited by pours that fail unperturbed; heat has 6-14 attempts
+per run and swung from -0.17 at 1 to +0.52 at 0.6).
 
 Curve: for each physical family, ``--units`` course units whose roles resolve to that family and whose
 primitive succeeds unperturbed on their own scene (every k-th such unit in file order, so the sample is

@@ -280,7 +280,8 @@ def _add_bodies(
             for j in range(PIECES):
                 pname = f"{bname}_piece{j}"
                 B.add_object(spec, pname, ps, parking.take(pname, ps.size), parked=True)
-                infos.append(BodyInfo(pname, lab, INGREDIENT, "box", ps.size, ps.rgba))  # a piece
+                # the pieces are recorded like the particles of one object, "<label> pieces" (labelled once)
+                infos.append(BodyInfo(pname, f"{lab} pieces", PARTICLE, "box", ps.size, ps.rgba))
     return homes, parking
 
 
