@@ -24,6 +24,7 @@ from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
+from executor.success import MODES as SUCCESS_MODES
 from executor.sweep import Inputs, Settings, build_report, diff_sweeps, parse_list, parse_seeds, run_sweep
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
@@ -64,7 +65,7 @@ def register(sub: Any) -> None:
     p.add_argument("--methods", default="h1,h2,optimal", help="comma-separated (default h1,h2,optimal)")
     p.add_argument("--semantics", default="strict", help="comma-separated strict,classic (default strict)")
     p.add_argument("--seeds", default="0-49", help="seeds: 0-49, 3, 0-9,20 (default 0-49)")
-    p.add_argument("--success", default="sampled", help="success model: physical|sampled|always")
+    p.add_argument("--success", default=SUCCESS_MODES[0], help=f"success model: {'|'.join(SUCCESS_MODES)}")
     p.add_argument("--max-retries", type=int, default=2, help="retries of a failed FU (default 2)")
     p.add_argument("--max-replans", type=int, default=2, help="replans after a failed FU (default 2)")
     p.add_argument("--workers", "-j", type=int, help="worker processes / actors (default: the cores)")

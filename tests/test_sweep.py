@@ -62,7 +62,7 @@ def test_one_row_per_case_and_one_per_attempt(sweep: Path) -> None:
     assert len(set(per_plan.values())) == len(per_plan)  # one retrieval per goal x method, distinct
     assert all(0 < r["predicted"] < 1 for r in runs)
     manifest = json.loads((sweep / "sweep.json").read_text())
-    assert manifest["cases"] == len(runs) and manifest["settings"]["success"] == "sampled"
+    assert manifest["cases"] == len(runs) and manifest["settings"]["success"] == "physical"
     assert {i["role"] for i in manifest["inputs"]} == {"foon", "kitchen", "motions", "utensils", "goals"}
 
 
@@ -204,18 +204,15 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path: Path, capsys: pytest
         assert not out.exists()
 
 
-def test_an_unknown_success_mode_of_this_version_is_refused_before_running(tmp_path: Path) -> None:
-    from executor import success
-
-    known = getattr(success, "MODES", ())
-    settings = Settings(success="physical")
-    if "physical" in known:
-        pytest.skip("this version has the physical success model")
+def test_an_unknown_success_mode_is_refused_before_running(tmp_path: Path) -> None:
     from foon.errors import FoonError
 
-    with pytest.raises(FoonError, match="physical"):
-        run_sweep(small(), tmp_path / "x", methods=("h1",), seeds=(0,), settings=settings)
+    with pytest.raises(FoonError, match="telepathy"):
+        run_sweep(
+            small(), tmp_path / "x", methods=("h1",), seeds=(0,), settings=Settings(success="telepathy")
+        )
     assert not (tmp_path / "x").exists()
+    assert Settings().success == "physical"  # the run loop's default
 
 
 def test_a_dir_of_another_sweep_is_refused(sweep: Path, tmp_path: Path) -> None:

@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 import executor
-from executor import success
 from executor.sweep.backends import LocalBackend, RayBackend
 from executor.sweep.results import Journal, atomic_json, compact, read_manifest
 from executor.sweep.spec import (
@@ -30,7 +29,6 @@ from executor.sweep.spec import (
     MANIFEST,
     MAX_CASES,
     MAX_SEEDS,
-    SUCCESS_MODES,
     Case,
     Inputs,
     Plan,
@@ -206,16 +204,6 @@ def lock_directory(out: Path) -> int:
     return fd
 
 
-def check_success_mode(mode: str) -> None:
-    """A success mode this version's run loop knows (checked before anything runs)."""
-    known = getattr(success, "MODES", SUCCESS_MODES)
-    if mode not in known:
-        raise FoonError(
-            f"--success {mode}: this version's success model does not have it (it has {', '.join(known)})",
-            "--success",
-        )
-
-
 def run_sweep(
     inputs: Inputs,
     out: str | Path,
@@ -246,7 +234,6 @@ def run_sweep(
         if not 0 <= s < MAX_SEEDS:
             raise FoonError(f"--seeds: {s} is not in [0, {MAX_SEEDS})", "--seeds")
     settings = settings if settings is not None else Settings()
-    check_success_mode(settings.success)
     default_rate = executor.RunConfig().default_rate
     out = Path(out)
     if out.exists() and not out.is_dir():

@@ -9,6 +9,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from executor.success import MODES as SUCCESS_MODES
 from foon.errors import FoonError
 
 FORMAT = "foon-sweep"
@@ -20,7 +21,6 @@ RUNS = "runs.parquet"
 ATTEMPTS = "attempts.parquet"
 RUN_DIRS = "runs"  # recorded runs (``record`` other than "none")
 
-SUCCESS_MODES = ("physical", "sampled", "always")
 RECORD_MODES = ("none", "mcap", "all")
 BACKENDS = ("local", "ray")
 STATUSES = ("succeeded", "failed", "aborted", "unreachable", "error")
@@ -38,7 +38,7 @@ KEY = ("goal", "method", "semantics", "seed")
 class Settings:
     """What every case of a sweep shares besides its inputs: changing any of these makes another sweep."""
 
-    success: str = "sampled"
+    success: str = SUCCESS_MODES[0]  # the run loop's default
     max_retries: int = 2
     max_replans: int = 2
     record: str = "none"  # none | mcap | all
