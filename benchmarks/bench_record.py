@@ -30,7 +30,7 @@ from executor.record import layout as L
 from executor.record.mcap_sink import McapSink
 from executor.record.schemas import SCHEMA_ENCODING, schema_bytes
 from executor.record.session import RecordingSession
-from executor.runner import RunConfig
+from executor.result import RunConfig
 
 
 def load(goal_label: str):

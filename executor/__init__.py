@@ -28,9 +28,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 # public name -> (module, attribute)
 _API: dict[str, tuple[str, str]] = {
     "run": ("executor.runs", "run"),
-    "RunConfig": ("executor.runner", "RunConfig"),
-    "RunResult": ("executor.runner", "RunResult"),
-    "FUResult": ("executor.runner", "FUResult"),
+    "RunConfig": ("executor.result", "RunConfig"),
+    "RunResult": ("executor.result", "RunResult"),
+    "FUResult": ("executor.result", "FUResult"),
     "replay": ("executor.offline.replay", "replay"),
     "Timeline": ("executor.offline.replay", "Timeline"),
     "to_rrd": ("executor.offline.replay", "to_rrd"),
@@ -81,7 +81,7 @@ if TYPE_CHECKING:
     from executor.offline.replay import Timeline, replay, to_rrd
     from executor.offline.resim import ResimResult, resim
     from executor.read import Recording, read_recording
-    from executor.runner import FUResult, RunConfig, RunResult
+    from executor.result import FUResult, RunConfig, RunResult
     from executor.runs import run
 
 

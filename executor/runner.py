@@ -22,18 +22,9 @@ names those labels. Objects a unit makes appear in the scene when it succeeds
 
 from __future__ import annotations
 
-import hashlib
-import json
-import platform
 import time
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, field
-from importlib import metadata
-from pathlib import Path
 from typing import Any
-
-import mujoco
-import numpy as np
 
 from executor.camera import open_camera
 from executor.events import (
@@ -45,7 +36,6 @@ from executor.events import (
     FUStarted,
     InputFile,
     LogMessage,
-    PoseBatch,
     Replanned,
     RunFinished,
     RunStarted,
@@ -57,7 +47,9 @@ from executor.motion.driver import Driver
 from executor.motion.families import cut_labels, family_of, resolve_roles
 from executor.motion.perturb import Noise, unit_key
 from executor.motion.primitives import run_primitive
-from executor.scene import Scene, appear, build_scene, scene_labels
+from executor.result import FUResult, RunConfig, RunResult, derive_run_id, versions
+from executor.sampling import PoseSampler
+from executor.scene import appear, build_scene, scene_labels
 from executor.success import SuccessModel
 from executor.world import World
 from foon.errors import FoonError
@@ -65,135 +57,6 @@ from foon.model import FoonObject, FunctionalUnit
 from foon.retrieval import SEARCH_METHODS, retrieve
 from foon.tasktree import InputDigest, TaskTree
 from foon.universal import Foon
-
-STATUSES = ("succeeded", "failed", "aborted", "unreachable")  # unreachable: not run (see executor.run)
-
-
-@dataclass(frozen=True)
-class RunConfig:
-    """Settings of a run. ``pose_hz`` and ``camera_hz`` are fixed sampling rates in simulated time
-    (rounded to a whole number of physics steps). ``default_rate`` is the success rate of a motion that
-    is not in the motion table (0.5: a coin flip, neither trusted nor ruled out)."""
-
-    seed: int = 0
-    success: str = "physical"  # "physical" | "sampled" | "always" (executor.success)
-    max_retries: int = 2
-    max_replans: int = 2
-    camera: bool = False
-    camera_size: tuple[int, int] = (320, 240)  # width, height
-    camera_hz: float = 10.0
-    pose_hz: float = 50.0
-    timestep: float = 0.002
-    default_rate: float = 0.5
-
-    def settings(self) -> dict[str, Any]:
-        d = asdict(self)
-        d["camera_size"] = list(self.camera_size)
-        d["pose_rate_hz"] = self.pose_hz
-        return d
-
-
-@dataclass(frozen=True)
-class FUResult:
-    index: int
-    revision: int  # which plan (0 = first, k = k-th replan)
-    plan_index: int
-    motion: str
-    family: str
-    outcome: str
-    attempts: int
-    why: str
-    sim_ns_start: int
-    sim_ns_end: int
-    steps: int
-
-
-@dataclass(frozen=True)
-class RunResult:
-    run_id: str
-    status: str
-    reason: str
-    fus: tuple[FUResult, ...]
-    fus_executed: int
-    fus_succeeded: int
-    attempts: int
-    replans: int
-    final_state: tuple[FoonObject, ...]
-    goal_made: bool
-    sim_ns: int
-    steps: int
-    wall_s: float
-    trees: tuple[TaskTree, ...] = field(default=(), repr=False)  # the first plan and every replan's
-    directory: Path | None = None  # the run directory, when the run was recorded
-    summary: dict[str, Any] = field(default_factory=dict, repr=False)  # the ``summary.json`` document
-
-    @property
-    def sim_s(self) -> float:
-        return self.sim_ns / 1e9
-
-    @property
-    def realtime_factor(self) -> float:
-        return self.sim_s / self.wall_s if self.wall_s > 0 else float("inf")
-
-
-def derive_run_id(tree: TaskTree, inputs: Sequence[InputDigest], config: RunConfig) -> str:
-    """Deterministic id: a digest of the inputs, the tree, the seed and the settings."""
-    blob = json.dumps(
-        {
-            "inputs": [d.to_dict() for d in inputs],
-            "tree": tree.to_json(),
-            "settings": config.settings(),
-        },
-        sort_keys=True,
-    ).encode()
-    return hashlib.sha256(blob).hexdigest()[:16]
-
-
-def versions() -> dict[str, str]:
-
-    try:
-        foon_v = metadata.version("foon")
-    except metadata.PackageNotFoundError:
-        foon_v = "unknown"
-    return {
-        "foon": foon_v,
-        "mujoco": mujoco.__version__,
-        "numpy": np.__version__,
-        "python": platform.python_version(),
-    }
-
-
-class _Sampler:
-    """Samples body poses every ``every`` steps into buffers; ``flush`` turns them into a PoseBatch."""
-
-    def __init__(self, scene: Scene, every: int) -> None:
-        self.ids = scene.pose_bodies
-        self.every = every
-        self.ns: list[int] = []
-        self.steps: list[int] = []
-        self.pos: list[np.ndarray] = []
-        self.quat: list[np.ndarray] = []
-
-    def __call__(self, drv: Driver) -> None:
-        if drv.step % self.every:
-            return
-        d = drv.d
-        self.ns.append(drv.sim_ns)
-        self.steps.append(drv.step)
-        self.pos.append(d.xpos[self.ids].copy())
-        self.quat.append(d.xquat[self.ids][:, [1, 2, 3, 0]].copy())  # wxyz -> xyzw
-
-    def flush(self) -> PoseBatch | None:
-        if not self.ns:
-            return None
-        batch = PoseBatch(
-            sim_ns=np.array(self.ns, dtype=np.int64),
-            steps=np.array(self.steps, dtype=np.int64),
-            positions=np.stack(self.pos),
-            quats_xyzw=np.stack(self.quat),
-        )
-        self.ns, self.steps, self.pos, self.quat = [], [], [], []
-        return batch
 
 
 class _Run:
@@ -266,7 +129,7 @@ class _Run:
         self.scene = scene
         initial = tuple(o.to_dict() for o in self.kitchen)  # the World's state at t = 0
         self.emit(SceneBuilt(scene.bodies, cfg.timestep, scene.model_sha256, scene.unknown_labels, initial))
-        self.sampler = _Sampler(scene, max(1, round(1.0 / (cfg.pose_hz * cfg.timestep))))
+        self.sampler = PoseSampler(scene, max(1, round(1.0 / (cfg.pose_hz * cfg.timestep))))
         self.drv = Driver(scene, [self.sampler])
         self.sampler(self.drv)  # step 0: the poses at t = 0 open the first batch (bodies placed at once)
         if scene.unknown_labels:
@@ -556,14 +419,16 @@ def execute(
     kitchen: Sequence[FoonObject],
     motions: Mapping[str, float],
     utensils: frozenset[str] = frozenset(),
-    config: RunConfig = RunConfig(),
+    config: RunConfig | None = None,
     sinks: Sequence[EventSink] = (),
     inputs: Sequence[InputDigest] = (),
     run_id: str | None = None,
     counts: Mapping[FoonObject, int] | None = None,
 ) -> RunResult:
     """Execute ``tree`` headless and emit its events to ``sinks`` (see the module docstring).
-    ``counts`` limits kitchen objects to n uses (the rest are stock, never used up)."""
-    run = _Run(tree, foon, kitchen, motions, utensils, config, sinks, inputs, run_id)
+    ``config`` defaults to ``RunConfig()``; ``counts`` limits kitchen objects to n uses (the rest are
+    stock, never used up)."""
+    cfg = config if config is not None else RunConfig()
+    run = _Run(tree, foon, kitchen, motions, utensils, cfg, sinks, inputs, run_id)
     run.counts = dict(counts or {})
     return run.run()

@@ -21,7 +21,8 @@ from typing import TYPE_CHECKING
 from executor.events import EventSink
 from executor.record.session import RecordingSession
 from executor.record.summary_sink import SummarySink
-from executor.runner import RunConfig, RunResult, derive_run_id, execute
+from executor.result import RunConfig, RunResult, derive_run_id
+from executor.runner import execute
 from foon.errors import FoonError
 from foon.fs import slug
 from foon.problem import Problem

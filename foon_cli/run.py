@@ -22,7 +22,7 @@ from rich.table import Table
 
 import executor
 import foon
-from executor.runner import RunConfig, RunResult
+from executor.result import RunConfig, RunResult
 from executor.runs import make_run_id
 from executor.success import MODES
 from foon.errors import FoonError

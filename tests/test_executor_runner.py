@@ -27,6 +27,7 @@ from executor.events import (
     TaskTreeReady,
     deterministic_dict,
 )
+from executor.result import STATUSES
 from executor.runner import RunConfig, execute
 from executor.scene import build_scene
 from executor.success import SuccessModel, draw
@@ -326,7 +327,7 @@ def test_course_goals_execute_to_a_clear_end(course_dir) -> None:
             sinks=[sink],
         )
         ran += 1
-        assert res.status in runner_mod.STATUSES and res.reason
+        assert res.status in STATUSES and res.reason
         assert isinstance(sink.events[-1], RunFinished)
         if res.status == "succeeded":
             assert goal in res.final_state

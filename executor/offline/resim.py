@@ -20,7 +20,7 @@ import orjson
 
 from executor.read import RawMessage, Recording, read_mcap, read_recording
 from executor.record import layout as L
-from executor.runner import RunConfig
+from executor.result import RunConfig
 from executor.runs import run
 from foon.errors import FoonError
 from foon.problem import load_problem, retrieve

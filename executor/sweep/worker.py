@@ -9,18 +9,17 @@ import dataclasses
 import hashlib
 import json
 import os
-import platform
 import tempfile
 import time
 import traceback
 from collections import Counter
 from collections.abc import Iterable, Sequence
-from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 import executor
 import foon
+from executor.result import versions
 from executor.sweep.spec import RUN_DIRS, Inputs, Settings
 from foon.errors import FoonError
 from foon.fs import slug
@@ -82,19 +81,6 @@ def _execute(problem: Any, tree: Any, config: Any, sinks: Sequence[Any], run_id:
     from executor.runs import execute_with  # the simulator: imported by workers, not by report/diff
 
     return execute_with(tree, problem, config, sinks, run_id)
-
-
-def versions() -> dict[str, str]:
-    """The versions a row was computed with (read from the installed distributions)."""
-
-    out = {}
-    for dist in ("foon", "mujoco", "numpy"):
-        try:
-            out[dist] = metadata.version(dist)
-        except metadata.PackageNotFoundError:
-            out[dist] = "unknown"
-    out["python"] = platform.python_version()
-    return out
 
 
 # -- plans ------------------------------------------------------------------------------------------

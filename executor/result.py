@@ -1,0 +1,110 @@
+"""What a run is given and what it gives back: :class:`RunConfig`, :class:`RunResult` (with one
+:class:`FUResult` per executed FU), the run's deterministic id and the versions it records."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+from foon.model import FoonObject
+from foon.tasktree import InputDigest, TaskTree
+
+STATUSES = ("succeeded", "failed", "aborted", "unreachable")  # unreachable: not run (see executor.run)
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Settings of a run. ``pose_hz`` and ``camera_hz`` are fixed sampling rates in simulated time
+    (rounded to a whole number of physics steps). ``default_rate`` is the success rate of a motion that
+    is not in the motion table (0.5: a coin flip, neither trusted nor ruled out)."""
+
+    seed: int = 0
+    success: str = "physical"  # "physical" | "sampled" | "always" (executor.success)
+    max_retries: int = 2
+    max_replans: int = 2
+    camera: bool = False
+    camera_size: tuple[int, int] = (320, 240)  # width, height
+    camera_hz: float = 10.0
+    pose_hz: float = 50.0
+    timestep: float = 0.002
+    default_rate: float = 0.5
+
+    def settings(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["camera_size"] = list(self.camera_size)
+        d["pose_rate_hz"] = self.pose_hz
+        return d
+
+
+@dataclass(frozen=True)
+class FUResult:
+    index: int
+    revision: int  # which plan (0 = first, k = k-th replan)
+    plan_index: int
+    motion: str
+    family: str
+    outcome: str
+    attempts: int
+    why: str
+    sim_ns_start: int
+    sim_ns_end: int
+    steps: int
+
+
+@dataclass(frozen=True)
+class RunResult:
+    run_id: str
+    status: str
+    reason: str
+    fus: tuple[FUResult, ...]
+    fus_executed: int
+    fus_succeeded: int
+    attempts: int
+    replans: int
+    final_state: tuple[FoonObject, ...]
+    goal_made: bool
+    sim_ns: int
+    steps: int
+    wall_s: float
+    trees: tuple[TaskTree, ...] = field(default=(), repr=False)  # the first plan and every replan's
+    directory: Path | None = None  # the run directory, when the run was recorded
+    summary: dict[str, Any] = field(default_factory=dict, repr=False)  # the ``summary.json`` document
+
+    @property
+    def sim_s(self) -> float:
+        return self.sim_ns / 1e9
+
+    @property
+    def realtime_factor(self) -> float:
+        return self.sim_s / self.wall_s if self.wall_s > 0 else float("inf")
+
+
+def derive_run_id(tree: TaskTree, inputs: Sequence[InputDigest], config: RunConfig) -> str:
+    """Deterministic id: a digest of the inputs, the tree, the seed and the settings."""
+    blob = json.dumps(
+        {
+            "inputs": [d.to_dict() for d in inputs],
+            "tree": tree.to_json(),
+            "settings": config.settings(),
+        },
+        sort_keys=True,
+    ).encode()
+    return hashlib.sha256(blob).hexdigest()[:16]
+
+
+def versions() -> dict[str, str]:
+    """The versions a run records (read from the installed distributions: nothing is imported)."""
+    out = {}
+    for dist in ("foon", "mujoco", "numpy"):
+        try:
+            out[dist] = metadata.version(dist)
+        except metadata.PackageNotFoundError:
+            out[dist] = "unknown"
+    out["python"] = platform.python_version()
+    return out
