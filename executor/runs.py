@@ -129,9 +129,11 @@ def run(
     )
     try:
         result = execute_with(tree, problem, cfg, [*session.sinks, *extra], rid)
-    except BaseException:
-        session.abandon()  # close what can be closed; nothing is committed
-        raise
+    except BaseException as e:
+        err = session.abandon(e)  # close what can be closed; nothing is committed
+        if err is e:
+            raise
+        raise err from None
     finally:
         for s in extra:
             s.close()

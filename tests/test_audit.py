@@ -276,7 +276,8 @@ def test_schema_that_does_not_compile_fails_schema(golden: Path, tmp_path: Path,
     bad = rewrite(tmp_path / "schema.mcap", lambda ms: ms, schemas={"foxglove.Log": text})
     fails = failed([bad])
     assert set(fails) == {"schema"}
-    assert fails["schema"].startswith("the recording's schema 'foxglove.Log' does not compile: ")
+    # never compiled: a schema the file carries is compared with the package's
+    assert fails["schema"] == "the recording's schema 'foxglove.Log' differs from the package's"
 
 
 def test_a_broken_pose_message_is_a_one_line_error_for_replay(

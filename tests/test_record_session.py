@@ -70,12 +70,14 @@ def test_session_commits_every_file_and_the_fu_sequences_agree(tmp_path: Path) -
     assert "wall" not in json.dumps(summary)
 
 
-def test_an_unfinished_session_leaves_only_partial_files(tmp_path: Path) -> None:
+def test_an_unfinished_session_writes_only_partial_files_beside_the_run_directory(tmp_path: Path) -> None:
     s = RecordingSession(tmp_path / "run", run_id="x", rrd=False)
     for e in make_events(seed=1)[:-1]:
         s.recorders.handle(e)
-    names = [p.name for p in (tmp_path / "run").iterdir()]
+    assert not (tmp_path / "run").exists()  # nothing in the run directory before the end
+    names = [p.name for p in s.dir.work.iterdir()]
     assert names == [f".{L.RUN_MCAP}.partial"]
+    assert s.dir.work.parent == tmp_path and s.dir.work.name.startswith(".run.")
 
 
 def test_no_rrd_no_mcap_switches(tmp_path: Path) -> None:
@@ -87,7 +89,7 @@ def test_no_rrd_no_mcap_switches(tmp_path: Path) -> None:
     assert summary["fus"][0]["wall_s"] == 0.5 and "wall_time_start" in summary
 
 
-def test_a_new_run_clears_what_an_old_run_left_in_the_directory(tmp_path: Path) -> None:
+def test_a_new_run_replaces_what_an_old_run_left_in_the_directory(tmp_path: Path) -> None:
     d = tmp_path / "run"
     s = RecordingSession(d, run_id="old")
     for e in make_events(seed=1, fail_index=1):
@@ -95,8 +97,9 @@ def test_a_new_run_clears_what_an_old_run_left_in_the_directory(tmp_path: Path) 
     s.finish()
     (d / "notes.txt").write_text("mine")
     assert (d / revision_name(L.RUN_TREE_JSON, 1)).exists()
+    before = sorted(p.name for p in d.iterdir())
     s = RecordingSession(d, run_id="new", rrd=False)
-    assert sorted(p.name for p in d.iterdir()) == [f".{L.RUN_MCAP}.partial", "notes.txt"]
+    assert sorted(p.name for p in d.iterdir()) == before  # the old run stays until the new one is done
     for e in make_events(seed=2):
         s.recorders.handle(e)
     s.finish()

@@ -211,7 +211,6 @@ def test_sigkill_mid_run_leaves_recordings_with_the_finished_fus(tmp_path: Path)
     The run is stopped (SIGSTOP) while the test reads the file, so it cannot finish in between.
     """
     out = tmp_path / "killed"
-    partial = out / f".{L.RUN_MCAP}.partial"
     proc = subprocess.Popen(
         [sys.executable, "-m", "foon_cli", "run", "--goal", "salad", "--camera", "--out", str(out)],
         stdout=subprocess.DEVNULL,
@@ -225,6 +224,9 @@ def test_sigkill_mid_run_leaves_recordings_with_the_finished_fus(tmp_path: Path)
         while len(finished) < 2 and time.monotonic() < deadline and proc.poll() is None:
             time.sleep(0.02)
             proc.send_signal(signal.SIGSTOP)  # look at the file while the run stands still
+            # the run is written into a temporary sibling directory until it is complete
+            found = list(tmp_path.glob(f".killed.*.tmp/.{L.RUN_MCAP}.partial"))
+            partial = found[0] if found else out / f".{L.RUN_MCAP}.partial"
             if partial.exists():
                 finished, _ = recover(partial)
             if len(finished) < 2:
@@ -238,9 +240,9 @@ def test_sigkill_mid_run_leaves_recordings_with_the_finished_fus(tmp_path: Path)
     assert truncated
     assert len(got) >= len(finished) and got[: len(finished)] == finished
     assert [d["index"] for d in got] == list(range(len(got)))
-    assert not (out / L.RUN_MCAP).exists() and not (out / L.RUN_SUMMARY).exists()
+    assert not out.exists()
     # the .rrd is flushed at the end of each FU, after the MCAP sink has written it
-    rrd = read_rrd(out / f".{L.RUN_RRD}.partial")
+    rrd = read_rrd(partial.with_name(f".{L.RUN_RRD}.partial"))
     assert rrd.error is not None and "no footer" in rrd.error
     rows = [(f.index, f.outcome) for f in rrd.fus()]
     assert len(rows) >= len(finished) - 1

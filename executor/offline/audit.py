@@ -10,7 +10,8 @@ Every check is one :class:`AuditCheck` (name, pass/fail, one-line detail). For a
     The file ends with a footer and the closing magic. A file that stops early is read up to the
     damage with the non-seeking reader and reported as ``truncated, N recovered``.
 ``schema``
-    Every message is validated against the JSON Schema the file itself registers for its channel,
+    Every message is validated against the package's own JSON Schema for its channel (a schema the
+    file carries must equal the package's byte for byte; it is never compiled, no ``$ref`` followed),
     with compiled draft 2020-12 validators (``jsonschema_rs``; ``fastjsonschema`` knows drafts 4-7
     only, and was 30 times slower on pose messages here). Decoding every body (``orjson``) and
     validating it are nearly all of an audit's time: ``benchmarks/bench_replay.py`` measures the
@@ -32,8 +33,7 @@ Every check is one :class:`AuditCheck` (name, pass/fail, one-line detail). For a
 
 from __future__ import annotations
 
-import functools
-import json
+import struct
 from collections import defaultdict
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
@@ -41,6 +41,7 @@ from pathlib import Path
 from typing import Any
 
 from executor.read import RawMessage, Recording, read_mcap, recording_format, run_recordings
+from executor.read.verify import field_error, package_schema_bytes, package_validator
 from executor.record import layout as L
 from foon.errors import FoonError
 from foon.model import FoonObject
@@ -84,7 +85,12 @@ def _ends_with_magic(path: Path) -> bool:
         return f.read(len(MAGIC)) == MAGIC
 
 
-def check_integrity(rec: Recording, path: Path) -> list[AuditCheck]:
+def check_integrity(
+    rec: Recording, path: Path, *, foon: bool = True, fields_ok: bool = True
+) -> list[AuditCheck]:
+    """Truncation and integrity. foon's own conventions (statistics present, sequences from 0, the
+    metadata records) apply only to foon recordings (``foon``); the metadata is compared only when
+    the messages it is compared with passed their schemas (``fields_ok``)."""
     name = str(path)
     tail = _ends_with_magic(path)
     out: list[AuditCheck] = []
@@ -101,7 +107,7 @@ def check_integrity(rec: Recording, path: Path) -> list[AuditCheck]:
     problems: list[str] = []
     if rec.error is not None and (tail or "end of file" not in rec.error):
         problems.append(f"read stopped after {rec.messages} messages: {rec.error}")
-    if rec.complete:
+    if rec.complete and foon:
         st = rec.statistics
         if st is None:
             problems.append("no statistics in the summary section")
@@ -109,10 +115,11 @@ def check_integrity(rec: Recording, path: Path) -> list[AuditCheck]:
             if st["message_count"] != rec.messages:
                 problems.append(f"statistics count {st['message_count']} messages, read {rec.messages}")
     problems.extend(rec.integrity)
-    gaps = _sequence_gaps(rec)
+    gaps = _sequence_gaps(rec) if foon else ""
     if gaps:
         problems.append(gaps)
-    problems.extend(_metadata_problems(rec))
+    if foon and fields_ok:
+        problems.extend(_metadata_problems(rec))
     if problems:
         out.append(AuditCheck("integrity", False, "; ".join(problems), name))
     else:
@@ -158,28 +165,43 @@ def _sequence_gaps(rec: Recording) -> str:
 
 
 # -- schemas ----------------------------------------------------------------------------------
-def compiled_validators(rec: Recording) -> dict[str, Any]:
-    """One compiled validator per schema the recording registers (``jsonschema_rs``, draft 2020-12)."""
-    out: dict[str, Any] = {}
-    for name, data in rec.schemas.items():
-        try:
-            out[name] = _compiled(data)
-        except ValueError as e:  # not UTF-8, not JSON, or not a schema (jsonschema_rs.ValidationError)
-            raise FoonError(f"the recording's schema {name!r} does not compile: {e}", rec.path) from None
+def is_foon_recording(rec: Recording) -> bool:
+    """A recording foon wrote (it has the run channel), as opposed to any other valid MCAP."""
+    return L.TOPIC_RUN in rec.topics or L.SCHEMAS[L.TOPIC_RUN] in rec.schemas
+
+
+def embedded_schema_problems(rec: Recording) -> list[str]:
+    """Every schema the file carries must be the package's, byte for byte: the audit validates
+    against the package's schemas only, so one that differs (``true``, a ``$ref`` to a file or a
+    URL, a looser copy) is reported, never compiled or followed."""
+    out = []
+    for name, data in sorted(rec.schemas.items()):
+        want = package_schema_bytes(name)
+        if want is None:
+            out.append(f"schema {name[:80]!r} is not one of the package's")
+        elif data != want:
+            out.append(f"the recording's schema {name!r} differs from the package's")
     return out
 
 
-@functools.lru_cache(maxsize=64)
-def _compiled(data: bytes) -> Any:
-    """The validator of one schema document, compiled once per process (recordings of one version
-    register the same schemas; the text is parsed by ``jsonschema_rs`` itself)."""
-    import jsonschema_rs
+def check_schemas(rec: Recording, invalid: str | None = None) -> AuditCheck:
+    """Every message against the package's schemas (:func:`invalid_messages`, unless already
+    computed: ``invalid``), and the schemas the file carries against the package's."""
+    if invalid is None:
+        invalid = invalid_messages(rec)
+    problems = embedded_schema_problems(rec)
+    if invalid:
+        problems.insert(0, invalid)
+    if problems:
+        return AuditCheck("schema", False, "; ".join(problems), rec.path)
+    names = ", ".join(sorted({L.SCHEMAS.get(m.topic, m.schema) for m in rec.order}))
+    return AuditCheck(
+        "schema", True, f"{len(rec.order)} messages valid against the package's {names}", rec.path
+    )
 
-    return jsonschema_rs.validator_for(data.decode("utf-8"))
 
-
-def check_schemas(rec: Recording) -> AuditCheck:
-    """Every message against its channel's schema, in one pass over each schema's messages.
+def invalid_messages(rec: Recording) -> str:
+    """Every message against the package's schema for its channel, in one pass per schema.
 
     The pass decodes each message and validates it at once (no loop in Python: ``all`` over
     ``map``), so a valid recording costs one ``orjson.loads`` and one ``is_valid`` per message. A
@@ -188,18 +210,14 @@ def check_schemas(rec: Recording) -> AuditCheck:
     """
     import orjson
 
-    try:
-        validators = compiled_validators(rec)
-    except FoonError as e:
-        return AuditCheck("schema", False, e.message, rec.path)
     loads = orjson.loads
     groups: dict[str, list[RawMessage]] = defaultdict(list)
     for m in rec.order:
-        groups[m.schema].append(m)
+        groups[L.SCHEMAS.get(m.topic, m.schema)].append(m)
     bad = 0
     first: tuple[int, str] | None = None
     for schema, msgs in groups.items():
-        v = validators.get(schema)
+        v = package_validator(schema)
         if v is not None:
             try:
                 if all(map(v.is_valid, map(loads, [m.data for m in msgs]))):
@@ -208,16 +226,15 @@ def check_schemas(rec: Recording) -> AuditCheck:
                 pass
         for m in msgs:
             err = _schema_error(v, m, loads)
+            if err is None and m.schema != schema:
+                err = f"channel schema {m.schema[:80]!r} where {schema} is due"
             if err is not None:
                 bad += 1
                 if first is None or m.pos < first[0]:
-                    first = (m.pos, f"{m.topic} message {m.sequence} ({m.schema}): {err}")
+                    first = (m.pos, f"{m.topic} message {m.sequence} ({schema}): {err}")
     if first is not None:
-        return AuditCheck(
-            "schema", False, f"{bad} of {len(rec.order)} messages invalid; first: {first[1]}", rec.path
-        )
-    names = ", ".join(sorted(groups))
-    return AuditCheck("schema", True, f"{len(rec.order)} messages valid against {names}", rec.path)
+        return f"{bad} of {len(rec.order)} messages invalid; first: {first[1]}"
+    return ""
 
 
 def _schema_error(v: Any, m: RawMessage, loads: Callable[[bytes], Any]) -> str | None:
@@ -225,16 +242,12 @@ def _schema_error(v: Any, m: RawMessage, loads: Callable[[bytes], Any]) -> str |
     import orjson
 
     if v is None:
-        return f"no schema registered for {m.topic}"
+        return f"the package has no schema {m.schema[:80]!r} for {m.topic[:80]}"
     try:
         doc = loads(m.data)
     except orjson.JSONDecodeError as e:
         return f"not JSON: {e}"
-    if v.is_valid(doc):
-        return None
-    e0 = next(iter(v.iter_errors(doc)))
-    where = "/".join(str(x) for x in e0.instance_path) or "(root)"
-    return f"{where}: {e0.message}"
+    return field_error(v, doc)
 
 
 # -- causal consistency -------------------------------------------------------------------------
@@ -384,7 +397,10 @@ def _channel_time_problems(rec: Recording) -> list[str]:
 def check_causal(rec: Recording) -> AuditCheck:
     if rec.header is None:
         return AuditCheck("causal", False, "no run header recorded", rec.path)
-    problems = causal_problems(rec)
+    try:
+        problems = causal_problems(rec)
+    except (KeyError, TypeError, ValueError, IndexError, FoonError) as e:  # fields the schemas allow
+        return AuditCheck("causal", False, f"inconsistent fields: {type(e).__name__}: {e}", rec.path)
     if rec.summary is None and not rec.truncated:
         problems.append("no run summary recorded")
     if problems:
@@ -407,25 +423,43 @@ def fu_sequence(rec: Recording) -> list[tuple[int, str, str]]:
 
 def summary_sequence(path: Path) -> list[tuple[int, str, str]] | None:
     """The FU sequence of a ``summary.json`` (``fus``: list of {index, motion, outcome})."""
+    import orjson
+
+    from executor.read.files import read_limited
+
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+        data = orjson.loads(read_limited(path, SUMMARY_MAX))
+    except orjson.JSONDecodeError as e:
         raise FoonError(f"unreadable summary: {e}", str(path)) from None
     fus = data.get("fus") if isinstance(data, dict) else None
     if not isinstance(fus, list):
-        return None
-    return [(int(f["index"]), str(f["motion"]), str(f["outcome"])) for f in fus]
+        raise FoonError("summary field 'fus' is not a list", str(path))
+    out = []
+    for k, f in enumerate(fus):
+        if not isinstance(f, dict):
+            raise FoonError(f"summary field 'fus[{k}]' is not an object", str(path))
+        for key, typ in (("index", int), ("motion", str), ("outcome", str)):
+            if type(f.get(key)) is not typ:
+                raise FoonError(f"summary field 'fus[{k}].{key}' is not a {typ.__name__}", str(path))
+        out.append((f["index"], f["motion"], f["outcome"]))
+    return out
 
 
-def check_agreement(recs: Sequence[Recording], summary: Path | None) -> AuditCheck:
+SUMMARY_MAX = 64 << 20  # bytes of a summary.json read at most
+
+
+def check_agreement(recs: Sequence[Recording], summary: Path | None, where: str) -> AuditCheck:
     names = [Path(r.path).name for r in recs]
     seqs = [(Path(r.path).name, fu_sequence(r)) for r in recs]
     if summary is not None:
-        s = summary_sequence(summary)
-        if s is not None:
-            seqs.append((summary.name, s))
-            names.append(summary.name)
-    where = str(Path(recs[0].path).parent)
+        try:
+            s = summary_sequence(summary)
+        except FoonError as e:
+            return AuditCheck("agreement", False, str(e), where)
+        seqs.append((summary.name, s))
+        names.append(summary.name)
+    if not seqs:
+        return AuditCheck("agreement", False, "no readable recording to compare", where)
     ref_name, ref = seqs[0]
     for other_name, other in seqs[1:]:
         if other != ref:
@@ -445,22 +479,31 @@ def check_agreement(recs: Sequence[Recording], summary: Path | None) -> AuditChe
 # -- entry points ---------------------------------------------------------------------------------
 def audit_mcap(path: Path) -> tuple[Recording | None, list[AuditCheck]]:
     try:
-        rec = read_mcap(path, validate_crcs=True, keep_raw=True)
+        rec = read_mcap(path, validate_crcs=True, keep_raw=True, check_fields=False)
     except FoonError as e:
         return None, [AuditCheck("integrity", False, e.message, str(path))]
-    checks = check_integrity(rec, path)
-    checks.append(check_schemas(rec))
+    if not is_foon_recording(rec):  # integrity per the MCAP specification only
+        checks = check_integrity(rec, path, foon=False)
+        checks.append(AuditCheck("foon", False, "not a foon recording (no /foon/run channel)", str(path)))
+        return None, checks
+    invalid = invalid_messages(rec)
+    checks = check_integrity(rec, path, fields_ok=not invalid)
+    checks.append(check_schemas(rec, invalid))
+    if invalid:
+        checks.append(AuditCheck("causal", False, "not checked: messages break their schemas", str(path)))
+        return None, checks
     checks.append(check_causal(rec))
     return rec, checks
 
 
 def audit_rrd(path: Path) -> tuple[Recording | None, list[AuditCheck]]:
-    from executor.read import read_rrd, rrd_frames
+    from executor.read import rrd_frames
+    from executor.read.rrd_safe import check_regular, read_rrd_isolated
 
     name = str(path)
     try:
-        frames = rrd_frames(path)
-        rec = read_rrd(path)
+        frames = rrd_frames(check_regular(path))
+        rec = read_rrd_isolated(path)
     except FoonError as e:
         return None, [AuditCheck("integrity", False, e.message, name)]
     checks: list[AuditCheck] = []
@@ -477,6 +520,7 @@ def audit_rrd(path: Path) -> tuple[Recording | None, list[AuditCheck]]:
     if rec.error and frames.footer:
         problems.append(rec.error)
     if frames.footer:
+        problems.extend(_rrd_tail(path, frames.end, frames.size))
         problems.extend(_rrd_verify(path))
     if problems:
         checks.append(AuditCheck("integrity", False, "; ".join(problems), name))
@@ -491,21 +535,53 @@ def audit_rrd(path: Path) -> tuple[Recording | None, list[AuditCheck]]:
     return rec, checks
 
 
+RRD_STREAM_FOOTER = 32  # after the manifest frame: offsets, a CRC, b"RRF2FOOT" and a version
+RRD_FOOTER_MAGIC = b"RRF2FOOT"
+
+
+def _rrd_tail(path: Path, manifest_at: int, size: int) -> list[str]:
+    """The file must end exactly with the manifest frame and the stream footer (nothing appended)."""
+    with path.open("rb") as f:
+        f.seek(manifest_at)
+        head = f.read(16)
+        if len(head) != 16:
+            return ["footer frame cut short"]
+        (length,) = struct.unpack_from("<Q", head, 8)
+        end = manifest_at + 16 + length
+        f.seek(max(size - 12, 0))
+        magic = f.read(8)
+    if size - end != RRD_STREAM_FOOTER or magic != RRD_FOOTER_MAGIC:
+        return [f"{size - end - RRD_STREAM_FOOTER} bytes after the stream footer (or no stream footer)"]
+    return []
+
+
 def _rrd_verify(path: Path) -> list[str]:
     """``rerun rrd verify`` (the SDK's own structural check), when its CLI is installed."""
-    import shutil
     import subprocess
-    import sys
 
-    exe = Path(sys.executable).parent / "rerun"
-    cmd = str(exe) if exe.is_file() else shutil.which("rerun")
+    from executor.read.rrd_safe import TIMEOUT_S, rrd_verify_command
+
+    cmd = rrd_verify_command(path)
     if cmd is None:
         return []
-    res = subprocess.run([cmd, "rrd", "verify", str(path)], capture_output=True, text=True, check=False)
-    if res.returncode != 0:
-        last = (res.stderr.strip() or res.stdout.strip()).splitlines()[-1:] or ["failed"]
-        return [f"rerun rrd verify: {last[0]}"]
+    try:
+        res = subprocess.run(
+            cmd, capture_output=True, text=True, check=False, timeout=TIMEOUT_S, stdin=subprocess.DEVNULL
+        )
+    except subprocess.TimeoutExpired:
+        return [f"rerun rrd verify took over {TIMEOUT_S:.0f} s"]
+    errors = [ln for ln in res.stderr.splitlines() if "ERROR" in ln or ln.startswith("Error")]
+    if res.returncode != 0 or errors:
+        last = (errors or (res.stderr.strip() or res.stdout.strip()).splitlines())[-1:] or ["failed"]
+        return [f"rerun rrd verify: {_plain(last[0])[:300]}"]
     return []
+
+
+def _plain(text: str) -> str:
+    """Terminal colour codes out of a line of the rerun CLI's log."""
+    import re
+
+    return re.sub(r"\x1b\[[0-9;]*m", "", text)
 
 
 def check_rrd_sequence(rec: Recording) -> AuditCheck:
@@ -553,6 +629,7 @@ def audit_paths(paths: str | Path | Iterable[str | Path]) -> AuditReport:
     """Audit recordings: files, run directories, or a list of them (one report, a line per check)."""
     if isinstance(paths, (str, Path)):
         paths = [paths]
+    paths = list(paths)
     checks: list[AuditCheck] = []
     by_dir: dict[Path, list[Recording]] = defaultdict(list)
     for p in expand(paths):
@@ -560,9 +637,12 @@ def audit_paths(paths: str | Path | Iterable[str | Path]) -> AuditReport:
         checks.extend(cs)
         if rec is not None:
             by_dir[p.resolve().parent].append(rec)
+    for d in map(Path, paths):  # a run directory is complete only with its summary, written last
+        if d.is_dir() and not (d / L.RUN_SUMMARY).is_file():
+            checks.append(AuditCheck("summary", False, f"no {L.RUN_SUMMARY}: the run did not finish", str(d)))
     for d, recs in by_dir.items():
         fmts = {r.format for r in recs}
         summary = d / L.RUN_SUMMARY
         if len(fmts) > 1 or (summary.is_file() and recs):
-            checks.append(check_agreement(recs, summary if summary.is_file() else None))
+            checks.append(check_agreement(recs, summary if summary.is_file() else None, str(d)))
     return AuditReport(tuple(checks))

@@ -10,7 +10,9 @@ are kept raw. With ``validate_crcs`` the checks of :mod:`executor.read.verify` r
 from __future__ import annotations
 
 import io
+import stat
 import struct
+import zlib
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +27,8 @@ from executor.read.verify import (
     check_statistics,
     check_tail,
     data_section_crc,
+    field_error,
+    package_validator,
 )
 from executor.record import layout as L
 from foon.errors import FoonError
@@ -35,9 +39,18 @@ _MSG_HEAD = struct.Struct("<HIQQ")  # channel id, sequence, log time, publish ti
 _OP_MESSAGE = 0x05  # mcap.opcode.Opcode.MESSAGE, as a plain int for the chunk loop
 _new_raw = tuple.__new__  # RawMessage without the named tuple's Python-level __new__
 _TF, _TIMING, _LOG, _CAMERA = L.TOPIC_TF, L.TOPIC_TIMING, L.TOPIC_LOG, L.TOPIC_CAMERA
+# Decompression bounds (a small file must not decompress to gigabytes): a chunk may decompress to
+# 16 MiB, or beyond that to 200 times its compressed size, never past 256 MiB; the whole file to
+# 64 MiB plus 200 times its size. foon's own chunks are about 1 MiB at ratios of 3-10.
+CHUNK_FLOOR = 16 << 20
+CHUNK_MAX = 256 << 20
+MAX_RATIO = 200
+COMPRESSIONS = ("", "zstd", "lz4")
 
 
-def read_mcap(path: str | Path, *, validate_crcs: bool = False, keep_raw: bool = False) -> Recording:
+def read_mcap(
+    path: str | Path, *, validate_crcs: bool = False, keep_raw: bool = False, check_fields: bool = True
+) -> Recording:
     """Read an MCAP recording in one non-seeking pass; damage ends the read, it does not raise.
 
     With ``validate_crcs`` every integrity record is checked: chunk CRCs and the data-section CRC
@@ -45,18 +58,19 @@ def read_mcap(path: str | Path, *, validate_crcs: bool = False, keep_raw: bool =
     attachment's CRC and the summary-section CRC of the footer; problems go to
     ``Recording.integrity``. ``keep_raw`` also keeps every message in file order
     (``Recording.order``), for the audit. Raises :class:`FoonError` only when the file is not an
-    MCAP at all.
+    MCAP at all, or (``check_fields``, the default) when a ``foon.*`` message breaks the package's
+    schema for its topic: every field is checked before anything uses it (the audit reads with
+    ``check_fields=False`` and reports such messages in its schema check instead).
     """
     p = Path(path)
     name = str(path)
     if p.is_dir():
         raise FoonError("is a directory, not a recording", name)
-    try:
-        f = p.open("rb")
-    except FileNotFoundError:
-        raise FoonError("no such file", name) from None
+    f = open_regular(p)
     with f:
-        rp = McapPass(keep_raw, validate_crcs)
+        rp = McapPass(keep_raw, validate_crcs, check_fields)
+        rp.size = f.seek(0, io.SEEK_END)
+        f.seek(0)
         rp.run(f, name)
         if validate_crcs and rp.complete and rp.error is None:
             check_tail(rp, f)
@@ -89,9 +103,14 @@ def _index_reader(keep: bool) -> type:
 class McapPass:
     """The state of one sequential read (see :func:`read_mcap`)."""
 
-    def __init__(self, keep_raw: bool, verify: bool) -> None:
+    def __init__(self, keep_raw: bool, verify: bool, check_fields: bool = False) -> None:
         self.keep_raw = keep_raw
         self.verify = verify
+        self.check_fields = check_fields
+        self.name = ""
+        self.size = 0
+        self.decompressed = 0
+        self.indexed_chunk = False
         self.events: list[dict[str, Any]] = []
         self.times: list[int] = []
         self.positions: list[int] = []
@@ -133,8 +152,11 @@ class McapPass:
 
         # the library's running data-section CRC only pays off when the file has one (chunk CRCs
         # are checked here either way)
+        self.name = name
         data_crc = self.verify and data_section_crc(f) != 0
-        reader = _index_reader(self.verify)(f, emit_chunks=True, validate_crcs=data_crc)
+        reader = _index_reader(self.verify)(
+            f, emit_chunks=True, validate_crcs=data_crc, record_size_limit=max(self.size, 1)
+        )
         try:
             for rec in reader.records:
                 t = type(rec)
@@ -163,6 +185,8 @@ class McapPass:
                 elif t is Footer:
                     self.footer = rec
                     self.complete = True
+        except FoonError:
+            raise
         except InvalidMagic as e:
             if self.count == 0 and not self.channels:
                 raise FoonError(f"not an MCAP file ({e})", name) from None
@@ -186,11 +210,17 @@ class McapPass:
         if topic == _TF:
             self.tf.append(raw or _new_raw(RawMessage, (topic, sname, log_time, seq, data, pos)))
         elif topic in EVENT_TOPICS:
-            self.events.append(_loads(data))
+            doc = _loads(data)
+            if self.check_fields:
+                self.check(topic, seq, doc)
+            self.events.append(doc)
             self.times.append(log_time)
             self.positions.append(pos)
         elif topic == _TIMING:
-            self.timings.append(_loads(data))
+            doc = _loads(data)
+            if self.check_fields:
+                self.check(topic, seq, doc)
+            self.timings.append(doc)
         else:
             raw = raw or _new_raw(RawMessage, (topic, sname, log_time, seq, data, pos))
             if topic == _LOG:
@@ -198,16 +228,27 @@ class McapPass:
             elif topic == _CAMERA:
                 self.camera.append(raw)
 
+    def check(self, topic: str, seq: int, doc: Any) -> None:
+        """One ``foon.*`` message against the package's schema for its topic (never the file's)."""
+        v = package_validator(L.SCHEMAS[topic])
+        err = field_error(v, doc) if v is not None else None
+        if err is not None:
+            raise FoonError(f"{topic} message {seq}: {err}", self.name)
+
     def chunk(self, chunk: Any) -> None:
-        """Decompress one chunk (CRC checked when verifying) and take its records in order."""
+        """Decompress one chunk (bounded; CRC checked when verifying) and take its records in order."""
         from mcap.data_stream import ReadDataStream
         from mcap.opcode import Opcode
         from mcap.records import Channel, Schema
-        from mcap.stream_reader import get_chunk_data_stream
 
-        stream, size = get_chunk_data_stream(chunk, validate_crc=self.verify)
-        data: bytes = stream.read(size)
         self.chunk_no += 1
+        data = decompress_chunk(
+            chunk, self.chunk_no, 4 * CHUNK_FLOOR + MAX_RATIO * self.size - self.decompressed
+        )
+        size = len(data)
+        self.decompressed += size
+        if self.verify and chunk.uncompressed_crc != 0 and zlib.crc32(data) != chunk.uncompressed_crc:
+            raise ValueError(f"chunk {self.chunk_no}: CRC mismatch")
         index: dict[int, list[tuple[int, int]]] = {}
         off = 0
         unpack, head, u64 = _MSG_HEAD.unpack_from, _MSG_HEAD.size, _U64.unpack_from
@@ -261,6 +302,56 @@ class McapPass:
             statistics=self.stats,
             integrity=tuple(self.integrity),
         )
+
+
+def open_regular(p: Path) -> Any:
+    """Open a regular file for reading without blocking (a FIFO, a device or a socket is refused)."""
+    import os
+
+    name = str(p)
+    try:
+        fd = os.open(p, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
+    except FileNotFoundError:
+        raise FoonError("no such file", name) from None
+    except OSError as e:
+        raise FoonError(f"cannot open: {e.strerror}", name) from None
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise FoonError("not a regular file", name)
+    os.set_blocking(fd, True)
+    return os.fdopen(fd, "rb")
+
+
+def decompress_chunk(chunk: Any, no: int, budget: int) -> bytes:
+    """A chunk's records, decompressed to at most its declared size and the bounds above."""
+    comp = chunk.compression
+    if comp not in COMPRESSIONS:
+        raise ValueError(f"chunk {no}: unknown compression {comp[:40]!r}")
+    declared = chunk.uncompressed_size
+    limit = min(CHUNK_MAX, max(CHUNK_FLOOR, MAX_RATIO * len(chunk.data)), max(budget, 0))
+    if declared > limit:
+        raise ValueError(f"chunk {no}: declared size {declared} bytes is over the limit ({limit})")
+    if comp == "":
+        return bytes(chunk.data)
+    if comp == "zstd":
+        import zstandard
+
+        parts, got = [], 0
+        with zstandard.ZstdDecompressor().stream_reader(chunk.data, read_across_frames=True) as r:
+            while got <= declared:
+                part = r.read(declared + 1 - got)
+                if not part:
+                    break
+                parts.append(part)
+                got += len(part)
+        out = b"".join(parts)
+    else:
+        import lz4.frame
+
+        out = lz4.frame.LZ4FrameDecompressor().decompress(chunk.data, max_length=declared + 1)
+    if len(out) != declared:
+        raise ValueError(f"chunk {no}: decompresses to more or less than its declared {declared} bytes")
+    return out
 
 
 def _describe_error(e: BaseException) -> str:

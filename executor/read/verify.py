@@ -7,6 +7,7 @@ attachment's CRC. Problems are appended to the pass's ``integrity`` list (they d
 
 from __future__ import annotations
 
+import functools
 import io
 import struct
 import zlib
@@ -33,7 +34,8 @@ class RawIndex(NamedTuple):
 
 def data_section_crc(f: Any) -> int | None:
     """The Data End record's CRC, found through the footer (None when the file has no footer: a
-    truncated file, where the running CRC is kept on). Leaves ``f`` at the start."""
+    truncated file, where the running CRC is kept on; or when the footer points outside the file).
+    Leaves ``f`` at the start."""
     try:
         size = f.seek(0, io.SEEK_END)
         if size < 2 * len(_MAGIC) + _FOOTER_LEN + 13:
@@ -44,12 +46,13 @@ def data_section_crc(f: Any) -> int | None:
             return None
         (summary_start,) = _U64.unpack_from(foot, 9)
         (summary_offset_start,) = _U64.unpack_from(foot, 17)
-        data_end = (summary_start or summary_offset_start or size - len(_MAGIC) - _FOOTER_LEN) - 13
-        if data_end <= len(_MAGIC):
-            return None
+        footer_pos = size - len(_MAGIC) - _FOOTER_LEN
+        data_end = (summary_start or summary_offset_start or footer_pos) - 13
+        if not len(_MAGIC) < data_end <= footer_pos - 13:
+            return None  # a damaged footer: the sequential read finds the Data End record itself
         f.seek(data_end)
         rec = f.read(13)
-        if rec[0] != 0x0F:
+        if len(rec) != 13 or rec[0] != 0x0F:
             return None
         (crc,) = _U32.unpack_from(rec, 9)
         return crc
@@ -64,15 +67,20 @@ def check_chunk(p: McapPass, chunk: Any, size: int, index: dict[int, list[tuple[
     times = [t for entries in index.values() for t, _ in entries]
     if times and (min(times), max(times)) != (chunk.message_start_time, chunk.message_end_time):
         p.integrity.append(f"chunk {p.chunk_no}: message time range differs from its header")
-    for cid, entries in p.chunk_index.items():
-        if entries:
-            p.integrity.append(f"chunk {p.chunk_no - 1}: no message index for channel {cid}")
+    # the message index is optional (MCAP specification): a chunk may have none; but one that has
+    # indexes must index every channel it holds
+    if p.indexed_chunk:
+        for cid, entries in p.chunk_index.items():
+            if entries:
+                p.integrity.append(f"chunk {p.chunk_no - 1}: no message index for channel {cid}")
     p.chunk_index = index
+    p.indexed_chunk = False
 
 
 def check_index(p: McapPass, rec: RawIndex) -> None:
     """One message-index record against the messages of the chunk before it."""
     cid = rec.channel_id
+    p.indexed_chunk = True
     if rec.declared != len(rec.entries) or rec.declared % _INDEX_ENTRY.size:
         p.integrity.append(f"chunk {p.chunk_no}: message index of channel {cid} is malformed")
         p.chunk_index[cid] = []
@@ -103,7 +111,9 @@ def check_tail(p: McapPass, f: Any) -> None:
     foot = p.footer
     size = f.seek(0, io.SEEK_END)
     footer_pos = size - len(_MAGIC) - _FOOTER_LEN
-    if foot.summary_crc and foot.summary_start:
+    if foot.summary_start and not len(_MAGIC) <= foot.summary_start <= footer_pos:
+        p.integrity.append(f"footer: summary_start {foot.summary_start} is outside the file")
+    elif foot.summary_crc and foot.summary_start:
         f.seek(foot.summary_start)
         covered = f.read(footer_pos + 1 + 8 + 8 + 8 - foot.summary_start)
         if zlib.crc32(covered) != foot.summary_crc:
@@ -117,6 +127,66 @@ def check_tail(p: McapPass, f: Any) -> None:
         if len(raw) != length or len(raw) < 13:
             p.integrity.append(f"attachment {aname!r}: index points past the file")
             continue
-        (crc,) = _U32.unpack_from(raw, length - 4)
-        if crc and zlib.crc32(raw[9:-4]) != crc:
+        covered = _attachment_crc_span(raw)
+        if covered is None:
+            p.integrity.append(f"attachment {aname!r}: malformed record")
+            continue
+        (crc,) = _U32.unpack_from(raw, covered)
+        if crc and zlib.crc32(raw[9:covered]) != crc:
             p.integrity.append(f"attachment {aname!r}: CRC mismatch")
+
+
+def _attachment_crc_span(raw: bytes) -> int | None:
+    """Where an attachment record's CRC sits (the end of the fields it covers), None when malformed.
+
+    The record is opcode, length, log time, create time, name, media type, data, CRC, and then
+    possibly padding up to its declared length (valid MCAP: readers skip what follows the fields)."""
+    off = 9 + 16
+    for _ in range(2):  # name, media type: u32 length-prefixed strings
+        if off + 4 > len(raw):
+            return None
+        (n,) = _U32.unpack_from(raw, off)
+        off += 4 + n
+    if off + 8 > len(raw):
+        return None
+    (n,) = _U64.unpack_from(raw, off)
+    off += 8 + n
+    return off if off + 4 <= len(raw) else None
+
+
+# -- the package's schemas ----------------------------------------------------------------------
+def _no_retrieval(uri: str) -> Any:
+    raise ValueError(f"external $ref {uri!r} is not followed")
+
+
+@functools.cache
+def package_validator(name: str) -> Any:
+    """The compiled validator of the package's own schema ``name`` (``jsonschema_rs``, draft
+    2020-12), None when the package has no such schema. Only these validate a recording: a schema a
+    file carries is compared with them, never compiled, and no ``$ref`` is ever fetched."""
+    import jsonschema_rs
+
+    from executor.record.schemas import schema_path
+
+    p = schema_path(name)
+    if not p.is_file():
+        return None
+    return jsonschema_rs.validator_for(p.read_text(encoding="utf-8"), retriever=_no_retrieval)
+
+
+@functools.cache
+def package_schema_bytes(name: str) -> bytes | None:
+    from executor.record.schemas import schema_path
+
+    p = schema_path(name)
+    return p.read_bytes() if p.is_file() else None
+
+
+def field_error(validator: Any, doc: Any) -> str | None:
+    """The first schema violation of ``doc`` as ``<json path>: <message>`` (None: valid)."""
+    if validator.is_valid(doc):
+        return None
+    e0 = next(iter(validator.iter_errors(doc)))
+    where = "/".join(str(x) for x in e0.instance_path) or "(root)"
+    msg = e0.message if len(e0.message) <= 120 else e0.message[:117] + "..."
+    return f"{where}: {msg}"

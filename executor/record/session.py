@@ -1,9 +1,11 @@
 """One recorded run: the sinks writing into a :class:`RunDirectory`, and its completion.
 
 :meth:`RecordingSession.sinks` are handed to the executor; :meth:`RecordingSession.finish`
-closes them (closing twice is harmless), renames ``run.rrd``/``run.mcap`` to their real names,
-writes every task tree revision (FOON text and JSON) and finally ``summary.json``. If the run
-dies before ``finish``, only ``.partial`` files are left.
+closes them (closing twice is harmless), checks that each recording was written to its end,
+renames ``run.rrd``/``run.mcap`` to their real names, writes every task tree revision (FOON text
+and JSON) and ``summary.json``, and publishes the directory (every file at once, see
+:mod:`executor.record.rundir`). A run that fails before (a full disk included) commits nothing and
+leaves the previous recording as it was; :meth:`RecordingSession.abandon` says what to raise.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from executor.record import layout as L
 from executor.record.base import FanOut
 from executor.record.rundir import RunDirectory, revision_name
 from executor.record.summary_sink import SummarySink
+from foon.errors import FoonError
 
 
 class RecordingSession:
@@ -31,7 +34,6 @@ class RecordingSession:
         wall_clock: bool = False,
     ) -> None:
         self.dir = RunDirectory(directory)
-        self.dir.clear()
         self.run_id = run_id
         self.summary_sink = SummarySink(wall_clock=wall_clock)
         self.files: list[str] = []
@@ -53,20 +55,49 @@ class RecordingSession:
             self.files.append(L.RUN_MCAP)
         sinks.append(self.summary_sink)
         self.recorders = FanOut(sinks)
+        self.partial_dir: Path | None = None
 
     @property
     def sinks(self) -> list[EventSink]:
         return list(self.recorders.sinks)
 
-    def abandon(self) -> None:
-        """After a crash: close the sinks (errors ignored) and commit nothing."""
+    def abandon(self, error: BaseException | None = None) -> BaseException | None:
+        """After a failure: close the sinks (errors ignored) and commit nothing; the previous
+        recording stays. An interrupted run (``KeyboardInterrupt``) keeps its partial files as
+        ``<dir>.partial/``. Returns the error to raise: a write error (a full disk) as a one-line
+        :class:`FoonError`, anything else as it was."""
         with contextlib.suppress(Exception):  # the original error is what matters
             self.recorders.close()
+        interrupted = isinstance(error, KeyboardInterrupt)
+        with contextlib.suppress(OSError):
+            self.partial_dir = self.dir.discard(keep_partial=interrupted)
+        if isinstance(error, OSError) and not isinstance(error, FileNotFoundError):
+            return FoonError(
+                f"cannot write the run: {error.strerror or error}; nothing was committed", str(self.dir.path)
+            )
+        return error
 
     def finish(self, **extra: Any) -> dict[str, Any]:
-        """Close the sinks, commit the files, write the task trees and ``summary.json`` (last)."""
+        """Close the sinks, commit the files, write the task trees and ``summary.json``, publish."""
+        try:
+            return self._finish(**extra)
+        except BaseException as e:
+            err = self.abandon(e)
+            if err is e or err is None:
+                raise
+            raise err from None
+
+    def _finish(self, **extra: Any) -> dict[str, Any]:
         self.recorders.close()
-        files = {name: str(self.dir.commit(name)) for name in self.files}
+        for name in self.files:  # a sink that could not write (a full disk) leaves no footer
+            why = ended_properly(self.dir.partial(name))
+            if why:
+                raise FoonError(
+                    f"{name} was not written to its end ({why}); nothing was committed", str(self.dir.path)
+                )
+        files = {name: str(self.dir.final(name)) for name in self.files}
+        for name in self.files:
+            self.dir.commit(name)
         for t in self.summary_sink.trees:
             self.dir.write_text(revision_name(L.RUN_TREE_FOON, t.revision), t.foon_text)
             self.dir.write_json(revision_name(L.RUN_TREE_JSON, t.revision), t.tree)
@@ -76,4 +107,28 @@ class RecordingSession:
         files[L.RUN_SUMMARY] = str(self.dir.final(L.RUN_SUMMARY))
         summary = self.summary_sink.summary(directory=str(self.dir.path), files=files, **extra)
         self.dir.write_json(L.RUN_SUMMARY, summary)
+        self.dir.publish()
         return summary
+
+
+_ENDINGS = {L.RUN_MCAP: b"\x89MCAP0\r\n", L.RUN_RRD: b"RRF2FOOT"}
+
+
+def ended_properly(path: Path) -> str:
+    """Empty when the recording file ends with its format's closing bytes, else what is wrong."""
+    name = path.name.removeprefix(".").removesuffix(".partial")
+    want = _ENDINGS.get(name)
+    try:
+        size = path.stat().st_size
+    except OSError as e:
+        return e.strerror or "missing"
+    if want is None:
+        return ""
+    tail_at = size - len(want) - (4 if name == L.RUN_RRD else 0)  # .rrd: magic, then a version
+    if tail_at < 0:
+        return f"{size} bytes"
+    with path.open("rb") as f:
+        f.seek(tail_at)
+        if f.read(len(want)) != want:
+            return "no closing footer"
+    return ""
