@@ -14,6 +14,7 @@ from typing import Any, NamedTuple
 
 import orjson
 
+from foon import jsontext
 from foon.errors import FoonError
 from foon.model import FoonObject, motion_base, norm
 from foon.parser import read_text
@@ -39,13 +40,11 @@ class _Items:
 def _list_items(text: str, name: str, what: str) -> _Items:
     """Decode a JSON list (orjson; a malformed file is decoded again by the standard library, whose
     error names the line)."""
+    jsontext.check_depth(text, name)
     try:
         data = orjson.loads(text)
-    except orjson.JSONDecodeError:
-        try:
-            data = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise FoonError(f"malformed JSON: {e.msg} (column {e.colno})", name, e.lineno) from None
+    except orjson.JSONDecodeError:  # decoded again, within bounds, for an error that names the line
+        data = jsontext.loads(text, name)
     if not isinstance(data, list):
         raise FoonError(f"expected a JSON list of {what}, got {type(data).__name__}", name, 1)
     return _Items(text, data)
@@ -218,8 +217,4 @@ def load_utensils(path: str | Path) -> frozenset[str]:
 
 def load_json(path: str | Path) -> Any:
     """Parse a JSON file; ``FoonError`` with the decoder's line on malformed input."""
-    text = read_text(path)
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as e:
-        raise FoonError(f"malformed JSON: {e.msg} (column {e.colno})", str(path), e.lineno) from None
+    return jsontext.loads(read_text(path), str(path))

@@ -19,11 +19,11 @@
 
 from __future__ import annotations
 
-import json
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from foon import jsontext
 from foon.companions import load_goals
 from foon.errors import FoonError
 from foon.model import FoonObject, State, norm, parse_state_text
@@ -75,10 +75,7 @@ def _split_states(inner: str) -> list[str]:
 
 
 def parse_goal_json(text: str, where: str = "--goal") -> tuple[FoonObject, ...]:
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise FoonError(f"malformed JSON goal: {e.msg} (column {e.colno})", where, e.lineno) from None
+    data = jsontext.loads(text, where, "JSON goal")
     items = data if isinstance(data, list) else [data]
     out = []
     for i, d in enumerate(items):

@@ -30,6 +30,8 @@ Unambiguous variants are normalised silently: ``assumed``/``Assume`` → ``Assum
 
 from __future__ import annotations
 
+import os
+import stat
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -469,18 +471,41 @@ def decode_text(data: bytes, name: str) -> str:
     return text
 
 
-def read_bytes(path: str | Path) -> bytes:
-    """A file's bytes; ``FoonError`` naming it for a directory or a missing/unreadable file."""
-    p = Path(path)
+MAX_INPUT_BYTES = 512 << 20  # an input file larger than this is refused (the course FOON: ~1 MB)
+
+
+def read_bytes(path: str | Path, limit: int = MAX_INPUT_BYTES) -> bytes:
+    """A regular file's bytes; ``FoonError`` naming it for a directory, a FIFO or device (never
+    read: they could block or never end), a missing/unreadable file, or one over ``limit`` bytes."""
     name = str(path)
-    if p.is_dir():
-        raise FoonError("is a directory, not a file", name)
     try:
-        return p.read_bytes()
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:
         raise FoonError("no such file", name) from None
+    except IsADirectoryError:
+        raise FoonError("is a directory, not a file", name) from None
     except OSError as e:
         raise FoonError(f"cannot read file ({e.strerror or e})", name) from None
+    try:
+        st = os.fstat(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise FoonError("is a directory, not a file", name)
+        if not stat.S_ISREG(st.st_mode):
+            raise FoonError("not a regular file", name)
+        if st.st_size > limit:
+            raise FoonError(f"file of {st.st_size} bytes is over the {limit >> 20} MiB limit", name)
+        os.set_blocking(fd, True)
+        with os.fdopen(fd, "rb") as f:
+            fd = -1
+            data = f.read(limit + 1)
+    except OSError as e:
+        raise FoonError(f"cannot read file ({e.strerror or e})", name) from None
+    finally:
+        if fd >= 0:
+            os.close(fd)
+    if len(data) > limit:
+        raise FoonError(f"file is over the {limit >> 20} MiB limit", name)
+    return data
 
 
 def read_text(path: str | Path) -> str:

@@ -86,5 +86,5 @@ def run(args: argparse.Namespace) -> int:
             console.print(Text(f"executable: {what}", style="bold green"))
         else:
             console.print(Text(f"NOT executable: {what}", style="bold red"))
-            console.print(result.message)
+            console.print(Text(result.message))
     return 0 if result.ok else 1

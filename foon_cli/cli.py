@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from foon import __version__
 from foon.errors import FoonError
@@ -31,9 +32,18 @@ COMMANDS: dict[str, str] = {
 }
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Usage errors as one line on stderr (``foon: error: …``, exit 2), like every other bad input."""
+
+    def error(self, message: str) -> NoReturn:
+        from foon_cli.common import one_line
+
+        self.exit(2, f"foon: error: {one_line(self.prog)}: {one_line(message)} (see --help)\n")
+
+
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
     """The parser with every command, or with just ``only`` (the one a command line names)."""
-    p = argparse.ArgumentParser(
+    p = OneLineParser(
         prog="foon",
         description="Retrieve FOON task trees, run them in headless MuJoCo, record and audit the runs.",
     )
@@ -59,17 +69,21 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return int(args.func(args) or 0)
+    except BrokenPipeError:
+        return 0
     except FoonError as e:
-        print(f"foon: error: {e}", file=sys.stderr)
+        from foon_cli.common import one_line
+
+        print(f"foon: error: {one_line(e)}", file=sys.stderr)
         return 2
-    except (IsADirectoryError, NotADirectoryError, FileNotFoundError, PermissionError) as e:
-        print(f"foon: error: {e.filename}: {e.strerror}", file=sys.stderr)
+    except OSError as e:  # a file system refusal (permissions, a full disk, a path that is a file)
+        from foon_cli.common import one_line
+
+        print(f"foon: error: {one_line(e.filename or '')}: {one_line(e.strerror or e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("foon: interrupted", file=sys.stderr)
         return 130
-    except BrokenPipeError:
-        return 0
 
 
 if __name__ == "__main__":

@@ -1,17 +1,97 @@
-"""Shared CLI helpers: the rich consoles and JSON output."""
+"""Shared CLI helpers: the rich consoles, JSON output, terminal-safe text and bounded numbers.
+
+Everything shown comes from files (labels, run ids, paths, messages). Two guards keep it from
+steering the terminal: :func:`escape` (rich markup escaped, so ``[/b]`` neither crashes nor styles),
+and a render hook on both consoles that replaces every control character in the text it prints
+(``ESC`` sequences, C1 codes, bidirectional overrides) with U+FFFD, while rich's own styling, which
+it emits from styles and not from the text, is untouched.
+"""
 
 from __future__ import annotations
 
+import argparse
+import math
+import re
 import sys
+from collections.abc import Callable
 from typing import Any
 
 import orjson
-from rich.console import Console
+from rich.console import Console, ConsoleOptions, RenderHook, RenderResult
+from rich.markup import escape as _escape_markup
+from rich.segment import Segment
+
+_CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u200e\u200f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+
+
+def plain(text: object) -> str:
+    """``text`` with every control character (but tab and newline) shown as U+FFFD."""
+    return _CONTROL.sub("\ufffd", str(text))
+
+
+def one_line(text: object) -> str:
+    """``text`` on one terminal line: control characters, newlines included, as U+FFFD."""
+    return plain(text).replace("\n", "\ufffd").replace("\t", " ")
+
+
+def escape(text: object) -> str:
+    """Text from a file, safe to put into rich markup."""
+    return _escape_markup(plain(text))
+
+
+class _Sanitized:
+    def __init__(self, renderable: Any) -> None:
+        self.renderable = renderable
+
+    def __rich_console__(self, console: Console, options: ConsoleOptions) -> RenderResult:
+        for seg in console.render(self.renderable, options):
+            if seg.control or not _CONTROL.search(seg.text):
+                yield seg
+            else:
+                yield Segment(plain(seg.text), seg.style)
+
+
+class _Hook(RenderHook):
+    def process_renderables(self, renderables: list[Any]) -> list[Any]:
+        return [_Sanitized(r) for r in renderables]
+
 
 console = Console(stderr=False, highlight=False)
 err_console = Console(stderr=True, highlight=False)
+for _c in (console, err_console):
+    _c.push_render_hook(_Hook())
 
 
 def print_json(data: Any) -> None:
     """Indented JSON on stdout (orjson: the course's 25 trees in a few ms, not tens)."""
     sys.stdout.write(orjson.dumps(data, option=orjson.OPT_INDENT_2).decode() + "\n")
+
+
+def bounded_int(lo: int, hi: int) -> Callable[[str], int]:
+    """An argparse type: an integer in ``[lo, hi]``."""
+
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text[:40]!r}") from None
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{v} is out of range ({lo} to {hi})")
+        return v
+
+    return parse
+
+
+def bounded_float(lo: float, hi: float) -> Callable[[str], float]:
+    """An argparse type: a finite number in ``[lo, hi]`` (no ``nan``, no ``inf``)."""
+
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text[:40]!r}") from None
+        if not math.isfinite(v) or not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f"{text[:40]} is out of range ({lo:g} to {hi:g})")
+        return v
+
+    return parse

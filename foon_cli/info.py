@@ -10,7 +10,7 @@ from rich.table import Table
 from foon.errors import FoonError
 from foon.gc_pause import paused_gc
 from foon.loading import default_paths, merge_results, parse_all
-from foon_cli.common import console, err_console, print_json
+from foon_cli.common import bounded_int, console, err_console, escape, print_json
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
@@ -22,7 +22,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("files", nargs="*", metavar="FILE", help="FOON text files, merged in order")
     p.add_argument("--strict", action="store_true", help="any diagnostic is an error (exit 2)")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
-    p.add_argument("--top", type=int, default=10, help="how many most frequent labels/motions to list")
+    p.add_argument(
+        "--top",
+        type=bounded_int(0, 1_000_000),
+        default=10,
+        help="how many most frequent labels/motions to list",
+    )
     p.set_defaults(func=run)
 
 
@@ -70,7 +75,7 @@ def _print_tables(data: dict[str, Any]) -> None:
     files.add_column("units", justify="right")
     files.add_column("diagnostics", justify="right")
     for f in data["files"]:
-        files.add_row(f["path"], f["dialect"], str(f["units"]), str(f["diagnostics"]))
+        files.add_row(escape(f["path"]), escape(f["dialect"]), str(f["units"]), str(f["diagnostics"]))
     console.print(files)
 
     merged = Table(title="Merged universal FOON")
@@ -78,7 +83,7 @@ def _print_tables(data: dict[str, Any]) -> None:
     merged.add_column("value", justify="right")
     for key in ("units_read", "duplicates_removed", "units", "objects", "labels", "motions", "diagnostics"):
         merged.add_row(key.replace("_", " "), str(data[key]))
-    merged.add_row("dialects", ", ".join(data["dialects"]))
+    merged.add_row("dialects", escape(", ".join(data["dialects"])))
     console.print(merged)
 
     for title, rows in (
@@ -91,7 +96,7 @@ def _print_tables(data: dict[str, Any]) -> None:
         t.add_column("name")
         t.add_column("count", justify="right")
         for name, n in rows:
-            t.add_row(name, str(n))
+            t.add_row(escape(name), str(n))
         console.print(t)
 
     diags = data["diagnostic_list"]

@@ -17,7 +17,7 @@ import executor
 import foon
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEARCH_METHODS, SEMANTICS
-from foon_cli.common import console, print_json
+from foon_cli.common import bounded_int, console, print_json
 
 
 def register(sub: Any) -> None:
@@ -43,7 +43,9 @@ def register(sub: Any) -> None:
         action="store_true",
         help="also execute and record every case, and diff the runs with baselines/runs/ (slow)",
     )
-    p.add_argument("--seed", type=int, default=0, help="with --runs: the runs' seed (default 0)")
+    p.add_argument(
+        "--seed", type=bounded_int(0, 2**63 - 1), default=0, help="with --runs: the runs' seed (default 0)"
+    )
     p.add_argument("--tolerance", default="0", help="with --runs: allowed sim-time difference (s or %%)")
     p.add_argument("--update", action="store_true", help="rewrite the baselines from the current retrieval")
     p.add_argument("--json", action="store_true", help="machine-readable output")

@@ -16,7 +16,7 @@ from rich.text import Text
 
 import executor
 from foon.errors import FoonError
-from foon_cli.common import console, print_json
+from foon_cli.common import bounded_float, console, print_json
 
 
 def register(sub: Any) -> None:
@@ -30,7 +30,12 @@ def register(sub: Any) -> None:
     p.add_argument("file", metavar="FILE", help=".mcap, .rrd or a run directory")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("--follow", action="store_true", help="print the FUs at recorded (sim-time) speed")
-    p.add_argument("--speed", type=float, default=1.0, help="with --follow: times faster than recorded")
+    p.add_argument(
+        "--speed",
+        type=bounded_float(1e-3, 1e6),
+        default=1.0,
+        help="with --follow: times faster than recorded",
+    )
     p.add_argument("--to-rrd", metavar="OUT", help="write the MCAP's events as a Rerun recording")
     p.add_argument(
         "--resim",

@@ -30,7 +30,7 @@ from foon.fs import atomic_write_text, slug
 from foon.pddl import texts
 from foon.problem import resolve_goals
 from foon.retrieval import METHODS, OBJECTIVES, SEMANTICS
-from foon_cli.common import console, print_json
+from foon_cli.common import bounded_int, console, print_json
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -56,7 +56,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--method", choices=METHODS, default="h1")
     p.add_argument("--semantics", choices=SEMANTICS, default="strict")
     p.add_argument("--objective", choices=OBJECTIVES, default="rate", help="optimal only")
-    p.add_argument("--max-depth", type=int, metavar="N", help="ids bound (default: number of FUs)")
+    p.add_argument(
+        "--max-depth", type=bounded_int(1, 1_000_000), metavar="N", help="ids bound (default: number of FUs)"
+    )
     p.add_argument(
         "--supply",
         choices=("stock", "once"),
