@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from typing import NoReturn
 
@@ -61,6 +62,9 @@ def _command_of(argv: list[str]) -> str | None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # rerun-sdk logs its own failures on stderr (several lines, colour codes); they surface here as
+    # one-line errors instead. RUST_LOG set by the user wins.
+    os.environ.setdefault("RUST_LOG", "off")
     args_list = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(_command_of(args_list))
     args = parser.parse_args(args_list)

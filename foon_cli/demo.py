@@ -39,9 +39,10 @@ def main(args: argparse.Namespace) -> int:
     base = foon.load_problem(motions=args.motions, utensils=args.utensils)
     out = Path(args.out)
     targets = [out / slug(goal.label) for goal in base.goals]
+    from executor.record.rundir import check_target
+
     for d in targets:  # every output path checked before any work starts
-        if d.exists() and not d.is_dir():
-            raise foon.FoonError("exists and is not a directory", str(d))
+        check_target(d)
     results = []
     for goal, directory in zip(base.goals, targets, strict=True):
         if not args.json:

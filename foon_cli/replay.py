@@ -42,6 +42,11 @@ def register(sub: Any) -> None:
         action="store_true",
         help="re-execute from the recorded inputs and seed; report whether it is bit-identical",
     )
+    p.add_argument(
+        "--inputs",
+        metavar="DIR",
+        help="with --resim: where the recorded input files are (besides the recording's directory)",
+    )
     p.set_defaults(func=run)
 
 
@@ -56,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
         out["to_rrd"] = str(executor.to_rrd(rec, args.to_rrd))
     res = None
     if args.resim:
-        res = executor.resim(rec)
+        res = executor.resim(rec, inputs=args.inputs)
         out["resim"] = res.to_dict()
         if not res.identical:
             code = 1
@@ -80,6 +85,9 @@ def run(args: argparse.Namespace) -> int:
     return code
 
 
+FOLLOW_MAX_SLEEP_S = 5.0  # --follow waits at most this long between two FUs, whatever was recorded
+
+
 def render(tl: Any, *, follow: bool = False, speed: float = 1.0) -> None:
     h = tl.header
     title = (
@@ -91,7 +99,7 @@ def render(tl: Any, *, follow: bool = False, speed: float = 1.0) -> None:
         clock = 0
         for r in tl.rows:
             end = r.sim_ns_end if r.sim_ns_end is not None else r.sim_ns_start
-            time.sleep(max(0, end - clock) / 1e9 / speed)
+            time.sleep(min(max(0, end - clock) / 1e9 / speed, FOLLOW_MAX_SLEEP_S))
             clock = end
             console.print(Text(_line(r)))
         _footer(tl, console, escape)

@@ -168,5 +168,5 @@ def test_resim_refuses_an_input_whose_digest_changed(run: tuple[Path, list[Event
             out.append(m)
         return out
 
-    with pytest.raises(FoonError, match="SHA-256 differs"):
+    with pytest.raises(FoonError, match="with that SHA-256 not found"):
         resim(read_mcap(rewrite(tmp_path / "t.mcap", tamper, src=run[0]), keep_raw=True))

@@ -557,6 +557,7 @@ def _rrd_tail(path: Path, manifest_at: int, size: int) -> list[str]:
 
 def _rrd_verify(path: Path) -> list[str]:
     """``rerun rrd verify`` (the SDK's own structural check), when its CLI is installed."""
+    import os
     import subprocess
 
     from executor.read.rrd_safe import TIMEOUT_S, rrd_verify_command
@@ -566,7 +567,13 @@ def _rrd_verify(path: Path) -> list[str]:
         return []
     try:
         res = subprocess.run(
-            cmd, capture_output=True, text=True, check=False, timeout=TIMEOUT_S, stdin=subprocess.DEVNULL
+            cmd,
+            capture_output=True,
+            text=True,
+            check=False,
+            timeout=TIMEOUT_S,
+            stdin=subprocess.DEVNULL,
+            env={**os.environ, "RUST_LOG": "warn", "NO_COLOR": "1"},
         )
     except subprocess.TimeoutExpired:
         return [f"rerun rrd verify took over {TIMEOUT_S:.0f} s"]

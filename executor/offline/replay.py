@@ -19,12 +19,15 @@ root::
 from __future__ import annotations
 
 import os
+import stat
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from executor.read import Recording, events_from_recording, read_recording
 from foon.errors import FoonError
+from foon.fs import current_umask
 from foon.model import FoonObject
 
 GOLDEN_COMMAND = (
@@ -180,15 +183,19 @@ def replay(recording: Recording | str | Path) -> Timeline:
 def to_rrd(recording: Recording | str | Path, out: str | Path) -> Path:
     """Write an MCAP recording as a ``.rrd`` through the Rerun sink (temporary name, renamed when
     complete)."""
-
     from executor.record.rerun_sink import RerunSink, recording_id_for  # Rerun: ~0.6 s, --to-rrd only
 
+    dst = Path(out)
+    if dst.is_symlink() or (dst.exists() and not stat.S_ISREG(dst.stat().st_mode)):
+        raise FoonError("exists and is not a regular file (it is not replaced)", str(dst))
     rec = recording if isinstance(recording, Recording) else read_recording(recording)
     if rec.format != "mcap":
         raise FoonError("--to-rrd reads an MCAP recording", rec.path)
-    dst = Path(out)
     dst.parent.mkdir(parents=True, exist_ok=True)
-    tmp = dst.with_name(f".{dst.name}.partial")
+    # an exclusive temporary file with an unpredictable name: nothing planted there is followed
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{dst.name}.", suffix=".partial", dir=dst.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
     run_id = (rec.header or {}).get("run_id")
     sink = RerunSink(tmp, recording_id=recording_id_for(run_id) if run_id else None, camera=bool(rec.camera))
     try:
@@ -199,5 +206,6 @@ def to_rrd(recording: Recording | str | Path, out: str | Path) -> Path:
         tmp.unlink(missing_ok=True)  # nothing half-written is left behind
         raise
     sink.close()
+    os.chmod(tmp, 0o666 & ~current_umask())
     os.replace(tmp, dst)
     return dst

@@ -46,28 +46,87 @@ class ResimResult:
         }
 
 
-def _sha256(p: Path) -> str:
-    return hashlib.sha256(p.read_bytes()).hexdigest()
+def _sha256(p: Path) -> str | None:
+    """The digest of a regular file within the input size limit (None for anything else)."""
+    from foon.parser import read_bytes
+
+    try:
+        return hashlib.sha256(read_bytes(p)).hexdigest()
+    except FoonError:
+        return None
 
 
-def resolve_input(role: str, path: str, sha256: str) -> Path:
-    """The recorded input file: the bundled example's when recorded as such (``foon/examples/<name>``,
-    see ``InputDigest.of``) or when a moved bundled file matches the digest, else at its path."""
+# Bounds on the run settings a recording header gives (a hostile header must not make the re-run
+# endless: a timestep of 1e-9 s, a pose rate of 1e12 Hz, a million retries).
+SETTING_BOUNDS: dict[str, tuple[float, float]] = {
+    "seed": (0, 2**63 - 1),
+    "max_retries": (0, 100),
+    "max_replans": (0, 100),
+    "camera_hz": (0.1, 120.0),
+    "pose_hz": (0.1, 1000.0),
+    "timestep": (1e-4, 0.05),
+    "default_rate": (0.0, 1.0),
+}
+
+
+def bounded_settings(settings: Any, where: str) -> dict[str, Any]:
+    """The header's settings that :class:`RunConfig` has, each checked against its bounds."""
+    import math
+
+    if not isinstance(settings, dict):
+        raise FoonError("header field 'settings' is not an object", where)
+    fields = RunConfig.__dataclass_fields__
+    out: dict[str, Any] = {}
+    for k, v in settings.items():
+        if k not in fields:
+            continue
+        default = getattr(RunConfig(), k)
+        if k == "camera_size":
+            ok = isinstance(v, list) and len(v) == 2 and all(type(x) is int and 16 <= x <= 4096 for x in v)
+            v = tuple(v) if ok else v
+        elif isinstance(default, bool):
+            ok = type(v) is bool
+        elif isinstance(default, str):
+            ok = isinstance(v, str) and len(v) <= 64
+        else:
+            lo, hi = SETTING_BOUNDS.get(k, (-math.inf, math.inf))
+            num = type(v) in (int, float) and (type(v) is int or isinstance(default, float))
+            ok = num and math.isfinite(v) and lo <= v <= hi
+        if not ok:
+            raise FoonError(f"header field 'settings.{k}' is out of range: {str(v)[:40]}", where)
+        out[k] = v
+    return out
+
+
+def resolve_input(
+    role: str, path: str, sha256: str, *, recording_dir: Path | None = None, inputs: Path | None = None
+) -> Path:
+    """The recorded input file, looked for only where the user said: the bundled example's
+    (``foon/examples/<name>``), the recording's own directory, or ``inputs`` (``--inputs DIR``),
+    each by the recorded file's name and matched by its SHA-256. The path the recording names is
+    never opened: a recording could name ``/etc/shadow`` or ``../../``."""
     from foon import examples
 
-    p = Path(path)
-    bundled = examples.EXAMPLE_DIR / p.name
-    candidates = [bundled, p] if path == f"foon/examples/{p.name}" else [p, bundled]
+    base = Path(path.replace("\\", "/")).name
+    if not base or base in (".", ".."):
+        raise FoonError(f"recorded {role} input has no file name", path)
+    candidates = [examples.EXAMPLE_DIR / base]
+    for d in (inputs, recording_dir):
+        if d is not None:
+            candidates.append(d / base)
     for c in candidates:
         if c.is_file() and _sha256(c) == sha256:
             return c
-    why = "changed since the run (SHA-256 differs)" if p.is_file() else "not found"
-    raise FoonError(f"recorded {role} input {why}", path)
+    looked = ", ".join(str(d) for d in (inputs, recording_dir) if d is not None) or "the bundled example"
+    raise FoonError(
+        f"recorded {role} input {base!r} with that SHA-256 not found in {looked} (pass --inputs DIR)", path
+    )
 
 
-def resim(recording: Recording | str | Path) -> ResimResult:
+def resim(recording: Recording | str | Path, *, inputs: str | Path | None = None) -> ResimResult:
     """Re-execute a recording (an MCAP, or a run directory) from its recorded inputs and seed; compare
-    every message bit for bit."""
+    every message bit for bit. Inputs are found by name and digest in the bundled example, the
+    recording's directory and ``inputs`` (see :func:`resolve_input`)."""
     rec = recording if isinstance(recording, Recording) else read_recording(recording, keep_raw=True)
     if rec.format != "mcap":
         raise FoonError("--resim needs the MCAP recording (the .rrd does not keep the inputs)", rec.path)
@@ -76,8 +135,12 @@ def resim(recording: Recording | str | Path) -> ResimResult:
         raise FoonError("no run header in the recording", rec.path)
     paths: dict[str, str] = {}
     notes: list[str] = []
+    rec_dir = Path(rec.path).parent
+    inputs_dir = Path(inputs) if inputs is not None else None
+    if inputs_dir is not None and not inputs_dir.is_dir():
+        raise FoonError("--inputs is not a directory", str(inputs_dir))
     for i in h["inputs"]:
-        p = resolve_input(i["role"], i["path"], i["sha256"])
+        p = resolve_input(i["role"], i["path"], i["sha256"], recording_dir=rec_dir, inputs=inputs_dir)
         if str(p) != i["path"]:
             notes.append(f"{i['role']}: {i['path']} resolved to {p}")
         paths[i["role"]] = str(p)
@@ -89,11 +152,7 @@ def resim(recording: Recording | str | Path) -> ResimResult:
         utensils=paths.get("utensils"),
         goals=paths.get("goals"),
     )
-    fields = set(RunConfig.__dataclass_fields__)
-    settings = {k: v for k, v in h.get("settings", {}).items() if k in fields}
-    if "camera_size" in settings:
-        settings["camera_size"] = tuple(settings["camera_size"])
-    config = RunConfig(**settings)
+    config = RunConfig(**bounded_settings(h.get("settings", {}), rec.path))
     tree = retrieve(problem, h["method"], h["semantics"])
     with tempfile.TemporaryDirectory() as tmp:
         result = run(tree, problem, config=config, out=tmp, record=("mcap",), run_id=h["run_id"])

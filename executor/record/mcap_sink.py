@@ -75,7 +75,13 @@ class McapSink(Recorder):
             self._owns = True
         else:
             self._stream, self._owns = out, False
-        self._writer = Writer(self._stream, chunk_size=chunk_size, compression=compression, enable_crcs=True)
+        self._writer = Writer(
+            self._stream,
+            chunk_size=chunk_size,
+            compression=compression,
+            enable_crcs=True,
+            enable_data_crcs=True,
+        )
         self._writer.start(profile=PROFILE, library="foon")
         self._schemas: dict[str, int] = {}
         self._channels: dict[str, int] = {}

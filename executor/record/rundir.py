@@ -82,8 +82,6 @@ def check_target(path: str | Path) -> Path:
         ):
             what = "a directory" if entry.is_dir(follow_symlinks=False) else "a special file"
             raise FoonError(f"holds {what} {entry.name!r}; a run directory holds files only", str(p))
-        if _is_run_file(entry.name) and not entry.is_file(follow_symlinks=False):
-            raise FoonError(f"{entry.name!r} is not a regular file", str(p))
     return p
 
 

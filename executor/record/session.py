@@ -71,10 +71,9 @@ class RecordingSession:
         interrupted = isinstance(error, KeyboardInterrupt)
         with contextlib.suppress(OSError):
             self.partial_dir = self.dir.discard(keep_partial=interrupted)
-        if isinstance(error, OSError) and not isinstance(error, FileNotFoundError):
-            return FoonError(
-                f"cannot write the run: {error.strerror or error}; nothing was committed", str(self.dir.path)
-            )
+        if _is_write_error(error):
+            why = getattr(error, "strerror", None) or "the .rrd writer stopped (disk full or file too large?)"
+            return FoonError(f"cannot write the run: {why}; nothing was committed", str(self.dir.path))
         return error
 
     def finish(self, **extra: Any) -> dict[str, Any]:
@@ -109,6 +108,14 @@ class RecordingSession:
         self.dir.write_json(L.RUN_SUMMARY, summary)
         self.dir.publish()
         return summary
+
+
+def _is_write_error(error: BaseException | None) -> bool:
+    """An error writing the files (a full disk, a file-size limit, an I/O error): rerun-sdk's
+    writer thread reports one as a ``RuntimeError`` when the sink is flushed."""
+    if isinstance(error, OSError):
+        return not isinstance(error, FileNotFoundError)
+    return isinstance(error, RuntimeError) and "File-writer" in str(error)
 
 
 _ENDINGS = {L.RUN_MCAP: b"\x89MCAP0\r\n", L.RUN_RRD: b"RRF2FOOT"}
