@@ -83,7 +83,7 @@ def fresh_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return d
 
 
-# -- 1: the audit validates against the package's schemas, follows no $ref --------------------------
+# -- 1: the audit validates against the package's schemas, follows no $ref --
 @pytest.mark.parametrize("ref", ["file:///dev/zero", "file:///etc/passwd", "http://127.0.0.1:9/x.json"])
 def test_1_audit_never_resolves_a_ref_in_an_embedded_schema(tmp_path: Path, ref: str) -> None:
     schema = json.dumps({"$ref": ref}).encode()
@@ -109,7 +109,7 @@ def test_1_a_permissive_embedded_schema_does_not_let_invalid_messages_pass(tmp_p
     assert "messages invalid" in fails["schema"] and "differs from the package's" in fails["schema"]
 
 
-# -- 2: a failed or killed second run keeps the first -----------------------------------------------
+# -- 2: a failed or killed second run keeps the first --
 def test_2_a_failing_second_run_keeps_the_previous_recording(fresh_run: Path, tmp_path: Path) -> None:
     d = tmp_path / "run"
     shutil.copytree(fresh_run, d)
@@ -150,7 +150,7 @@ def test_2_killed_at_random_points_the_previous_complete_recording_survives(
             assert audit_paths([d]).ok
 
 
-# -- 3: no temporary name is predictable or followed -------------------------------------------------
+# -- 3: no temporary name is predictable or followed --
 def test_3_symlinks_at_the_old_partial_names_are_not_followed(tmp_path: Path) -> None:
     victim = tmp_path / "victim"
     victim.write_bytes(b"precious")
@@ -167,7 +167,7 @@ def test_3_symlinks_at_the_old_partial_names_are_not_followed(tmp_path: Path) ->
     assert victim.read_bytes() == b"precious" and out.is_file()
 
 
-# -- 4: two runs into one directory --------------------------------------------------------------------
+# -- 4: two runs into one directory --
 def test_4_a_second_run_into_a_directory_being_written_fails_at_once(tmp_path: Path) -> None:
     from executor.record.session import RecordingSession
 
@@ -178,7 +178,7 @@ def test_4_a_second_run_into_a_directory_being_written_fails_at_once(tmp_path: P
     RecordingSession(tmp_path / "run", run_id="c").abandon()  # the lock went with the first run
 
 
-# -- 5: a full disk ----------------------------------------------------------------------------------
+# -- 5: a full disk --
 def _limit_file_size() -> None:
     import resource
 
@@ -205,7 +205,7 @@ def test_5_audit_fails_a_run_directory_without_its_summary(mcap_run: Path, tmp_p
     assert "summary" in fails
 
 
-# -- 6: denial of service ------------------------------------------------------------------------------
+# -- 6: denial of service --
 @pytest.mark.parametrize("kind", ["fifo", "/dev/zero", "/dev/urandom"])
 def test_6_special_files_as_inputs_are_refused_at_once(tmp_path: Path, kind: str) -> None:
     if kind == "fifo":
@@ -329,7 +329,7 @@ def test_6_flags_are_bounded(args: list[str], capsys: pytest.CaptureFixture[str]
     one_line_error(int(e.value.code or 0), err)
 
 
-# -- 7: every field of a recording is checked before use -----------------------------------------------
+# -- 7: every field of a recording is checked before use --
 def test_7_a_crc_valid_mcap_with_a_bare_run_header_is_one_line(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -370,7 +370,7 @@ def test_7_a_footer_pointing_past_the_end_is_reported(fresh_run: Path, tmp_path:
     assert res.returncode in (1, 2) and "Traceback" not in res.stderr
 
 
-# -- 8: replay, diff and --to-rrd check CRCs; the data-section CRC is written ---------------------------
+# -- 8: replay, diff and --to-rrd check CRCs; the data-section CRC is written --
 def test_8_the_data_section_crc_is_written(fresh_run: Path) -> None:
     from executor.read.verify import data_section_crc
 
@@ -402,7 +402,7 @@ def test_8_no_flipped_byte_replays_as_complete_altered_data(
             one_line_error(rc, err)
 
 
-# -- 9: recordings from elsewhere ------------------------------------------------------------------------
+# -- 9: recordings from elsewhere --
 def _foreign(dst: Path, **kw) -> Path:
     with dst.open("wb") as f:
         w = Writer(f, compression=CompressionType.ZSTD, **kw)
@@ -509,17 +509,18 @@ def test_9_a_non_foon_rrd_is_not_a_foon_recording(tmp_path: Path, capsys: pytest
     assert "not a foon recording" in err
 
 
-# -- 10: .rrd ------------------------------------------------------------------------------------------------
+# -- 10: .rrd --
 def test_10_a_damaged_rrd_never_takes_the_process_down(tmp_path: Path) -> None:
     """rerun-sdk panics (exit 134) on some damaged files; replay and audit must stay in 0/1/2."""
     src = (GOLDEN / L.RUN_RRD).read_bytes()
     bad = tmp_path / "-flip.rrd"  # a name that looks like an option, too
-    positions = [16, 40, 100, 300, len(src) // 3, len(src) // 2, len(src) - 200, len(src) - 20]
-    if not os.environ.get("CI"):
-        positions = positions[1::3]
-    for pos in positions:
+    # (position, bit mask): the first makes rerun-sdk 0.46 abort (SIGABRT) when read in-process
+    flips = [(166395, 0x10), (40, 0xFF), (len(src) // 2, 0xFF), (len(src) - 20, 0xFF)]
+    if os.environ.get("CI"):
+        flips += [(16, 0xFF), (300, 0xFF), (len(src) // 3, 0xFF), (len(src) - 200, 0xFF)]
+    for pos, mask in flips:
         d = bytearray(src)
-        d[pos] ^= 0xFF
+        d[pos] ^= mask
         bad.write_bytes(bytes(d))
         res = cli("replay", "./" + bad.name, cwd=tmp_path, timeout=120)
         assert res.returncode in (0, 1, 2), (pos, res.returncode, res.stderr[-300:])
@@ -539,7 +540,7 @@ def test_10_garbage_appended_or_overwritten_does_not_audit_clean(tmp_path: Path,
     assert not audit_paths([p]).ok
 
 
-# -- 11: paths from file contents ------------------------------------------------------------------------
+# -- 11: paths from file contents --
 def test_11_resim_opens_no_path_the_recording_names(fresh_run: Path, tmp_path: Path) -> None:
     from executor.offline.resim import resim
 
@@ -572,7 +573,7 @@ def test_11_resim_opens_no_path_the_recording_names(fresh_run: Path, tmp_path: P
     assert res.messages > 0 and res.status  # re-run (tree sources name the files' new names)
 
 
-# -- 12: output to the terminal --------------------------------------------------------------------------
+# -- 12: output to the terminal --
 def test_12_markup_and_escape_sequences_from_files_are_shown_not_obeyed(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -587,7 +588,7 @@ def test_12_markup_and_escape_sequences_from_files_are_shown_not_obeyed(
     assert "\x1b" not in out + err
 
 
-# -- 13: every output path checked before the work starts; SIGINT ---------------------------------------
+# -- 13: every output path checked before the work starts; SIGINT --
 def test_13_a_directory_named_run_mcap_is_found_before_the_run(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
