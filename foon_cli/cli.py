@@ -67,7 +67,13 @@ def main(argv: list[str] | None = None) -> int:
     os.environ.setdefault("RUST_LOG", "off")
     args_list = sys.argv[1:] if argv is None else list(argv)
     parser = build_parser(_command_of(args_list))
-    args = parser.parse_args(args_list)
+    try:
+        args = parser.parse_args(args_list)
+    except FoonError as e:  # a flag's value out of its bounds (see foon_cli.common.bounded_int)
+        from foon_cli.common import one_line
+
+        print(f"foon: error: {one_line(e)}", file=sys.stderr)
+        return 2
     if not getattr(args, "func", None):
         parser.print_help()
         return 2

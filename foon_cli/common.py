@@ -21,6 +21,8 @@ from rich.console import Console, ConsoleOptions, RenderHook, RenderResult
 from rich.markup import escape as _escape_markup
 from rich.segment import Segment
 
+from foon.errors import FoonError
+
 _CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u200e\u200f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
 
 
@@ -67,8 +69,9 @@ def print_json(data: Any) -> None:
     sys.stdout.write(orjson.dumps(data, option=orjson.OPT_INDENT_2).decode() + "\n")
 
 
-def bounded_int(lo: int, hi: int) -> Callable[[str], int]:
-    """An argparse type: an integer in ``[lo, hi]``."""
+def bounded_int(flag: str, lo: int, hi: int) -> Callable[[str], int]:
+    """An argparse type: an integer in ``[lo, hi]``; out of range is a :class:`FoonError` naming
+    ``flag`` (exit 2, one line), like any other bad input."""
 
     def parse(text: str) -> int:
         try:
@@ -76,13 +79,13 @@ def bounded_int(lo: int, hi: int) -> Callable[[str], int]:
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected an integer, got {text[:40]!r}") from None
         if not lo <= v <= hi:
-            raise argparse.ArgumentTypeError(f"{v} is out of range ({lo} to {hi})")
+            raise FoonError(f"{flag} must be from {lo} to {hi}, got {text[:40]}")
         return v
 
     return parse
 
 
-def bounded_float(lo: float, hi: float) -> Callable[[str], float]:
+def bounded_float(flag: str, lo: float, hi: float) -> Callable[[str], float]:
     """An argparse type: a finite number in ``[lo, hi]`` (no ``nan``, no ``inf``)."""
 
     def parse(text: str) -> float:
@@ -91,7 +94,7 @@ def bounded_float(lo: float, hi: float) -> Callable[[str], float]:
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a number, got {text[:40]!r}") from None
         if not math.isfinite(v) or not lo <= v <= hi:
-            raise argparse.ArgumentTypeError(f"{text[:40]} is out of range ({lo:g} to {hi:g})")
+            raise FoonError(f"{flag} must be a number from {lo:g} to {hi:g}, got {text[:40]}")
         return v
 
     return parse

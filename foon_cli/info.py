@@ -24,7 +24,7 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
     p.add_argument(
         "--top",
-        type=bounded_int(0, 1_000_000),
+        type=bounded_int("--top", 0, 1_000_000),
         default=10,
         help="how many most frequent labels/motions to list",
     )

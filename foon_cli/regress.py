@@ -44,7 +44,10 @@ def register(sub: Any) -> None:
         help="also execute and record every case, and diff the runs with baselines/runs/ (slow)",
     )
     p.add_argument(
-        "--seed", type=bounded_int(0, 2**63 - 1), default=0, help="with --runs: the runs' seed (default 0)"
+        "--seed",
+        type=bounded_int("--seed", 0, 2**63 - 1),
+        default=0,
+        help="with --runs: the runs' seed (default 0)",
     )
     p.add_argument("--tolerance", default="0", help="with --runs: allowed sim-time difference (s or %%)")
     p.add_argument("--update", action="store_true", help="rewrite the baselines from the current retrieval")

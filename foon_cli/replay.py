@@ -32,7 +32,7 @@ def register(sub: Any) -> None:
     p.add_argument("--follow", action="store_true", help="print the FUs at recorded (sim-time) speed")
     p.add_argument(
         "--speed",
-        type=bounded_float(1e-3, 1e6),
+        type=bounded_float("--speed", 1e-3, 1e6),
         default=1.0,
         help="with --follow: times faster than recorded",
     )

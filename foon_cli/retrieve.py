@@ -57,7 +57,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--semantics", choices=SEMANTICS, default="strict")
     p.add_argument("--objective", choices=OBJECTIVES, default="rate", help="optimal only")
     p.add_argument(
-        "--max-depth", type=bounded_int(1, 1_000_000), metavar="N", help="ids bound (default: number of FUs)"
+        "--max-depth",
+        type=bounded_int("--max-depth", 1, 1_000_000),
+        metavar="N",
+        help="ids bound (default: number of FUs)",
     )
     p.add_argument(
         "--supply",

@@ -59,13 +59,21 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--motions", help="motion success-rate table")
     p.add_argument("--utensils", help="utensil list")
-    p.add_argument("--seed", type=bounded_int(0, 2**63 - 1), default=0, help="seed of the run (default 0)")
+    p.add_argument(
+        "--seed", type=bounded_int("--seed", 0, 2**63 - 1), default=0, help="seed of the run (default 0)"
+    )
     p.add_argument("--success", choices=MODES, default=MODES[0], help="success model")
     p.add_argument(
-        "--max-retries", type=bounded_int(0, 100), default=2, help="retries of a failed FU (default 2)"
+        "--max-retries",
+        type=bounded_int("--max-retries", 0, 100),
+        default=2,
+        help="retries of a failed FU (default 2)",
     )
     p.add_argument(
-        "--max-replans", type=bounded_int(0, 100), default=2, help="replans after a failed FU (default 2)"
+        "--max-replans",
+        type=bounded_int("--max-replans", 0, 100),
+        default=2,
+        help="replans after a failed FU (default 2)",
     )
     p.add_argument("--camera", action="store_true", help="render camera frames into the recordings")
     g = p.add_mutually_exclusive_group()

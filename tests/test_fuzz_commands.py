@@ -5,14 +5,13 @@ MCAP (damaged copies of a real recording), summary.json, .rrd — and runs a ``f
 in this process. The properties: the exit code is 0, 1 or 2; no exception escapes (no traceback);
 on exit 2 stderr is exactly one line and nothing was written; memory and time stay bounded.
 
-The default run is small (``FUZZ_PROFILE``, about a minute); with ``CI`` set the ``ci`` profile runs
-ten times as many examples.
+Example counts follow ``tests/profiles.py``: a tenth locally (the module takes about a minute), the
+full count in CI.
 """
 
 from __future__ import annotations
 
 import json
-import os
 import resource
 import shutil
 from pathlib import Path
@@ -20,6 +19,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from profiles import examples
 
 from executor.record import layout as L
 from foon_cli.cli import main
@@ -28,20 +28,12 @@ REPO = Path(__file__).resolve().parents[1]
 GOLDEN = REPO / "recordings" / "golden"
 EXAMPLES = REPO / "foon" / "examples"
 
-settings.register_profile(
-    "foon-hostile",
-    max_examples=60,
+FUZZ = settings(
+    max_examples=examples(600),  # 60 locally (about a minute for the module), 600 in CI
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
-settings.register_profile(
-    "foon-hostile-ci",
-    max_examples=600,
-    deadline=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
-)
-FUZZ = settings.get_profile("foon-hostile-ci" if os.environ.get("CI") else "foon-hostile")
-FEW = settings(FUZZ, max_examples=max(3, FUZZ.max_examples // 8))  # each .rrd read costs a child process
+FEW = settings(FUZZ, max_examples=examples(60) // 4)  # each .rrd read costs a child process: 5 / 15
 MEMORY_GROWTH_MAX = 1 << 30  # bytes of peak RSS the whole module may add
 TIME_MAX_S = 30.0  # per command
 

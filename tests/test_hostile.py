@@ -117,6 +117,17 @@ def test_2_a_failing_second_run_keeps_the_previous_recording(fresh_run: Path, tm
     res = cli("run", "--goal", "no-such-goal-anywhere", "--out", str(d))
     assert res.returncode == 2
     assert tree_of(d) == before
+    # a run that fails once it has started (a bad seed, caught by the simulator)
+    import executor
+    import foon
+    from executor.runner import RunConfig
+
+    problem = foon.load_problem(goal="salad")
+    tree = foon.retrieve(problem, "h1")
+    with pytest.raises(FoonError):
+        executor.run(tree, problem, config=RunConfig(seed=-1), out=d)
+    assert tree_of(d) == before
+    assert [p.name for p in tmp_path.iterdir()] == ["run"]  # and no temporary directory left
 
 
 @pytest.mark.slow
@@ -323,10 +334,8 @@ def test_6_hostile_json_is_one_line(tmp_path: Path, text: str, capsys: pytest.Ca
     ],
 )
 def test_6_flags_are_bounded(args: list[str], capsys: pytest.CaptureFixture[str]) -> None:
-    with pytest.raises(SystemExit) as e:
-        main(args)
-    _, err = capsys.readouterr()
-    one_line_error(int(e.value.code or 0), err)
+    rc, _, err = foon(*args, capsys=capsys)
+    one_line_error(rc, err)
 
 
 # -- 7: every field of a recording is checked before use --
