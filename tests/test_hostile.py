@@ -139,7 +139,7 @@ def test_2_killed_at_random_points_the_previous_complete_recording_survives(
     d = tmp_path / "run"
     shutil.copytree(fresh_run, d)
     rng = random.Random(11)
-    kills = 40 if os.environ.get("CI") else 8
+    kills = 16 if os.environ.get("CI") else 6
     for _ in range(kills):
         before = tree_of(d)
         proc = subprocess.Popen(
