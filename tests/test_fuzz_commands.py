@@ -186,7 +186,7 @@ def test_damaged_foon_text(tmp_path: Path, capsys, data: bytes, cmd: str) -> Non
 
 
 @FUZZ
-@given(doc=JSON_DOC, role=st.sampled_from(["kitchen", "goals", "tree", "goal-flag"]))
+@given(doc=JSON_DOC, role=st.sampled_from(["kitchen", "goals", "tree", "goal-flag", "diff"]))
 def test_hostile_json_inputs(tmp_path: Path, capsys, doc, role: str) -> None:
     work = tmp_path / "w"
     shutil.rmtree(work, ignore_errors=True)
@@ -199,6 +199,7 @@ def test_hostile_json_inputs(tmp_path: Path, capsys, doc, role: str) -> None:
         "kitchen": ["retrieve", foon_file, "--kitchen", str(p), "--goal", "salad"],
         "goals": ["retrieve", foon_file, "--kitchen", kitchen, "--goals", str(p)],
         "tree": ["check", str(p)],
+        "diff": ["diff", str(p), str(p)],
         "goal-flag": ["retrieve", foon_file, "--kitchen", kitchen, "--goal", json.dumps(doc)],
     }[role]
     run_foon(args, work, capsys)

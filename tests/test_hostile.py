@@ -328,8 +328,8 @@ def test_6_hostile_json_is_one_line(tmp_path: Path, text: str, capsys: pytest.Ca
     [
         ["run", "--max-retries", "1000000000"],
         ["run", "--max-replans", "-1"],
-        ["replay", "x.mcap", "--speed", "nan"],
-        ["replay", "x.mcap", "--speed", "inf"],
+        ["replay", str(GOLDEN), "--speed", "nan"],
+        ["replay", str(GOLDEN), "--speed", "inf"],
         ["info", "--top", "99999999999"],
     ],
 )
@@ -387,28 +387,29 @@ def test_8_the_data_section_crc_is_written(fresh_run: Path) -> None:
         assert data_section_crc(f) not in (0, None)
 
 
-def test_8_no_flipped_byte_replays_as_complete_altered_data(
-    fresh_run: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_8_no_flipped_byte_reads_back_as_complete_altered_data(fresh_run: Path, tmp_path: Path) -> None:
+    """What replay, diff and --to-rrd read (``read_recording``): a flipped byte is an error, or
+    reported damage, or the messages come back exactly as written (poses included)."""
+    from executor.read import read_recording
+
     src = (fresh_run / L.RUN_MCAP).read_bytes()
-    assert main(["replay", str(fresh_run / L.RUN_MCAP), "--json"]) == 0
-    want = json.loads(capsys.readouterr().out)
+    want = [(m.topic, m.log_time, m.data) for m in read_mcap(fresh_run / L.RUN_MCAP, keep_raw=True).order]
     n = 200 if os.environ.get("CI") else 60
     bad = tmp_path / "flip.mcap"
+    altered = []
     for k in range(n):
         pos = len(MAGIC) + (k * 7919) % (len(src) - 2 * len(MAGIC))
         d = bytearray(src)
         d[pos] ^= 0x5A
         bad.write_bytes(bytes(d))
-        rc = main(["replay", str(bad), "--json"])
-        out, err = capsys.readouterr()
-        assert rc in (0, 1, 2) and "Traceback" not in err
-        if rc == 0:  # only a byte nothing reads (padding, an index the reader rebuilds) may pass
-            got = json.loads(out)
-            got["path"] = want["path"]
-            assert got == want, f"flipped byte {pos} replays as altered data marked complete"
-        elif rc == 2:
-            one_line_error(rc, err)
+        try:
+            rec = read_recording(bad, keep_raw=True)
+        except FoonError:
+            continue
+        got = [(m.topic, m.log_time, m.data) for m in rec.order]
+        if rec.complete and rec.error is None and got != want:
+            altered.append(pos)
+    assert not altered, f"flipped bytes at {altered[:10]} read back as complete, altered data"
 
 
 # -- 9: recordings from elsewhere --

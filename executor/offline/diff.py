@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from executor.read import read_recording, recording_format
+from foon.companions import load_json
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion
 from foon.parser import parse_file
@@ -525,11 +526,7 @@ def load_side(path: str | Path) -> Side:
     if not p.exists():
         raise FoonError("no such file", str(p))
     if p.suffix.lower() == ".json":
-        try:
-            data = json.loads(p.read_text(encoding="utf-8"))
-        except (UnicodeDecodeError, json.JSONDecodeError) as e:
-            line = getattr(e, "lineno", 0)
-            raise FoonError(f"not JSON: {e}", str(p), line) from None
+        data = load_json(p)  # a regular file, within size and nesting bounds
         return side_from_tree(TaskTree.from_json(data, str(p)), str(p))
 
     units = parse_file(p).units
