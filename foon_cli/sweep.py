@@ -28,7 +28,7 @@ from executor.success import MODES as SUCCESS_MODES
 from executor.sweep import Inputs, Settings, build_report, diff_sweeps, parse_list, parse_seeds, run_sweep
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
-from foon_cli.common import console, err_console, print_json
+from foon_cli.common import bounded_float, bounded_int, console, err_console, print_json
 
 MODES = ("report", "diff")
 
@@ -66,9 +66,24 @@ def register(sub: Any) -> None:
     p.add_argument("--semantics", default="strict", help="comma-separated strict,classic (default strict)")
     p.add_argument("--seeds", default="0-49", help="seeds: 0-49, 3, 0-9,20 (default 0-49)")
     p.add_argument("--success", default=SUCCESS_MODES[0], help=f"success model: {'|'.join(SUCCESS_MODES)}")
-    p.add_argument("--max-retries", type=int, default=2, help="retries of a failed FU (default 2)")
-    p.add_argument("--max-replans", type=int, default=2, help="replans after a failed FU (default 2)")
-    p.add_argument("--workers", "-j", type=int, help="worker processes / actors (default: the cores)")
+    p.add_argument(
+        "--max-retries",
+        type=bounded_int("--max-retries", 0, 100),
+        default=2,
+        help="retries of a failed FU (default 2)",
+    )
+    p.add_argument(
+        "--max-replans",
+        type=bounded_int("--max-replans", 0, 100),
+        default=2,
+        help="replans after a failed FU (default 2)",
+    )
+    p.add_argument(
+        "--workers",
+        "-j",
+        type=bounded_int("--workers", 1, 4096),
+        help="worker processes / actors (default: the cores)",
+    )
     p.add_argument("--backend", choices=("local", "ray"), default="local", help="where cases run")
     p.add_argument("--address", help="Ray cluster to join (default: $RAY_ADDRESS, else a local one)")
     p.add_argument(
@@ -87,7 +102,12 @@ def register(sub: Any) -> None:
     dp = argparse.ArgumentParser(prog="foon sweep diff", description=doc[3])
     dp.add_argument("a", metavar="A", help="the baseline sweep directory")
     dp.add_argument("b", metavar="B", help="the sweep compared with it")
-    dp.add_argument("--alpha", type=float, default=0.05, help="significance level (default 0.05)")
+    dp.add_argument(
+        "--alpha",
+        type=bounded_float("--alpha", 1e-12, 0.5),
+        default=0.05,
+        help="significance level (default 0.05)",
+    )
     dp.add_argument("--test", choices=("fisher", "barnard"), default="fisher", help="test of two rates")
     dp.add_argument("--plans-fixed", action="store_true", help="exit 1 when a plan digest changed")
     dp.add_argument("--json", action="store_true", help="machine-readable output")
