@@ -524,7 +524,6 @@ def test_10_a_damaged_rrd_never_takes_the_process_down(tmp_path: Path) -> None:
     """rerun-sdk panics (exit 134) on some damaged files; replay and audit must stay in 0/1/2."""
     src = (GOLDEN / L.RUN_RRD).read_bytes()
     bad = tmp_path / "-flip.rrd"  # a name that looks like an option, too
-    # (position, bit mask): the first makes rerun-sdk 0.46 abort (SIGABRT) when read in-process
     flips = [(166395, 0x10), (40, 0xFF), (len(src) // 2, 0xFF), (len(src) - 20, 0xFF)]
     if os.environ.get("CI"):
         flips += [(16, 0xFF), (300, 0xFF), (len(src) // 3, 0xFF), (len(src) - 200, 0xFF)]
@@ -536,6 +535,37 @@ def test_10_a_damaged_rrd_never_takes_the_process_down(tmp_path: Path) -> None:
         assert res.returncode in (0, 1, 2), (pos, res.returncode, res.stderr[-300:])
         assert "Traceback" not in res.stderr and "panicked" not in res.stderr
         assert audit_paths([bad]).checks  # in this process: the .rrd is decoded in a child
+
+
+# a recording from the repository's history with one bit flipped that makes rerun-sdk 0.46 abort
+# (SIGABRT, exit 134) when the file is read in-process
+PANIC_COMMIT, PANIC_POS, PANIC_MASK = "1070f2e", 166395, 0x10
+
+
+def test_10_an_rrd_that_aborts_the_rerun_reader_is_one_line(tmp_path: Path) -> None:
+    got = subprocess.run(
+        ["git", "-C", str(REPO), "show", f"{PANIC_COMMIT}:recordings/golden/run.rrd"],
+        capture_output=True,
+        check=False,
+    )
+    if got.returncode != 0:
+        pytest.skip("no git history to take the aborting .rrd from")
+    d = bytearray(got.stdout)
+    d[PANIC_POS] ^= PANIC_MASK
+    bad = tmp_path / "abort.rrd"
+    bad.write_bytes(bytes(d))
+    probe = subprocess.run(
+        [sys.executable, "-c", f"from executor.read.rrd import read_rrd; read_rrd({str(bad)!r})"],
+        capture_output=True,
+        env=ENV,
+        check=False,
+    )
+    assert probe.returncode == -signal.SIGABRT  # what reading it in-process does
+    res = cli("replay", str(bad))
+    assert res.returncode == 2 and res.stderr.count("\n") == 1, res.stderr
+    assert "the .rrd cannot be decoded" in res.stderr
+    fails = {c.name: c.detail for c in audit_paths([bad]).checks if not c.ok}
+    assert "cannot be decoded" in fails["integrity"]
 
 
 @pytest.mark.parametrize("damage", ["append", "overwrite"])
