@@ -671,9 +671,12 @@ def test_13_sigint_exits_130_with_an_audit_failing_partial(fresh_run: Path, tmp_
         env=ENV,
     )
     deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and not list(tmp_path.glob(f".run.*.tmp/.{L.RUN_MCAP}.partial")):
-        time.sleep(0.05)
-    time.sleep(0.5)
+    while time.monotonic() < deadline and proc.poll() is None:
+        found = list(tmp_path.glob(f".run.*.tmp/.{L.RUN_MCAP}.partial"))
+        if found and found[0].stat().st_size > 20_000:  # under way: a few FUs in the file
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run ended before it could be interrupted"
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err

@@ -119,6 +119,7 @@ class RunDirectory:
         self.path = check_target(path)
         parent = self.path.parent
         parent.mkdir(parents=True, exist_ok=True)
+        self.published = False
         self._lock_path = parent / f".{self.path.name}.lock"
         self._lock = self._take_lock(self._lock_path)
         try:
@@ -128,7 +129,6 @@ class RunDirectory:
         except BaseException:
             self.release()
             raise
-        self.published = False
 
     def _take_lock(self, lock: Path) -> int:
         flags = os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
@@ -205,17 +205,20 @@ class RunDirectory:
             if target.exists():
                 self._carry_over(target)
                 _fsync_dir(self.work)
-                if not _exchange(self.work, target):
+                if _exchange(self.work, target):
+                    self.published = True  # self.work now holds the previous run
+                else:
                     old = Path(tempfile.mkdtemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent))
                     os.rename(target, old / "old")  # without renameat2: a moment with no directory
                     os.rename(self.work, target)
+                    self.published = True
                     self.work = old
                 shutil.rmtree(self.work, ignore_errors=True)  # the previous run, now
             else:
                 _fsync_dir(self.work)
                 os.rename(self.work, target)
+                self.published = True
             _fsync_dir(target.parent)
-            self.published = True
             return target
         finally:
             self.release()
@@ -232,6 +235,9 @@ class RunDirectory:
         (an interrupted run) what was written moves to ``<name>.partial/`` beside it."""
         kept = None
         try:
+            if self.published:  # interrupted after the swap: the new run is complete and in place
+                shutil.rmtree(self.work, ignore_errors=True)
+                return None
             if keep_partial and self.work.is_dir():
                 dest = self.path.with_name(self.path.name + PARTIAL_DIR)
                 if dest.is_dir() and not dest.is_symlink():
