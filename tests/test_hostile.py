@@ -201,7 +201,9 @@ def test_5_a_full_disk_is_one_line_and_commits_nothing(fresh_run: Path, tmp_path
     d = tmp_path / "run"
     shutil.copytree(fresh_run, d)
     before = tree_of(d)
-    res = cli("run", "--goal", "salad", "--seed", "5", "--out", str(d), preexec_fn=_limit_file_size)
+    res = cli(
+        "run", "--goal", "salad", "--seed", "5", "--out", str(d), preexec_fn=_limit_file_size, timeout=240
+    )
     assert res.returncode == 2, res.stderr[-2000:]
     assert len(res.stderr.strip().splitlines()) == 1 and "Traceback" not in res.stderr
     assert tree_of(d) == before

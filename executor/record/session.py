@@ -11,6 +11,7 @@ leaves the previous recording as it was; :meth:`RecordingSession.abandon` says w
 from __future__ import annotations
 
 import contextlib
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +21,8 @@ from executor.record.base import FanOut
 from executor.record.rundir import RunDirectory, revision_name
 from executor.record.summary_sink import SummarySink
 from foon.errors import FoonError
+
+CLOSE_TIMEOUT_S = 20.0
 
 
 class RecordingSession:
@@ -66,8 +69,7 @@ class RecordingSession:
         recording stays. An interrupted run (``KeyboardInterrupt``) keeps its partial files as
         ``<dir>.partial/``. Returns the error to raise: a write error (a full disk) as a one-line
         :class:`FoonError`, anything else as it was."""
-        with contextlib.suppress(Exception):  # the original error is what matters
-            self.recorders.close()
+        self._close_bounded()
         interrupted = isinstance(error, KeyboardInterrupt)
         with contextlib.suppress(OSError):
             self.partial_dir = self.dir.discard(keep_partial=interrupted)
@@ -75,6 +77,18 @@ class RecordingSession:
             why = getattr(error, "strerror", None) or "the .rrd writer stopped (disk full or file too large?)"
             return FoonError(f"cannot write the run: {why}; nothing was committed", str(self.dir.path))
         return error
+
+    def _close_bounded(self) -> None:
+        """Close the sinks, errors ignored (the original error is what matters), waiting at most
+        :data:`CLOSE_TIMEOUT_S`: a sink whose writer died (a full disk) must not hang the exit."""
+
+        def close() -> None:
+            with contextlib.suppress(Exception):
+                self.recorders.close()
+
+        t = threading.Thread(target=close, name="foon-close-sinks", daemon=True)
+        t.start()
+        t.join(CLOSE_TIMEOUT_S)
 
     def finish(self, **extra: Any) -> dict[str, Any]:
         """Close the sinks, commit the files, write the task trees and ``summary.json``, publish."""
