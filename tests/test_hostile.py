@@ -152,13 +152,14 @@ def test_2_killed_at_random_points_the_previous_complete_recording_survives(
         proc.send_signal(signal.SIGKILL)
         proc.wait(timeout=30)
         after = tree_of(d)
-        if proc.returncode == 0:  # it finished first: then it replaced every file, all at once
-            assert json.loads(after["summary.json"])["run_id"] != json.loads(before["summary.json"])["run_id"]
+        # the old run whole, or (the run reached its end before the kill) the new one whole
+        assert audit_paths([d]).ok
+        if after != before:
+            new_id = json.loads(after["summary.json"])["run_id"]
+            assert new_id != json.loads(before["summary.json"])["run_id"]
+            assert set(after) == set(json.loads(after["summary.json"])["files"])  # no old file left
             shutil.rmtree(d)
             shutil.copytree(fresh_run, d)
-        else:
-            assert after == before
-            assert audit_paths([d]).ok
 
 
 # -- 3: no temporary name is predictable or followed --
