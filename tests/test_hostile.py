@@ -120,7 +120,7 @@ def test_2_a_failing_second_run_keeps_the_previous_recording(fresh_run: Path, tm
     # a run that fails once it has started (a bad seed, caught by the simulator)
     import executor
     import foon
-    from executor.runner import RunConfig
+    from executor.result import RunConfig
 
     problem = foon.load_problem(goal="salad")
     tree = foon.retrieve(problem, "h1")
