@@ -35,9 +35,10 @@ from pathlib import Path
 import orjson
 from mcap.reader import make_reader
 
-from executor.offline.audit import audit_mcap, compiled_validators
+from executor.offline.audit import audit_mcap
 from executor.offline.replay import timeline
 from executor.read import read_mcap
+from executor.read.verify import package_validator
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -65,7 +66,7 @@ def main() -> None:
                 1 for _, _, m in make_reader(f).iter_messages(log_time_order=False) if orjson.loads(m.data)
             )
 
-    validators = compiled_validators(read_mcap(path))
+    validators = {name: package_validator(name) for name in read_mcap(path).schemas}
 
     def raw_validate() -> int:
         n = 0
