@@ -98,3 +98,19 @@ def bounded_float(flag: str, lo: float, hi: float) -> Callable[[str], float]:
         return v
 
     return parse
+
+
+def add_retry_options(p: argparse.ArgumentParser) -> None:
+    """``--max-retries`` and ``--max-replans`` (shared by run, demo and sweep)."""
+    p.add_argument(
+        "--max-retries",
+        type=bounded_int("--max-retries", 0, 100),
+        default=2,
+        help="retries of a failed FU (default 2)",
+    )
+    p.add_argument(
+        "--max-replans",
+        type=bounded_int("--max-replans", 0, 100),
+        default=2,
+        help="replans after a failed FU (default 2)",
+    )

@@ -27,7 +27,7 @@ from executor.runs import make_run_id
 from executor.success import MODES
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
-from foon_cli.common import bounded_int, console, print_json
+from foon_cli.common import add_retry_options, bounded_int, console, print_json
 
 DEFAULT_ROOT = Path("recordings") / "runs"
 
@@ -63,18 +63,7 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
         "--seed", type=bounded_int("--seed", 0, 2**63 - 1), default=0, help="seed of the run (default 0)"
     )
     p.add_argument("--success", choices=MODES, default=MODES[0], help="success model")
-    p.add_argument(
-        "--max-retries",
-        type=bounded_int("--max-retries", 0, 100),
-        default=2,
-        help="retries of a failed FU (default 2)",
-    )
-    p.add_argument(
-        "--max-replans",
-        type=bounded_int("--max-replans", 0, 100),
-        default=2,
-        help="replans after a failed FU (default 2)",
-    )
+    add_retry_options(p)
     p.add_argument("--camera", action="store_true", help="render camera frames into the recordings")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--no-rrd", action="store_true", help="do not write run.rrd")

@@ -28,7 +28,7 @@ from executor.success import MODES as SUCCESS_MODES
 from executor.sweep import Inputs, Settings, build_report, diff_sweeps, parse_list, parse_seeds, run_sweep
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
-from foon_cli.common import bounded_float, bounded_int, console, err_console, print_json
+from foon_cli.common import add_retry_options, bounded_float, bounded_int, console, err_console, print_json
 
 MODES = ("report", "diff")
 
@@ -66,18 +66,7 @@ def register(sub: Any) -> None:
     p.add_argument("--semantics", default="strict", help="comma-separated strict,classic (default strict)")
     p.add_argument("--seeds", default="0-49", help="seeds: 0-49, 3, 0-9,20 (default 0-49)")
     p.add_argument("--success", default=SUCCESS_MODES[0], help=f"success model: {'|'.join(SUCCESS_MODES)}")
-    p.add_argument(
-        "--max-retries",
-        type=bounded_int("--max-retries", 0, 100),
-        default=2,
-        help="retries of a failed FU (default 2)",
-    )
-    p.add_argument(
-        "--max-replans",
-        type=bounded_int("--max-replans", 0, 100),
-        default=2,
-        help="replans after a failed FU (default 2)",
-    )
+    add_retry_options(p)
     p.add_argument(
         "--workers",
         "-j",
