@@ -94,12 +94,15 @@ def _choices(text: str, allowed: tuple[str, ...], flag: str) -> list[str]:
     return items
 
 
-def render(rep: Any) -> None:
-    style = {"same": "green", "unchanged": "green", "updated": "cyan", "new": "yellow", "different": "red"}
-    t = Table(title=Text(f"regression against {rep.baseline_dir}"))
+STATUS_STYLE = {"same": "green", "unchanged": "green", "updated": "cyan", "new": "yellow", "different": "red"}
+
+
+def case_table(title: str, results: Any) -> Table:
+    """One row per case: goal, method, semantics, status and its first three differences."""
+    t = Table(title=Text(title))
     for col in ("goal", "method", "semantics", "status", "differences"):
         t.add_column(col, overflow="fold")
-    for r in rep.results:
+    for r in results:
         diffs = "; ".join(c.detail for c in r.diff.changes[:3]) if r.diff else ""
         if r.diff and len(r.diff.changes) > 3:
             diffs += f" (+{len(r.diff.changes) - 3} more)"
@@ -107,24 +110,16 @@ def render(rep: Any) -> None:
             Text(r.case.goal.label),
             r.case.method,
             r.case.semantics,
-            Text(r.status, style=style.get(r.status, "")),
+            Text(r.status, style=STATUS_STYLE.get(r.status, "")),
             Text(diffs),
         )
-    console.print(t)
+    return t
+
+
+def render(rep: Any) -> None:
+    console.print(case_table(f"regression against {rep.baseline_dir}", rep.results))
     if rep.runs:
-        rt = Table(title=Text("runs against runs/"))
-        for col in ("goal", "method", "semantics", "status", "differences"):
-            rt.add_column(col, overflow="fold")
-        for r in rep.runs:
-            diffs = "; ".join(c.detail for c in r.diff.changes[:3]) if r.diff else ""
-            rt.add_row(
-                Text(r.case.goal.label),
-                r.case.method,
-                r.case.semantics,
-                Text(r.status, style=style.get(r.status, "")),
-                Text(diffs),
-            )
-        console.print(rt)
+        console.print(case_table("runs against runs/", rep.runs))
     for name in rep.stale:
         what = "deleted" if rep.updated else "no case produces it"
         console.print(f"[yellow]stale baseline[/yellow] {escape(name)}: {what}")
