@@ -3,7 +3,9 @@
 1. **Course start-up** (needs ``FOON_DATA_DIR``, default ``../shared/foon-data``): ``foon retrieve``
    of the 25 course goals (h1, classic, ``--format json`` to /dev/null), run ``--repeats`` times
    as a fresh process; CPU (user + sys of the child, from ``wait4``) and wall time, min and
-   median. ``python -c pass`` is measured the same way: the interpreter's own floor.
+   median. Interleaved with it, the same work as a plain script (``benchmarks/plain_retrieve.py``,
+   standard library only: the floor the tool is held to; both choose the same units for every
+   goal, which is asserted first) and ``python -c pass`` (the interpreter's own floor).
 2. **Large FOON** (``--sizes N …``, default none): a synthetic FOON of N units
    (``benchmarks/synth.py``, generated untimed into a temporary directory), then one whole
    process ``foon retrieve FILE --kitchen K --goal G`` (h1, classic): load + index to the first
@@ -32,10 +34,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 REPO = Path(__file__).resolve().parents[1]
 
 
+# A user's Python caches bytecode; a shell with PYTHONDONTWRITEBYTECODE set would time the compiler
+# (about 60 ms of the course start-up) instead of the tool.
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def child(cmd: list[str]) -> dict[str, float]:
     """Run ``cmd`` to completion; its wall time, CPU time and peak RSS (MB)."""
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV)
     _, status, ru = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
     proc.returncode = os.waitstatus_to_exitcode(status)
@@ -82,10 +89,23 @@ def bench_course(repeats: int) -> dict[str, Any] | None:
         "--format",
         "json",
     )
-    child(cmd)  # warm the file cache and the bytecode
-    floor = summary([child([sys.executable, "-c", "pass"]) for _ in range(repeats)])
-    runs = summary([child(cmd) for _ in range(repeats)])
-    return {"retrieve_25_goals": runs, "python_floor": floor, "repeats": repeats}
+    plain = [sys.executable, str(REPO / "benchmarks" / "plain_retrieve.py"), str(data)]
+    same_trees(cmd, plain)  # also warms the file cache and the bytecode
+    cmds = {"retrieve_25_goals": cmd, "plain_script": plain, "python_floor": [sys.executable, "-c", "pass"]}
+    runs: dict[str, list[dict[str, float]]] = {k: [] for k in cmds}
+    for _ in range(repeats):  # interleaved, so that all three see the same machine
+        for k, c in cmds.items():
+            runs[k].append(child(c))
+    return {**{k: summary(v) for k, v in runs.items()}, "repeats": repeats}
+
+
+def same_trees(cmd: list[str], plain: list[str]) -> None:
+    """Both commands choose the same units (by source line) and executable flag for every goal."""
+    ours = json.loads(subprocess.run([*cmd[:-2], "--json"], capture_output=True, env=ENV).stdout)
+    base = json.loads(subprocess.run(plain, capture_output=True, check=True, env=ENV).stdout)
+    picked = [([int(u["source"].rsplit(":", 1)[1]) for u in t["units"]], t["executable"]) for t in ours]
+    if picked != [([u["line"] for u in t["units"]], t["executable"]) for t in base]:
+        raise SystemExit("plain_retrieve.py and foon retrieve chose different trees: fix one first")
 
 
 def bench_large(n: int) -> dict[str, Any]:
@@ -134,12 +154,21 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     c = out["course"]
     if c:
-        r, f = c["retrieve_25_goals"], c["python_floor"]
-        print(f"course, 25 goals, whole process ({c['repeats']} runs): retrieve h1 classic --format json")
-        print(f"  CPU  min {r['cpu_s_min'] * 1e3:7.1f} ms  median {r['cpu_s_median'] * 1e3:7.1f} ms")
-        print(f"  wall min {r['wall_s_min'] * 1e3:7.1f} ms  median {r['wall_s_median'] * 1e3:7.1f} ms")
-        floor = f"CPU min {f['cpu_s_min'] * 1e3:.1f} ms, wall min {f['wall_s_min'] * 1e3:.1f} ms"
-        print(f"  python -c pass: {floor}")
+        print(f"course, 25 goals, whole process, {c['repeats']} interleaved runs each (ms)")
+        print(f"  {'':34} {'CPU min':>8} {'median':>8} {'wall min':>9} {'median':>8}")
+        names = {
+            "retrieve_25_goals": "foon retrieve h1 classic json",
+            "plain_script": "plain_retrieve.py (same trees)",
+            "python_floor": "python -c pass",
+        }
+        for k, name in names.items():
+            r = c[k]
+            print(
+                f"  {name:34} {r['cpu_s_min'] * 1e3:8.1f} {r['cpu_s_median'] * 1e3:8.1f}"
+                f" {r['wall_s_min'] * 1e3:9.1f} {r['wall_s_median'] * 1e3:8.1f}"
+            )
+        ratio = c["retrieve_25_goals"]["cpu_s_median"] / c["plain_script"]["cpu_s_median"]
+        print(f"  foon retrieve / plain script, CPU median: {ratio:.2f}")
     for big in out["large"]:
         print(
             f"{big['units']:,} synthetic units, load + index + first answer (whole process): "

@@ -26,28 +26,34 @@ MAX_COUNT = 1_000_000  # a kitchen entry's "count" is bounded like every number 
 class _Items:
     """A decoded JSON list and, computed only when an error needs one, the line of each item."""
 
-    def __init__(self, text: str, data: list[Any]) -> None:
+    def __init__(self, text: str, data: list[Any], name: str) -> None:
         self.text = text
         self.data = data
+        self.name = name
         self._lines: list[int] | None = None
 
     def line(self, i: int) -> int:
         if self._lines is None:
+            jsontext.check_depth(self.text, self.name)  # before the item-by-item decoder recurses
             self._lines = [line for _, line in _item_lines(self.text)]
         return self._lines[i]
 
 
 def _list_items(text: str, name: str, what: str) -> _Items:
     """Decode a JSON list (orjson; a malformed file is decoded again by the standard library, whose
-    error names the line)."""
-    jsontext.check_depth(text, name)
+    error names the line).
+
+    The depth scan of :mod:`foon.jsontext` runs only when an error needs a line: orjson bounds its
+    own nesting (1,024 levels, then an error, never a crash), its fallback applies
+    :data:`foon.jsontext.MAX_DEPTH`, and every item is then checked for its shape. The scan up
+    front cost 5 ms of the course kitchen's 13 (``benchmarks/bench_startup.py``)."""
     try:
         data = orjson.loads(text)
     except orjson.JSONDecodeError:  # decoded again, within bounds, for an error that names the line
         data = jsontext.loads(text, name)
     if not isinstance(data, list):
         raise FoonError(f"expected a JSON list of {what}, got {type(data).__name__}", name, 1)
-    return _Items(text, data)
+    return _Items(text, data, name)
 
 
 def _item_lines(text: str) -> list[tuple[Any, int]]:

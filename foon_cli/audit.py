@@ -11,7 +11,8 @@ from typing import Any
 from rich.markup import escape
 
 import executor
-from foon_cli.common import console, print_json
+from foon_cli.common import print_json
+from foon_cli.show import console
 
 
 def register(sub: Any) -> None:

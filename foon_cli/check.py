@@ -23,7 +23,8 @@ from foon.goals import resolve_goal
 from foon.parser import parse_file, read_text
 from foon.tasktree import TaskTree, check_units, walk_units
 from foon.universal import Foon
-from foon_cli.common import console, print_json
+from foon_cli.common import print_json
+from foon_cli.show import console
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]

@@ -17,6 +17,7 @@ from typing import NoReturn
 
 from foon import __version__
 from foon.errors import FoonError
+from foon_cli.common import one_line
 
 # command name -> the module that registers it, in the order ``foon --help`` lists them
 COMMANDS: dict[str, str] = {
@@ -37,8 +38,6 @@ class OneLineParser(argparse.ArgumentParser):
     """Usage errors as one line on stderr (``foon: error: …``, exit 2), like every other bad input."""
 
     def error(self, message: str) -> NoReturn:
-        from foon_cli.common import one_line
-
         self.exit(2, f"foon: error: {one_line(self.prog)}: {one_line(message)} (see --help)\n")
 
 
@@ -70,8 +69,6 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = parser.parse_args(args_list)
     except FoonError as e:  # a flag's value out of its bounds (see foon_cli.common.bounded_int)
-        from foon_cli.common import one_line
-
         print(f"foon: error: {one_line(e)}", file=sys.stderr)
         return 2
     if not getattr(args, "func", None):
@@ -82,13 +79,9 @@ def main(argv: list[str] | None = None) -> int:
     except BrokenPipeError:
         return 0
     except FoonError as e:
-        from foon_cli.common import one_line
-
         print(f"foon: error: {one_line(e)}", file=sys.stderr)
         return 2
     except OSError as e:  # a file system refusal (permissions, a full disk, a path that is a file)
-        from foon_cli.common import one_line
-
         print(f"foon: error: {one_line(e.filename or '')}: {one_line(e.strerror or e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

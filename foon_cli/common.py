@@ -1,10 +1,9 @@
-"""Shared CLI helpers: the rich consoles, JSON output, terminal-safe text and bounded numbers.
+"""Shared CLI helpers that do not need rich: terminal-safe text, JSON output and bounded numbers.
 
-Everything shown comes from files (labels, run ids, paths, messages). Two guards keep it from
-steering the terminal: :func:`escape` (rich markup escaped, so ``[/b]`` neither crashes nor styles),
-and a render hook on both consoles that replaces every control character in the text it prints
-(``ESC`` sequences, C1 codes, bidirectional overrides) with U+FFFD, while rich's own styling, which
-it emits from styles and not from the text, is untouched.
+Everything shown comes from files (labels, run ids, paths, messages): :func:`plain` and
+:func:`one_line` replace every control character in it (``ESC`` sequences, C1 codes,
+bidirectional overrides) with U+FFFD. The rich consoles are in :mod:`foon_cli.show`, kept apart
+because rich costs about 20 ms of start-up that the JSON and file outputs never need.
 """
 
 from __future__ import annotations
@@ -17,51 +16,20 @@ from collections.abc import Callable
 from typing import Any
 
 import orjson
-from rich.console import Console, ConsoleOptions, RenderHook, RenderResult
-from rich.markup import escape as _escape_markup
-from rich.segment import Segment
 
 from foon.errors import FoonError
 
-_CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u200e\u200f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+CONTROL = re.compile("[\x00-\x08\x0b-\x1f\x7f-\x9f\u200e\u200f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
 
 
 def plain(text: object) -> str:
     """``text`` with every control character (but tab and newline) shown as U+FFFD."""
-    return _CONTROL.sub("\ufffd", str(text))
+    return CONTROL.sub("\ufffd", str(text))
 
 
 def one_line(text: object) -> str:
     """``text`` on one terminal line: control characters, newlines included, as U+FFFD."""
     return plain(text).replace("\n", "\ufffd").replace("\t", " ")
-
-
-def escape(text: object) -> str:
-    """Text from a file, safe to put into rich markup."""
-    return _escape_markup(plain(text))
-
-
-class _Sanitized:
-    def __init__(self, renderable: Any) -> None:
-        self.renderable = renderable
-
-    def __rich_console__(self, console: Console, options: ConsoleOptions) -> RenderResult:
-        for seg in console.render(self.renderable, options):
-            if seg.control or not _CONTROL.search(seg.text):
-                yield seg
-            else:
-                yield Segment(plain(seg.text), seg.style)
-
-
-class _Hook(RenderHook):
-    def process_renderables(self, renderables: list[Any]) -> list[Any]:
-        return [_Sanitized(r) for r in renderables]
-
-
-console = Console(stderr=False, highlight=False)
-err_console = Console(stderr=True, highlight=False)
-for _c in (console, err_console):
-    _c.push_render_hook(_Hook())
 
 
 def print_json(data: Any) -> None:

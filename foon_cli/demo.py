@@ -16,8 +16,9 @@ from rich.table import Table
 import executor
 import foon
 from foon.fs import slug
-from foon_cli.common import console, print_json
+from foon_cli.common import print_json
 from foon_cli.run import add_run_options, recordings, run_config
+from foon_cli.show import console
 
 DEFAULT_OUT = Path("recordings") / "demo"
 

@@ -13,7 +13,8 @@ from rich.table import Table
 from rich.text import Text
 
 import executor
-from foon_cli.common import console, print_json
+from foon_cli.common import print_json
+from foon_cli.show import console
 
 
 def register(sub: Any) -> None:

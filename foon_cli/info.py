@@ -10,7 +10,8 @@ from rich.table import Table
 from foon.errors import FoonError
 from foon.gc_pause import paused_gc
 from foon.loading import default_paths, merge_results, parse_all
-from foon_cli.common import bounded_int, console, err_console, escape, print_json
+from foon_cli.common import bounded_int, print_json
+from foon_cli.show import console, err_console, escape
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]

@@ -17,7 +17,8 @@ import executor
 import foon
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEARCH_METHODS, SEMANTICS
-from foon_cli.common import bounded_int, console, print_json
+from foon_cli.common import bounded_int, print_json
+from foon_cli.show import console
 
 
 def register(sub: Any) -> None:

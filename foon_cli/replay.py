@@ -16,7 +16,8 @@ from rich.text import Text
 
 import executor
 from foon.errors import FoonError
-from foon_cli.common import bounded_float, console, print_json
+from foon_cli.common import bounded_float, print_json
+from foon_cli.show import console
 
 
 def register(sub: Any) -> None:

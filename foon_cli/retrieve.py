@@ -21,16 +21,13 @@ import sys
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from rich.table import Table
-from rich.text import Text
-
 import foon
 from foon.errors import FoonError
 from foon.fs import atomic_write_text, slug
 from foon.pddl import texts
 from foon.problem import resolve_goals
 from foon.retrieval import METHODS, OBJECTIVES, SEMANTICS
-from foon_cli.common import bounded_int, console, print_json
+from foon_cli.common import bounded_int, one_line, print_json
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -118,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
         for g, t in zip(goals, trees, strict=True):
             print_tree(t, g, planner.rates.rate, planner.index.unit_id)
         if args.out:
-            console.print(Text(f"wrote {args.out}"))
+            print(one_line(f"wrote {args.out}"))
     return 0 if all(t.check.ok for t in trees) else 1
 
 
@@ -165,6 +162,12 @@ def _write(out: Path, trees: list[TaskTree], fmt: str) -> None:
 
 def print_tree(tree: TaskTree, goal: Goal | None, rates: tuple[float, ...], unit_id: dict) -> None:  # type: ignore[type-arg]
     """The terminal view: a table of the steps, then leaves, missing objects and the verdict."""
+    # rich is imported here, not at the top: ~20 ms of start-up that --json and --format never use
+    # (python benchmarks/bench_startup.py)
+    from rich.table import Table
+    from rich.text import Text
+
+    from foon_cli.show import console
 
     title = f"{tree.goal.describe()}  [{tree.method}, {tree.semantics}"
     title += f", {tree.objective}]" if tree.objective else "]"

@@ -27,7 +27,8 @@ from executor.runs import make_run_id
 from executor.success import MODES
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
-from foon_cli.common import add_retry_options, bounded_int, console, print_json
+from foon_cli.common import add_retry_options, bounded_int, print_json
+from foon_cli.show import console
 
 DEFAULT_ROOT = Path("recordings") / "runs"
 

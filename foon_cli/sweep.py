@@ -28,7 +28,8 @@ from executor.success import MODES as SUCCESS_MODES
 from executor.sweep import Inputs, Settings, build_report, diff_sweeps, parse_list, parse_seeds, run_sweep
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
-from foon_cli.common import add_retry_options, bounded_float, bounded_int, console, err_console, print_json
+from foon_cli.common import add_retry_options, bounded_float, bounded_int, print_json
+from foon_cli.show import console, err_console
 
 MODES = ("report", "diff")
 

@@ -42,7 +42,7 @@ from typing import NamedTuple
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit, motion_base, norm
 from foon.pddl import GroundModel, ground
-from foon.retrieval import analysis, classical
+from foon.retrieval import analysis
 from foon.retrieval.andor import Node, TreeSearch, tree_from_best
 from foon.retrieval.engine import StrictSearch, classic_search
 from foon.retrieval.index import RateTable, SearchIndex, search_index
@@ -305,6 +305,9 @@ class Planner:
         rounds = self.rounds(g, excluded)
         if g not in rounds and not self.limited:
             return self._unreachable(g, excluded, rounds)
+        # the glue to the optional planner extra (and tempfile, 2 ms) only for --method plan
+        from foon.retrieval import classical
+
         model = self._ground(g, excluded)
         result = classical.solve_best(model)  # the optional planner extra is imported in there
         note = f"plan: {result.engine} ({result.status}), {len(model.actions)} ground actions"
