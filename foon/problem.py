@@ -26,6 +26,7 @@ from typing import Any
 from foon import examples
 from foon.companions import load_goals, load_kitchen_stock, load_motion_table, load_utensils
 from foon.errors import FoonError
+from foon.gc_pause import paused_gc
 from foon.goals import Goal, resolve_goal
 from foon.loading import load_foon
 from foon.model import FoonObject
@@ -156,21 +157,24 @@ def load_problem(
 
     paths = _paths(files)
     inp = resolve_inputs(paths, kitchen=kitchen, motions=motions, utensils=utensils, goals=goals)
-    universal = load(inp.files, strict=strict)
-    known = load_goals(inp.goals) if inp.goals else ()
-    if isinstance(goal, FoonObject):
-        target = goal
-    elif goal is None:
-        target = known[0] if known else None
-    else:
-        found = resolve_goal(goal, universal, known)
-        if len(found) != 1:
-            listed = "; ".join(g.obj.describe() for g in found)
-            raise FoonError(f"--goal names {len(found)} goals ({listed}); give exactly one", "--goal")
-        target = found[0].obj
-    stock = load_kitchen_stock(inp.kitchen)
-    if supply == "once":
-        stock = stock.supply_once()
+    # one pause for the FOON and the kitchen and goals read after it: objects made between two
+    # pauses would make the collector scan the FOON's (see foon.gc_pause)
+    with paused_gc():
+        universal = load(inp.files, strict=strict)
+        known = load_goals(inp.goals) if inp.goals else ()
+        if isinstance(goal, FoonObject):
+            target = goal
+        elif goal is None:
+            target = known[0] if known else None
+        else:
+            found = resolve_goal(goal, universal, known)
+            if len(found) != 1:
+                listed = "; ".join(g.obj.describe() for g in found)
+                raise FoonError(f"--goal names {len(found)} goals ({listed}); give exactly one", "--goal")
+            target = found[0].obj
+        stock = load_kitchen_stock(inp.kitchen)
+        if supply == "once":
+            stock = stock.supply_once()
     return Problem(
         foon=universal,
         goal=target,

@@ -5,6 +5,8 @@ from __future__ import annotations
 import gc
 import weakref
 
+import pytest
+
 from foon.gc_pause import paused_gc
 from foon.loading import load_foon
 
@@ -70,3 +72,25 @@ def test_collector_left_off_when_it_was_off() -> None:
         assert not gc.isenabled()
     finally:
         gc.enable()
+
+
+def test_a_large_pause_keeps_its_objects_frozen(monkeypatch: pytest.MonkeyPatch) -> None:
+    from foon import gc_pause
+
+    monkeypatch.setattr(gc_pause, "KEEP_FROZEN_OVER", 1000)
+    monkeypatch.setattr(gc_pause, "_kept_frozen", False)
+    gc.collect()
+    assert gc.get_freeze_count() == 0
+    try:
+        with paused_gc():
+            keep = [[i] for i in range(5000)]  # more tracked objects than the (lowered) bound
+        frozen = gc.get_freeze_count()  # with every object the program held then
+        assert gc.isenabled() and frozen >= 5000
+        with paused_gc():  # a small pause after it leaves the frozen objects frozen
+            few = [[i] for i in range(10)]
+        assert gc.get_freeze_count() == frozen and gc.isenabled()
+        del keep[:]  # frozen objects are still freed by reference counting
+        assert gc.get_freeze_count() == frozen - 5000
+    finally:
+        gc.unfreeze()
+    assert len(few) == 10
