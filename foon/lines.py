@@ -35,6 +35,9 @@ class Problem(NamedTuple):
 
 
 ERROR, WARNING = "error", "warning"
+# The common results are made by ``tuple.__new__`` directly: a named tuple's generated ``__new__``
+# is a Python-level call (4% of the parse of a large synthetic FOON, py-spy)
+_new = tuple.__new__
 
 
 def _node_id(head: str, letter: str) -> tuple[bool, int | None]:
@@ -83,7 +86,7 @@ def parse_head(head: str, norm: Callable[[str], str] = norm) -> Head:
     if head[:2] == "O\t" and "\t" not in head[2:] and "!" not in head:  # the course form
         label = head[2:].strip()
         if label:
-            return Head(norm(label), False, None, None, False, (), 0, False)
+            return _new(Head, (norm(label), False, None, None, False, (), 0, False))
     problems: list[tuple[str, str]] = []
     fields = _split(head)
     ok, oid = _node_id(fields[0], "O")
@@ -193,11 +196,11 @@ def parse_state(line: str, norm: Callable[[str], str] = norm) -> StateHit:
             if items is not None:
                 args = items.split(",")
                 if "" not in map(str.strip, args):
-                    return StateHit(build_state(norm(name), "{", tuple(map(norm, args)), None), (), 0)
+                    return _new(StateHit, (build_state(norm(name), "{", tuple(map(norm, args)), None), (), 0))
             elif one is None:
-                return StateHit(build_state(norm(name), None, (), None), (), 0)
+                return _new(StateHit, (build_state(norm(name), None, (), None), (), 0))
             elif one.strip():
-                return StateHit(build_state(norm(name), "[", (norm(one),), None), (), 0)
+                return _new(StateHit, (build_state(norm(name), "[", (norm(one),), None), (), 0))
     st, problems = parse_state_line(line.strip())
     return StateHit(st, problems, 2 if st is not None and st.id is not None else 0)
 

@@ -22,7 +22,6 @@ from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
-from operator import attrgetter
 from typing import Any
 
 CONTAINS = "contains"
@@ -357,9 +356,6 @@ class SourceRef:
 _SourceDraft = same_layout_draft(SourceRef)
 
 
-_hash_of = attrgetter("_hash")
-
-
 @dataclass(frozen=True, slots=True, eq=False, init=False)
 class FunctionalUnit:
     """Input objects → one motion → output objects."""
@@ -427,8 +423,14 @@ def build_unit(
     # the hash of a multiset signature of each side (size and sum of object hashes): equal
     # multisets give equal hashes; __eq__ settles the rare collision (the signature is not kept:
     # a million units would hold a million tuples and sums for it)
-    u._hash = hash(
-        (motion._base, len(inputs), sum(map(_hash_of, inputs)), len(outputs), sum(map(_hash_of, outputs)))
-    )
+    # (plain loops: ``sum(map(attrgetter))`` took 480 ns a unit against 270, as the sums of 64-bit
+    # hashes leave ``sum``'s machine-integer path)
+    ins = 0
+    for o in inputs:
+        ins += o._hash
+    outs = 0
+    for o in outputs:
+        outs += o._hash
+    u._hash = hash((motion._base, len(inputs), ins, len(outputs), outs))
     u.__class__ = FunctionalUnit
     return u  # type: ignore[no-any-return]

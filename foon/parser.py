@@ -74,6 +74,9 @@ _CHUNK = 1 << 20  # characters of text split into units at a time
 
 
 _BROKEN = Motion("?")
+# A named tuple made by ``tuple.__new__`` directly: its generated ``__new__`` is a Python-level
+# call, 4% of the parse of a large synthetic FOON (py-spy)
+_new = tuple.__new__
 
 
 @dataclass(frozen=True, slots=True)
@@ -159,7 +162,15 @@ class Parser:
                     st = None
             if st is not None:
                 sts = (st,)
-                b = Body(sts, state_identity(sts), NO_PROBLEMS, False)
+                label, moving, oid, marker, goal, found, _, _ = h
+                if not found:  # built here without a Body tuple (1M-unit FOON: ~0.3 s less)
+                    obj = self.good[key] = build_object(
+                        label, sts, moving, oid, marker, goal, state_identity(sts)
+                    )
+                    if marker is not None:
+                        self.marked.add(key)
+                    return obj
+                b = _new(Body, (sts, state_identity(sts), NO_PROBLEMS, False))
             else:
                 b = self.bodies.get(body) or self.body(body)
         if not h.problems and not b.problems:  # neither part has a problem
@@ -199,7 +210,7 @@ class Parser:
                 self.state(line)
             states = tuple(map(good, lines))
         if all(states):
-            b = self.bodies[body] = Body(states, state_identity(states), NO_PROBLEMS, False)
+            b = self.bodies[body] = _new(Body, (states, state_identity(states), NO_PROBLEMS, False))
         else:
             b = self.bodies[body] = parse_body(lines, self.state)
         return b
@@ -208,7 +219,7 @@ class Parser:
         """Parse and cache an ``S`` line (or any line inside a block)."""
         st = self.good_states.get(line)
         if st is not None:
-            return StateHit(st, (), 0)  # (its level was noted when it was parsed)
+            return _new(StateHit, (st, (), 0))  # (its level was noted when it was parsed)
         hit = self.bad_states.get(line)
         if hit is None:
             hit = parse_state(line, self.norm)
