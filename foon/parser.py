@@ -31,6 +31,7 @@ Unambiguous variants are normalised silently: ``assumed``/``Assume`` → ``Assum
 from __future__ import annotations
 
 import os
+import re
 import stat
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -71,6 +72,9 @@ _DIALECTS = (COURSE, SEED, LAB)
 
 _FAST = frozenset("OSM#/")
 _CHUNK = 1 << 20  # characters of text split into units at a time
+# a line that starts with none of O, S, M, // (one search: 1.9 ms a 1 MB chunk, against 4.9 ms
+# for the four counts it replaces, 0.45 s over a 1M-unit synthetic FOON)
+_IRREGULAR_LINE = re.compile(r"\n(?![OSM]|//)").search
 
 
 _BROKEN = Motion("?")
@@ -302,12 +306,9 @@ class Parser:
         # starts with O, S or M, its first line is an O line, it has one M line followed by an O
         # line, and every block and the M line parsed without a problem. Otherwise (comments,
         # blank lines, defects, no outputs...) it goes to the line-by-line reader. When all
-        # lines after the first separator start with O, S, M or are "//" (one count over the
-        # text), the per-part line check is skipped for those parts.
-        cut = len(parts[0])
-        plain_tail = text.count("\n", cut) == (
-            text.count("\nO", cut) + text.count("\nS", cut) + text.count("\nM", cut) + len(parts) - 1
-        )
+        # lines after the first separator start with O, S, M or are "//" (one regex search over
+        # the text), the per-part line check is skipped for those parts.
+        plain_tail = _IRREGULAR_LINE(text, len(parts[0])) is None
         good = self.good.get
         good_block = self.good_block
         marked = self.marked
@@ -324,10 +325,13 @@ class Parser:
                 and p[1:2] == "O"
                 and ((i and plain_tail) or p.count("\nO") + p.count("\nS") + p.count("\nM") == n)
             ):
-                ins, sep, rest = p.partition("\nM")
-                # the M line, then the output blocks (no M line: rest and so sep are empty)
-                mtail, sep, outs = rest.partition("\nO")
-                if sep and "\n" not in mtail and "\nM" not in outs:
+                ins, _, rest = p.partition("\nM")
+                # the M line, then the output blocks, in one split (no M line: rest is empty); as
+                # the M line has no newline, a second M line is an "\nM" anywhere in rest
+                out_keys = rest.split("\nO")
+                mtail = out_keys[0]
+                if len(out_keys) > 1 and "\n" not in mtail and "\nM" not in rest:
+                    del out_keys[0]
                     motion = motions(mtail) or good_motion(mtail)
                     ok = motion is not None
                     in_keys = ins.split("\nO")
@@ -338,7 +342,6 @@ class Parser:
                         ok = ok and all(inputs)
                     if marked and not marked.isdisjoint(in_keys):
                         ok = False  # a category marker on an input: diagnosed line by line
-                    out_keys = outs.split("\nO")
                     outputs = tuple(map(good, out_keys))
                     if not all(outputs):
                         outputs = tuple(map(good_block, out_keys))
