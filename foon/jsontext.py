@@ -18,36 +18,6 @@ from foon.errors import FoonError
 MAX_DEPTH = 64  # no foon input nests deeper than about 6
 MAX_INT_DIGITS = 30
 _BRACKETS = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')
-_STRINGS = re.compile(r'"[^"\\]*(?:\\.[^"\\]*)*"')  # what _BRACKETS matches as a string
-_NOT_BRACKETS = bytes(c for c in range(256) if c not in b"[]{}")
-_NOT_QUOTES = bytes(c for c in range(256) if c not in b'[]{}"')  # nor brackets
-_ONE_KIND = bytes.maketrans(b"{}", b"[]")
-
-
-def _shallow(text: str) -> bool:
-    """True when the brackets outside strings are balanced and nest at most :data:`MAX_DEPTH`
-    deep; False: not shown, :func:`_depth_error` decides.
-
-    C-level passes instead of :func:`_depth_error`'s walk over every token (0.40 s for the 9 MB
-    kitchen of a 1M-unit synthetic FOON, 0.02 s here). Without escapes, every byte but quotes
-    and brackets is deleted: ``""`` is then an empty string or two strings side by side with
-    nothing between, so dropping it moves no bracket in or out of a string; the strings left
-    are cut out at their quotes. With escapes, strings are cut out by a regex. Then innermost
-    bracket pairs are removed, one nesting level per pass."""
-    if "\\" in text:
-        s = _STRINGS.sub("", text).encode().translate(_ONE_KIND, _NOT_BRACKETS)
-    else:
-        s = text.encode().translate(_ONE_KIND, _NOT_QUOTES).replace(b'""', b"")
-        if b'"' in s:
-            parts = s.split(b'"')
-            if not len(parts) % 2:
-                return False  # a string without its closing quote
-            s = b"".join(parts[::2])
-    for _ in range(MAX_DEPTH):
-        if not s:
-            return True
-        s = s.replace(b"[]", b"")
-    return not s
 
 
 def _depth_error(text: str) -> tuple[int, int] | None:
@@ -84,7 +54,7 @@ def _constant(s: str) -> Any:
 def check_depth(text: str, where: str, what: str = "JSON") -> None:
     """:class:`FoonError` when ``text`` nests deeper than :data:`MAX_DEPTH` (before any decoder
     recurses into it)."""
-    if ("[" in text or "{" in text) and not _shallow(text):
+    if "[" in text or "{" in text:
         deep = _depth_error(text)
         if deep is not None:
             raise FoonError(f"malformed {what}: nested more than {MAX_DEPTH} deep", where, deep[0])
