@@ -423,8 +423,8 @@ def build_unit(
     # the hash of a multiset signature of each side (size and sum of object hashes): equal
     # multisets give equal hashes; __eq__ settles the rare collision (the signature is not kept:
     # a million units would hold a million tuples and sums for it)
-    # (plain loops: ``sum(map(attrgetter))`` took 480 ns a unit against 270, as the sums of 64-bit
-    # hashes leave ``sum``'s machine-integer path)
+    # (plain loops: ``sum(map(attrgetter))`` took 480 ns for a unit of 2 inputs and 2 outputs
+    # against 270 ns, as sums of 64-bit hashes leave ``sum``'s machine-integer path)
     ins = 0
     for o in inputs:
         ins += o._hash

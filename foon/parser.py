@@ -167,7 +167,7 @@ class Parser:
             if st is not None:
                 sts = (st,)
                 label, moving, oid, marker, goal, found, _, _ = h
-                if not found:  # built here without a Body tuple (1M-unit FOON: ~0.3 s less)
+                if not found:  # built here, without a Body tuple (~0.8M fewer at 1M units)
                     obj = self.good[key] = build_object(
                         label, sts, moving, oid, marker, goal, state_identity(sts)
                     )

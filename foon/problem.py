@@ -157,8 +157,9 @@ def load_problem(
 
     paths = _paths(files)
     inp = resolve_inputs(paths, kitchen=kitchen, motions=motions, utensils=utensils, goals=goals)
-    # one pause for the FOON and the kitchen and goals read after it: objects made between two
-    # pauses would make the collector scan the FOON's (see foon.gc_pause)
+    # the kitchen and goals are read in the FOON's pause: right after a large FOON's pause the
+    # collector counts few long-lived objects, so the kitchen's (90k objects at 1M synthetic
+    # units) set off full collections, six of them, 2.1 s (see foon.gc_pause)
     with paused_gc():
         universal = load(inp.files, strict=strict)
         known = load_goals(inp.goals) if inp.goals else ()

@@ -77,8 +77,8 @@ class Foon:
         all_units = units if isinstance(units, (list, tuple)) else list(units)
         # first occurrence wins, in order. Equal units have equal hashes, so when every cached hash
         # differs there is nothing to remove: a set of ints settles it without the Python-level
-        # ``__hash__`` call per unit that ``dict.fromkeys`` makes (1M synthetic units: 0.31 s ->
-        # 0.09 s)
+        # ``__hash__`` call per unit that ``dict.fromkeys`` makes (1M synthetic units: 0.42 s ->
+        # 0.30 s)
         if len(set(map(_hash_of, all_units))) == len(all_units):
             kept = tuple(all_units)
         else:

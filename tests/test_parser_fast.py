@@ -46,3 +46,21 @@ def test_head_and_body_shared_by_blocks_with_and_without_problems() -> None:
     n, diags = both(text)
     assert n == 2
     assert [(line, sev) for line, sev, _ in diags] == [(8, "error"), (15, "error")]
+
+
+def test_motion_line_and_outputs_split_once_agree_with_the_line_reader() -> None:
+    ok = "O\tegg\nS\twhole\nM\tcrack\nO\tegg\nS\tcracked\n//\n"
+    text = "//\n" + "".join(
+        [
+            ok,
+            "O\tegg\nS\twhole\nM\tcrack\n//\n",  # no outputs: kept, with a warning
+            "O\tegg\nS\twhole\nM\tcrack\nO\tegg\nM\tbeat\nO\tfoam\n//\n",  # a second M line
+            "O\tegg\nS\twhole\nM\tcrack\nS\tcracked\nO\tegg\n//\n",  # an S line right after M
+            "O\tegg\nS\twhole\nO\tbowl\n//\n",  # no M line
+            "O\tegg\nS\twhole\nM\tcrack\nO\tegg\nS\tMcracked\nO\tshell\n//\n",  # "M" inside a line
+            ok,
+        ]
+    )
+    n, diags = both(text)
+    assert n == 4  # ok, the unit without outputs, the "M" inside a line, and the duplicate of ok
+    assert sorted(sev for _, sev, _ in diags) == ["error", "error", "error", "warning"]
