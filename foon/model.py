@@ -356,6 +356,16 @@ class SourceRef:
 _SourceDraft = same_layout_draft(SourceRef)
 
 
+def source_ref(path: str, line: int) -> SourceRef:
+    """``SourceRef(path, line)`` without the class call (parsers make one per unit: 150 ns
+    against 260)."""
+    r = _SourceDraft()
+    r.path = path
+    r.line = line
+    r.__class__ = SourceRef
+    return r  # type: ignore[no-any-return]
+
+
 @dataclass(frozen=True, slots=True, eq=False, init=False)
 class FunctionalUnit:
     """Input objects → one motion → output objects."""

@@ -64,6 +64,7 @@ from foon.model import (
     build_object,
     build_unit,
     norm_text,
+    source_ref,
     state_identity,
 )
 
@@ -161,7 +162,7 @@ class Parser:
         else:  # one S line, the usual block: its clean parse is not cached a second time as a body
             st = self.good_states.get(body)
             if st is None:
-                st, found, _ = self.state(body)
+                st, found, _ = self.new_state(body)
                 if found:
                     st = None
             if st is not None:
@@ -224,6 +225,10 @@ class Parser:
         st = self.good_states.get(line)
         if st is not None:
             return _new(StateHit, (st, (), 0))  # (its level was noted when it was parsed)
+        return self.new_state(line)
+
+    def new_state(self, line: str) -> StateHit:
+        """:meth:`state` of a line the caller did not find among the clean ones."""
         hit = self.bad_states.get(line)
         if hit is None:
             hit = parse_state(line, self.norm)
@@ -317,7 +322,7 @@ class Parser:
         units = self.units
         path = self.path
         unit = build_unit
-        ref = SourceRef
+        ref = source_ref
         for i, p in enumerate(parts):
             n = p.count("\n")
             if (
