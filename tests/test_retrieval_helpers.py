@@ -52,3 +52,24 @@ def test_obj_spec_forms() -> None:
     assert obj("bowl{x}").ingredients == ("x",)
     assert obj("x@bowl").container == "bowl"
     assert obj("x@bowl:cut").plain_states == ("cut",)
+
+
+def test_the_index_cache_does_not_keep_every_foon_alive() -> None:
+    """Indexes refer to their FOON: the cache holds only the last few, and a FOON dropped from it is
+    freed (a process that loads many FOONs does not keep them all)."""
+    import gc
+    import weakref
+
+    from foon.retrieval import index
+
+    refs = []
+    for i in range(index.CACHED_FOONS + 3):
+        f = foon(fu([f"a{i}:raw"], "cut", [f"a{i}:sliced"]))
+        index.search_index(f)
+        refs.append(weakref.ref(f))
+    del f
+    gc.collect()
+    alive = [r for r in refs if r() is not None]
+    assert len(index._CACHE) <= index.CACHED_FOONS
+    assert len(alive) == index.CACHED_FOONS, len(alive)
+    assert refs[0]() is None

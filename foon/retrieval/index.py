@@ -22,7 +22,6 @@ Per-motion-table data (rates) lives in :class:`RateTable`, cached per index and 
 from __future__ import annotations
 
 import math
-import weakref
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -106,7 +105,10 @@ class RateTable:
         return cls(motions is not None, rate, absent, neg_log)
 
 
+# Indexes per FOON (by id), for the FOONs used last: an index refers to its FOON and so keeps it
+# alive; the bound keeps a long process that loads many FOONs from keeping them all.
 _CACHE: dict[int, dict[Any, SearchIndex]] = {}
+CACHED_FOONS = 4
 
 
 def search_index(
@@ -119,11 +121,12 @@ def search_index(
     ``goals``, of their cones only (:func:`goal_cone`, stopping at ``stock``: kitchen objects that
     are never used up, so never made; O(size of the cones), so the first answer from a huge FOON
     does not wait for an index of all of it)."""
-    per_foon = _CACHE.get(id(foon))
-    if per_foon is None:
-        per_foon = {}
-        _CACHE[id(foon)] = per_foon
-        weakref.finalize(foon, _CACHE.pop, id(foon), None)
+    per_foon = _CACHE.pop(id(foon), None)
+    if per_foon is None or not any(i.foon is foon for i in per_foon.values()):
+        per_foon = {}  # new, or an id reused by another FOON after the first was freed
+    _CACHE[id(foon)] = per_foon  # the last used at the end
+    while len(_CACHE) > CACHED_FOONS:
+        del _CACHE[next(iter(_CACHE))]
     full = per_foon.get((utensils, None))
     if full is not None:
         return full
