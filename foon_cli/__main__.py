@@ -1,7 +1,5 @@
 """``python -m foon_cli``: the same as the ``foon`` command."""
 
-import sys
+from foon_cli.cli import entry
 
-from foon_cli.cli import main
-
-sys.exit(main())
+entry()

@@ -19,6 +19,12 @@ from foon import __version__
 from foon.errors import FoonError
 from foon_cli.common import one_line
 
+# Commands whose work is complete when they return (no recorder, pool or child process finishing at
+# exit): their process ends without the interpreter freeing everything it loaded object by object.
+# That teardown was 40 ms of a 170 ms course ``retrieve`` and about 1 s at 1M units
+# (benchmarks/bench_startup.py); ``run``, ``demo``, ``sweep`` and the offline tools exit normally.
+QUICK_EXIT = frozenset({"info", "retrieve", "check"})
+
 # command name -> the module that registers it, in the order ``foon --help`` lists them
 COMMANDS: dict[str, str] = {
     "info": "foon_cli.info",
@@ -89,5 +95,19 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
+def entry() -> NoReturn:
+    """The ``foon`` command and ``python -m foon_cli``: :func:`main`, then the exit (see
+    :data:`QUICK_EXIT`)."""
+    code = main()
+    if _command_of(sys.argv[1:]) in QUICK_EXIT:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        except BrokenPipeError:  # the reader went away: what was printed is all it wanted
+            pass
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -118,3 +118,44 @@ def test_bad_input_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[
     target = tmp_path / "t.json"
     code, _, _ = run(capsys, "retrieve", "--goal", "smoothy", "--out", str(target))
     assert code == 2 and not target.exists()
+
+
+def test_the_quick_exit_keeps_output_and_exit_codes(course_dir: Path) -> None:
+    """``foon retrieve`` ends its process without the interpreter's teardown (foon_cli.cli.QUICK_EXIT):
+    what it printed still arrives whole through a pipe, the exit code is the command's, and a reader
+    that goes away early is no error."""
+    import os
+    import subprocess
+    import sys
+
+    c = course_dir
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}  # stdout block-buffered
+    argv = [
+        sys.executable,
+        "-m",
+        "foon_cli",
+        "retrieve",
+        str(c / "FOON.txt"),
+        "--kitchen",
+        str(c / "kitchen.json"),
+    ]
+    argv += ["--goals", str(c / "goal_nodes.json"), "--motions", str(c / "motion.txt"), "--method", "h1"]
+    classic = subprocess.run(
+        [*argv, "--semantics", "classic", "--json"], capture_output=True, timeout=120, env=env
+    )
+    trees = json.loads(classic.stdout)  # whole: 25 trees, hundreds of KB through the pipe
+    assert len(trees) == 25 and classic.stderr == b""
+    assert classic.returncode == (0 if all(t["executable"] for t in trees) else 1) == 1
+    small = subprocess.run(  # a few hundred bytes: all of it still in stdout's buffer at the end
+        [sys.executable, "-m", "foon_cli", "retrieve", "--goal", "salad", "--format", "text"],
+        capture_output=True,
+        timeout=60,
+        env=env,
+    )
+    assert small.returncode == 0 and small.stdout.rstrip().endswith(b"//"), small.stdout[-200:]
+    bad = subprocess.run([*argv[:4], str(c / "nope.txt")], capture_output=True, timeout=60, env=env)
+    assert bad.returncode == 2 and bad.stderr.count(b"\n") == 1
+    head = subprocess.Popen([*argv, "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
+    assert head.stdout is not None and head.stdout.read(100)
+    head.stdout.close()  # the reader goes away after 100 bytes
+    assert head.wait(timeout=120) in (0, 1) and b"Traceback" not in head.stderr.read()
