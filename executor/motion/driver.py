@@ -39,8 +39,8 @@ class Driver:
         self.noise = Noise()
         self.temps: dict[str, float] = {}  # label -> temperature (°C) of the heating model
         self.last_grasp_miss = 0.0  # m: how far the gripper was from the grasp point at the last grasp
-        # eq, site, and the site's saved pos, quat and sameframe flag
-        self._held: tuple[int, int, np.ndarray, np.ndarray, int] | None = None
+        # eq, site, the site's saved pos, quat and sameframe flag, the held tree and its sleep policy
+        self._held: tuple[int, int, np.ndarray, np.ndarray, int, int, int] | None = None
 
     @property
     def sim_ns(self) -> int:
@@ -121,14 +121,19 @@ class Driver:
         mujoco.mju_mulQuat(rel, qinv, self.quat)
         m.site_quat[site] = rel
         d.eq_active[eq] = 1
-        self._held = (eq, site, *saved)
+        tree = int(m.body_treeid[body])
+        self._held = (eq, site, *saved, tree, int(m.tree_sleep_policy[tree]))
+        # a held body is driven: its island (the held body and what rests in it) stays awake while it is
+        # held, also when the gripper pauses (a tilted vessel whose contents trickle out slowly)
+        m.tree_sleep_policy[tree] = mujoco.mjtSleepPolicy.mjSLEEP_NEVER
         return True
 
     def release(self) -> None:
         if self._held is None:
             return
-        eq, site, pos, quat, sameframe = self._held
+        eq, site, pos, quat, sameframe, tree, policy = self._held
         self.d.eq_active[eq] = 0
+        self.m.tree_sleep_policy[tree] = policy
         self.m.site_pos[site] = pos
         self.m.site_quat[site] = quat
         self.m.site_sameframe[site] = sameframe

@@ -21,7 +21,8 @@ Roles come from what the unit changes, not from input order:
 
 * an input whose output has another container (``in [X]``) *moves* to ``X`` (``None``: the table);
 * an input vessel whose output has more ingredients *receives* them (the target), and each new
-  ingredient with a body is a moved subject, whose source is the vessel it is in;
+  ingredient with a body is a moved subject, whose source is the vessel it is in; a relocation to a
+  holder that has no body (a misspelt ``in [ribs]``) goes to the input that gains the label;
 * the tool is the first utensil input that is not itself moved.
 
 A motion absent from :data:`MOTIONS` is matched by the first word of its name (``"chop finely"`` →
@@ -201,10 +202,20 @@ def resolve_roles(unit: FunctionalUnit, scene: Scene, family: str | None = None)
     holders_ok = (CONTAINER, FIXTURE, APPLIANCE)
     # transfers: relocations, then ingredients gained by a vessel
     moves: list[tuple[str, str | None, str | None]] = []
+    # who gains each label as an ingredient (``salt (in [ribs])`` with ``rib (contains {salt})``: the
+    # output names no holder in the scene, the rib that gains it is where it goes)
+    gainer = {
+        lab: tgt
+        for tgt, new in reversed(list(gains.items()))  # the first gainer wins
+        for lab in new
+        if tgt in objs and objs[tgt].kind in (*holders_ok, "ingredient")
+    }
     for lab, src, dst in moved:
         if lab not in objs or kind[lab] in (APPLIANCE, FIXTURE):
             continue
         dst_ok = dst if dst in objs and objs[dst].kind in (*holders_ok, UTENSIL) and dst != lab else None
+        if dst_ok is None and gainer.get(lab, lab) != lab:
+            dst_ok = gainer[lab]
         src_ok = src if src in objs and src != lab else None
         moves.append((lab, src_ok, dst_ok))
     moving = {m[0] for m in moves}
@@ -247,6 +258,8 @@ def resolve_roles(unit: FunctionalUnit, scene: Scene, family: str | None = None)
         return Roles(CUT, subj, tool, board, board, motion=name)
     if fam == MIX:
         vessel = next((lab for lab in gains if lab in objs and objs[lab].kind == CONTAINER), None)
+        if vessel is None:  # where the moved ingredients go (the input vessel may be named otherwise)
+            vessel = next((m[2] for m in moves if m[2] in objs and objs[m[2]].kind == CONTAINER), None)
         if vessel is None:
             vessel = next(
                 (

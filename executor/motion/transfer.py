@@ -20,6 +20,8 @@ POUR_TILT = 2.2
 POUR_LEAD = 0.3  # pivot offset per metre of vessel height (measured: compensates the stream's drift)
 LIP_FREE = 0.03  # m: inner half width up to which the lead alone aims the stream (measured on bottles)
 POUR_ANG_SPEED = 1.0  # rad/s: a slow tilt so the particles flow out instead of being flung
+SHAKES = 3  # shakes of the tilted vessel: granular contents that jam in a narrow vessel are shaken loose
+SHAKE_TILT = 0.35  # rad: each shake tips the vessel this much further and back
 
 
 def carry_one(
@@ -188,7 +190,9 @@ def pour(
             f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {source.label}: no grasp",
             "grasp",
         )
-    landed = sum(1 for b in tracked if drv.inside(target, drv.d.xpos[b], above=0.01))
+    # into a vessel: below its rim (+1 cm); onto a piece or a sheet: resting on its top
+    above = 0.01 if target.vessel and not target.spec.flat else 0.03
+    landed = sum(1 for b in tracked if drv.inside(target, drv.d.xpos[b], above=above))
     share = landed / len(tracked)
     spilled = sum(1 for b in tracked if not drv.inside(source, drv.d.xpos[b], above=0.02)) - landed
     why = (
@@ -221,7 +225,12 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
     drv.move_to((c[0], y, high), level, ang_speed=POUR_ANG_SPEED)
     tilted = qmul(quat_about((1, 0, 0), POUR_TILT + drv.noise.tilt - math.pi / 2), drv.quat)
     drv.move_to((c[0], y, top + lip), tilted, ang_speed=POUR_ANG_SPEED)
-    drv.dwell(0.6)
+    drv.dwell(0.3)
+    steeper = qmul(quat_about((1, 0, 0), SHAKE_TILT), tilted)
+    for _ in range(SHAKES):  # what a cook does with a shaker: tip further and back, sharply
+        drv.move_to((c[0], y, top + lip), steeper, ang_speed=6.0)
+        drv.move_to((c[0], y, top + lip), tilted, ang_speed=6.0)
+    drv.dwell(0.3)
     drv.move_to((c[0], y, high), level)
     drv.move_to((c[0], y, high), (1, 0, 0, 0))
     drv.put_back(src)

@@ -89,7 +89,9 @@ def _vessel(b: mujoco.MjsBody, name: str, s: KindSpec) -> None:
     box(b, name + "_floor", (hx, hy, f), (0, 0, -hz + f), s.rgba, SOLID, VESSEL_DENSITY)
     if s.flat:
         return
-    w = s.wall
+    # walls ``wall`` thick, so the inside is ``size - wall`` as :class:`~executor.scene.kinds.KindSpec`
+    # says (walls twice as thick wedged the particles laid out for that inside against them)
+    w = s.wall / 2
     wall_h = (2 * hz - 2 * f) / 2 - 0.0005
     zc = -hz + 2 * f + 0.0005 + wall_h
     box(b, name + "_wx0", (w, hy, wall_h), (-hx + w, 0, zc), s.rgba, WALL)
