@@ -32,7 +32,7 @@ class RunConfig:
     camera_size: tuple[int, int] = (320, 240)  # width, height
     camera_hz: float = 10.0
     pose_hz: float = 50.0
-    timestep: float = 0.002
+    timestep: float = 0.003
     default_rate: float = 0.5
 
     def settings(self) -> dict[str, Any]:

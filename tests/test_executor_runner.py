@@ -101,7 +101,8 @@ def test_event_order() -> None:
     for pb in (e for e in events if isinstance(e, PoseBatch)):
         assert pb.positions.shape[1:] == (n, 3) and pb.quats_xyzw.shape[1:] == (n, 4)
         assert np.allclose(np.linalg.norm(pb.quats_xyzw, axis=2), 1.0)
-        assert (np.diff(pb.steps) == 10).all()  # 50 Hz at 2 ms: every 10th step
+        every = round(1 / (RunConfig().pose_hz * RunConfig().timestep))  # 50 Hz at 3 ms: every 7th step
+        assert (np.diff(pb.steps) == every).all()
     seqs = [e.seq for e in events if isinstance(e, StateTransition)]
     assert seqs == list(range(1, len(seqs) + 1))
 
@@ -298,7 +299,8 @@ def test_camera_frames_when_gl_is_available() -> None:
     assert frames and all(f.jpeg[:2] == b"\xff\xd8" for f in frames)
     assert (frames[0].width, frames[0].height) == (160, 120)
     steps = [f.step for f in frames]
-    assert Counter(np.diff(steps)) == Counter({250: len(steps) - 1})  # 2 Hz at 2 ms
+    every = round(1 / (2.0 * RunConfig().timestep))  # 2 Hz at 3 ms: every 167th step
+    assert Counter(np.diff(steps)) == Counter({every: len(steps) - 1})
 
 
 @pytest.mark.dataset

@@ -28,7 +28,8 @@ KNOB_HEIGHT = 0.02  # m above the table
 VESSEL_DENSITY = 6000.0  # kg/m³ of a vessel's floor: a heavy base, so a stirring tool does not drag it
 PIECE_DENSITY = 500.0  # food pieces
 TOOL_DENSITY = 8000.0  # steel: a held tool outweighs the food it pushes (the weld's force scales with it)
-WELD_TIMECONST = 0.004  # s: a stiff grasp (2 × the timestep), so a tool pushes food aside
+WELD_STEPS = 2  # a stiff grasp: weld time constant of 2 timesteps (the stiffest refsafe allows), so a
+#: tool pushes food aside
 FRICTION = (0.8, 0.01, 0.001)
 
 # collision groups (contype, conaffinity): walls never touch the table; everything else touches everything
@@ -177,6 +178,7 @@ def add_particle(
 
 
 def add_weld(spec: mujoco.MjSpec, name: str, site: str) -> None:
+    timeconst = WELD_STEPS * spec.option.timestep
     spec.add_equality(
         name=name,
         type=mujoco.mjtEq.mjEQ_WELD,
@@ -184,5 +186,5 @@ def add_weld(spec: mujoco.MjSpec, name: str, site: str) -> None:
         name1="grip",
         name2=site,
         active=False,
-        solref=[WELD_TIMECONST, 1.0],
+        solref=[timeconst, 1.0],
     )

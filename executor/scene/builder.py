@@ -16,9 +16,10 @@ Layout (deterministic: the same units, kitchen and utensils give the same compil
   tool); it grasps through one weld equality per graspable body (and one per knob), all inactive at the
   start, toggled at run time by ``executor.motion``.
 
-Physics: Newton solver, elliptic cones, ``implicitfast`` integrator, no thread pool, sleeping islands
-enabled (a fixed setting: sleep on vs off gives different trajectories, and resting bodies then cost
-almost nothing), angles in radians (``spec.compiler.degree = False``).
+Physics: 3 ms timestep (the run's default; 2 ms gave the same outcomes on the course goals at 2/3 of
+the speed), Newton solver, elliptic cones, ``implicitfast`` integrator, no thread pool, sleeping
+islands enabled with a 1 cm/s tolerance (a fixed setting: sleep on vs off gives different trajectories,
+and resting bodies then cost almost nothing), angles in radians (``spec.compiler.degree = False``).
 """
 
 from __future__ import annotations
@@ -54,6 +55,9 @@ PARK_GAP = 0.02  # m between parked bodies
 GRIPPER_RADIUS = 0.015
 FINGER = (0.006, 0.006, 0.03)  # half sizes of the finger below the grip point
 FINGER_GROUP = (7, 7)  # touches solids and knob levers (bit 4)
+#: m/s: an island sleeps when its fastest point is slower than this (MuJoCo's 1 mm/s kept piles of
+#: particles awake, jittering at a few mm/s, for whole runs: 2-3x slower; a held body never sleeps)
+SLEEP_TOLERANCE = 0.01
 
 
 @dataclass(frozen=True)
@@ -73,7 +77,7 @@ def build_scene(
     kitchen: Sequence[FoonObject] = (),
     utensils: Iterable[str] = (),
     *,
-    timestep: float = 0.002,
+    timestep: float = 0.003,
     labels: Sequence[str] | None = None,
     cut_labels: Iterable[str] = (),
 ) -> Scene:
@@ -158,6 +162,7 @@ def _new_spec(timestep: float) -> mujoco.MjSpec:
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
     spec.option.enableflags |= int(mujoco.mjtEnableBit.mjENBL_SLEEP)
+    spec.option.sleep_tolerance = SLEEP_TOLERANCE
     spec.visual.quality.offsamples = 0  # no MSAA: camera frames are much cheaper
     spec.visual.quality.shadowsize = 0
     return spec
