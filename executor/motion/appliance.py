@@ -3,9 +3,12 @@ stands on a switched-on appliance while its temperature integrates).
 
 Heating model (documented, simple, and run in compressed time): the appliance is a heat source at
 :data:`SOURCE_C` when its knob is on (angle ≥ :data:`SWITCH_ON_MIN`). During :data:`HEAT_S` simulated
-seconds the subject's temperature follows ``dT/dt = (f·(SOURCE_C − T) − (1 − f)·LOSS·(T − ROOM_C)) / TAU``
-where ``f`` is the share of the subject's footprint that rests on the appliance's top (0 when it is not
-on it, or when the knob is off). It succeeds when ``T`` reaches the motion's threshold
+seconds the subject's temperature follows
+``dT/dt = (f·p·(SOURCE_C − T) − (1 − f)·LOSS·(T − ROOM_C)) / TAU`` where ``f`` is the share of the
+subject's footprint that rests on the appliance's heated zone (the middle :data:`ZONE_SHARE` of its top:
+a burner, an oven's rack; 0 when it is not on it, or when the knob is off) and ``p`` the appliance's
+delivered power relative to nominal: the knob's angle over :data:`~executor.scene.bodies.KNOB_ON` times
+``1 + power error`` of the attempt's perturbation (:mod:`executor.motion.perturb`), never negative. It succeeds when ``T`` reaches the motion's threshold
 (:data:`NEED_C`: melt 50 °C … broil 170 °C). One simulated second stands for about a minute of cooking.
 The model has no phase change (boiling water is not held at 100 °C): it decides whether the contents got
 hot enough, not how hot they are.
@@ -34,6 +37,7 @@ SOURCE_C = 200.0
 TAU = 1.0  # s
 LOSS = 0.2
 HEAT_S = 3.0
+ZONE_SHARE = 0.6  # the heated zone: this share of the appliance top's half widths, about its centre
 NEED_C = {
     "melt": 50.0,
     "heat": 60.0,
@@ -100,17 +104,19 @@ def switch(drv: Driver, app: SceneObject, on: bool, aim: SceneObject) -> Primiti
 
 
 def on_top_share(drv: Driver, subj: SceneObject, app: SceneObject) -> float:
-    """Share of ``subj``'s footprint resting on ``app``'s top (0 when it is not down on it)."""
+    """Share of ``subj``'s footprint resting on ``app``'s heated zone (0 when it is not down on it); a
+    subject wider than the zone counts as fully on it when centred."""
     d = drv.d
     p, q = d.xpos[subj.body], d.xpos[app.body]
     sx, sy, sz = subj.spec.size
     ax, ay, az = app.spec.size
+    ax, ay = ZONE_SHARE * ax, ZONE_SHARE * ay
     bottom, top = p[2] - sz, q[2] + az
     if not -0.01 <= bottom - top <= 0.02:
         return 0.0
     ox = max(0.0, min(p[0] + sx, q[0] + ax) - max(p[0] - sx, q[0] - ax))
     oy = max(0.0, min(p[1] + sy, q[1] + ay) - max(p[1] - sy, q[1] - ay))
-    return float(ox * oy / (4 * sx * sy))
+    return float(ox * oy / (4 * min(sx, ax) * min(sy, ay)))
 
 
 def heat(drv: Driver, subj: SceneObject, app: SceneObject, motion: str, aim: SceneObject) -> PrimitiveCheck:
@@ -122,6 +128,7 @@ def heat(drv: Driver, subj: SceneObject, app: SceneObject, motion: str, aim: Sce
             return placed
     t = drv.temps.get(subj.label, ROOM_C)
     dt = drv.m.opt.timestep
+    power = max(0.0, knob_angle(drv, app) / KNOB_ON * (1.0 + drv.noise.power))
     shares: list[float] = []
     state = [t]
 
@@ -129,7 +136,7 @@ def heat(drv: Driver, subj: SceneObject, app: SceneObject, motion: str, aim: Sce
         f = on_top_share(drv, subj, app) if is_on(drv, app) else 0.0
         shares.append(f)
         tt = state[0]
-        state[0] = tt + dt * (f * (SOURCE_C - tt) - (1 - f) * LOSS * (tt - ROOM_C)) / TAU
+        state[0] = tt + dt * (f * power * (SOURCE_C - tt) - (1 - f) * LOSS * (tt - ROOM_C)) / TAU
 
     drv.dwell(HEAT_S, monitor=integrate)
     t = state[0]
@@ -143,6 +150,6 @@ def heat(drv: Driver, subj: SceneObject, app: SceneObject, motion: str, aim: Sce
     else:
         why = (
             f"{subj.label} reached only {t:.0f} °C (need {need:.0f} °C): "
-            f"{share:.0%} of it stood on {app.label}"
+            f"{share:.0%} of it stood on the heated zone of {app.label} at {power:.0%} power"
         )
     return PrimitiveCheck(ok, why, t, need, "temperature (°C)")
