@@ -1,8 +1,13 @@
-"""Executor speed: headless runs of the bundled example, synthetic scenes of 10/50/200 objects, camera cost.
+"""Executor speed: headless runs of the bundled example, synthetic scenes of 10/50/200 objects, camera cost;
+with ``--course``, every strict-reachable goal of the course data.
 
-Usage: ``python benchmarks/bench_executor.py [--json] [--repeat N]``. Prints, for each run, physics steps
-per wall second and simulated seconds per wall second (× real time). Everything runs with
-``success="always"`` (physics only) and the run's fixed settings (timestep 2 ms, sleeping islands on).
+Usage: ``python benchmarks/bench_executor.py [--json] [--repeat N]`` and
+``python benchmarks/bench_executor.py --course ../shared/foon-data/course [--methods h1,h2]
+[--modes physical,always] [--json]``. Prints, for each run, physics steps per wall second and simulated
+seconds per wall second (× real time; the wall time includes building the scene). The example and
+synthetic runs use ``success="always"`` (physics only); course runs use each mode of ``--modes``
+(``physical``, the default mode, stops at the first unrecoverable failure; ``always`` runs the physics
+unperturbed and gets further). All runs use the run's fixed settings (timestep 3 ms, sleeping islands on).
 """
 
 from __future__ import annotations
@@ -11,7 +16,11 @@ import argparse
 import json
 import os
 import time
+from pathlib import Path
 from typing import Any
+
+from rich.console import Console
+from rich.progress import Progress
 
 from executor.camera import open_camera
 from executor.events import CameraFrame, ListSink
@@ -90,12 +99,47 @@ def synthetic(n: int) -> tuple[TaskTree, tuple[FoonObject, ...]]:
     return TaskTree(goal=goal, units=tuple(units), method="h1", semantics="strict"), tuple(kitchen)
 
 
+def course_rows(course: Path, methods: list[str], modes: list[str]) -> list[dict[str, Any]]:
+    """One run (seed 0) per strict-reachable course goal, method and success mode."""
+    foon = load_foon([course / "FOON.txt"])
+    kitchen = load_kitchen(course / "kitchen.json")
+    motions = load_motion_table(course / "motion.txt")
+    utensils = load_utensils(course / "utensils.txt")
+    goals = load_goals(course / "goal_nodes.json")
+    rows: list[dict[str, Any]] = []
+    with Progress(console=Console(stderr=True), transient=True) as progress:
+        task = progress.add_task("course goals", total=len(goals) * len(methods) * len(modes))
+        for goal in goals:
+            for method in methods:
+                tree = retrieve(
+                    foon, goal, kitchen, method=method, semantics="strict", motions=motions, utensils=utensils
+                )
+                for mode in modes:
+                    progress.advance(task)
+                    if not (tree.check.ok and tree.units):
+                        continue
+                    cfg = RunConfig(success=mode)
+                    res = execute(
+                        tree, foon=foon, kitchen=kitchen, motions=motions, utensils=utensils, config=cfg
+                    )
+                    name = f"{goal.label} ({method}, {len(tree.units)} FUs, {mode})"
+                    rows.append(_row(name, res, len(scene_labels(tree.units))))
+    return rows
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--course", type=Path, help="a course data directory: time its strict-reachable goals")
+    ap.add_argument("--methods", default="h1,h2", help="retrieval methods for --course")
+    ap.add_argument("--modes", default="physical,always", help="success modes for --course")
     args = ap.parse_args()
     rows: list[dict[str, Any]] = []
+    if args.course is not None:
+        rows = course_rows(args.course, args.methods.split(","), args.modes.split(","))
+        _print(rows, args.json)
+        return
     foon = load_foon()
     kitchen = load_kitchen(ex.KITCHEN)
     motions = load_motion_table(ex.MOTIONS)
@@ -152,7 +196,11 @@ def main() -> None:
             )
         )
 
-    if args.json:
+    _print(rows, args.json)
+
+
+def _print(rows: list[dict[str, Any]], as_json: bool) -> None:
+    if as_json:
         print(json.dumps(rows, indent=2))
         return
     for r in rows:
@@ -160,7 +208,7 @@ def main() -> None:
             print(f"{r['name']}: {r['status']}")
             continue
         line = (
-            f"{r['name']:<48} {r['status']:<9} {r['fus']:>3} FUs {r['steps']:>7} steps "
+            f"{r['name']:<52} {r['status']:<9} {r['fus']:>3} FUs {r['steps']:>7} steps "
             f"{r['sim_s']:>7.1f} s sim {r['wall_s']:>6.2f} s wall {r['steps_per_s']:>7} steps/s "
             f"{r['x_realtime']:>6.1f}x real time"
         )
