@@ -130,7 +130,7 @@ def write_table(
 
 def residuals(
     data: Path, seeds: int, progress: Progress, max_steps: int = 40
-) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]], list[dict[str, Any]]]:
     c = data / "course"
     foon = load_foon([c / "FOON.txt"])
     kitchen, utensils = load_kitchen(c / "kitchen.json"), load_utensils(c / "utensils.txt")
@@ -142,6 +142,7 @@ def residuals(
             trees.append((g.label, t))
     fam_ok: dict[str, list[int]] = defaultdict(list)
     fam_rate: dict[str, list[float]] = defaultdict(list)
+    mot_ok: dict[tuple[str, str], list[int]] = defaultdict(list)
     speeds = []
     task = progress.add_task("course goals", total=len(trees) * seeds)
     for label, t in trees:
@@ -162,6 +163,7 @@ def residuals(
                     assert e.draw is None
                     fam_ok[fam[e.index]].append(int(e.physical_ok))
                     fam_rate[fam[e.index]].append(motions.get(motion_base(e.motion), 0.5))
+                    mot_ok[(fam[e.index], motion_base(e.motion))].append(int(e.physical_ok))
             speeds.append(
                 {
                     "goal": label,
@@ -187,7 +189,18 @@ def residuals(
                 "residual": round(sim - tab, 3),
             }
         )
-    return rows, speeds
+    by_motion = [
+        {
+            "family": f,
+            "motion": mo,
+            "sim": round(sum(oks) / len(oks), 3),
+            "table": motions.get(mo, 0.5),
+            "n": len(oks),
+            "residual": round(sum(oks) / len(oks) - motions.get(mo, 0.5), 3),
+        }
+        for (f, mo), oks in sorted(mot_ok.items())
+    ]
+    return rows, by_motion, speeds
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -195,7 +208,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--data", type=Path, default=Path(__file__).resolve().parents[2] / "shared" / "foon-data")
     ap.add_argument("--units", type=int, default=8)
     ap.add_argument("--seeds", type=int, default=6)
-    ap.add_argument("--goal-seeds", type=int, default=3)
+    ap.add_argument(
+        "--goal-seeds",
+        type=int,
+        default=30,
+        help="seeds per course goal (30: heat and mix, late in the plans, get n >= 20; 3 gave them 1-6)",
+    )
     ap.add_argument("--write", action="store_true", help="write executor/motion/calibration_table.py")
     ap.add_argument(
         "--scale",
@@ -237,8 +255,8 @@ def main(argv: list[str] | None = None) -> int:
                     importlib.reload(ct)
                     importlib.reload(cal)
         if a.write or a.residuals_only:
-            rows, speeds = residuals(a.data, a.goal_seeds, progress, a.max_steps)
-            out["residuals"], out["speed"] = rows, speeds
+            rows, by_motion, speeds = residuals(a.data, a.goal_seeds, progress, a.max_steps)
+            out["residuals"], out["by_motion"], out["speed"] = rows, by_motion, speeds
     if a.json:
         print(json.dumps(out, indent=2))
         return 0
@@ -253,6 +271,19 @@ def main(argv: list[str] | None = None) -> int:
                 r["family"], f"{r['sim']:.3f}", f"{r['table']:.3f}", f"{r['residual']:+.3f}", str(r["n"])
             )
         Console().print(t)
+        m = Table(title="per motion (sigma is per motion: the family's curve inverted at its table rate)")
+        for col in ("family", "motion", "sim", "table", "residual", "n"):
+            m.add_column(col, justify="right")
+        for r in out["by_motion"]:
+            m.add_row(
+                r["family"],
+                r["motion"],
+                f"{r['sim']:.3f}",
+                f"{r['table']:.3f}",
+                f"{r['residual']:+.3f}",
+                str(r["n"]),
+            )
+        Console().print(m)
         s = Table(title="speed per course goal run")
         for col in ("goal", "seed", "status", "fus", "sim_s", "wall_s", "x_realtime"):
             s.add_column(col, justify="right")
