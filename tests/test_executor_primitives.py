@@ -323,3 +323,61 @@ def test_sigma_inverts_the_calibration_curve(monkeypatch: pytest.MonkeyPatch) ->
         assert C.sigma_for("pour", "pour", 0.5) == pytest.approx(0.015)  # the second stage's factor
     finally:
         C.sigma_for.cache_clear()
+
+
+def test_heat_fails_on_a_weak_appliance_and_off_the_heated_zone() -> None:
+    """The heat perturbation enters the heating model: a power error, a placement off the zone."""
+    u, labels, kitchen, _ = CASES["heat"]
+    _, weak, _ = run(u, labels, kitchen, noise=Noise(power=-0.9, sigma=0.05))
+    assert not weak.ok and "power" in weak.why
+    _, off, _ = run(u, labels, kitchen, noise=Noise(aim=(0.12, 0.10), sigma=0.05))  # on the stove's corner
+    assert not off.ok and "heated zone" in off.why
+    _, fine, _ = run(u, labels, kitchen, noise=Noise(power=0.1, sigma=0.05))
+    assert fine.ok, fine.why
+
+
+def test_vessel_walls_leave_the_documented_inside() -> None:
+    """The walls' inner faces are at ``size - wall`` (particles are laid out for that inside)."""
+    import mujoco
+
+    scene = build_scene([], labels=["bowl", "milk"], kitchen=[obj("milk", container="bowl")])
+    m, so = scene.model, scene.objects["bowl"]
+    mujoco.mj_forward(m, scene.data)
+    ix, iy = so.inner
+    for g in so.geoms:
+        name = m.geom(g).name
+        if name.endswith(("_wx0", "_wx1")):
+            x = abs(float(m.geom_pos[g][0]))
+            assert x - m.geom_size[g][0] == pytest.approx(ix)
+        if name.endswith(("_wy0", "_wy1")):
+            y = abs(float(m.geom_pos[g][1]))
+            assert y - m.geom_size[g][1] == pytest.approx(iy)
+
+
+def test_a_move_to_a_holder_without_a_body_goes_to_who_gains_it() -> None:
+    """``salt (in [ribs])`` with ``rib (contains {salt})``: the rib is the target."""
+    u = unit(
+        [obj("bowl", ingredients=("salt",)), obj("salt", container="bowl"), obj("rib", "raw")],
+        "sprinkle",
+        [obj("rib", "raw", ingredients=("salt",)), obj("salt", container="ribs")],
+    )
+    scene = scene_for(u, ["bowl", "salt", "rib"], [obj("salt", container="bowl")])
+    roles = P.resolve_roles(u, scene)
+    assert roles.family == "pour" and roles.moves == (("salt", "bowl", "rib"),)
+
+
+def test_a_held_vessel_never_sleeps() -> None:
+    """A tilted vessel held still keeps its island awake (its contents trickle out)."""
+    import mujoco
+
+    u, labels, kitchen, _ = CASES["pour"]
+    scene = scene_for(u, labels, kitchen)
+    drv = Driver(scene)
+    carton = scene.objects["carton"]
+    assert drv.pick(carton)
+    tree = int(scene.model.body_treeid[carton.body])
+    assert scene.model.tree_sleep_policy[tree] == mujoco.mjtSleepPolicy.mjSLEEP_NEVER
+    drv.dwell(1.0)
+    assert scene.data.body_awake[carton.body]
+    drv.release()
+    assert scene.model.tree_sleep_policy[tree] != mujoco.mjtSleepPolicy.mjSLEEP_NEVER

@@ -8,10 +8,10 @@ seconds the subject's temperature follows
 subject's footprint that rests on the appliance's heated zone (the middle :data:`ZONE_SHARE` of its top:
 a burner, an oven's rack; 0 when it is not on it, or when the knob is off) and ``p`` the appliance's
 delivered power relative to nominal: the knob's angle over :data:`~executor.scene.bodies.KNOB_ON` times
-``1 + power error`` of the attempt's perturbation (:mod:`executor.motion.perturb`), never negative. It succeeds when ``T`` reaches the motion's threshold
-(:data:`NEED_C`: melt 50 °C … broil 170 °C). One simulated second stands for about a minute of cooking.
-The model has no phase change (boiling water is not held at 100 °C): it decides whether the contents got
-hot enough, not how hot they are.
+``1 + power error`` of the attempt's perturbation (:mod:`executor.motion.perturb`), never negative.
+It succeeds when ``T`` reaches the motion's threshold (:data:`NEED_C`: melt 50 °C … broil 170 °C).
+One simulated second stands for about a minute of cooking. The model has no phase change (boiling water
+is not held at 100 °C): it decides whether the contents got hot enough, not how hot they are.
 """
 
 from __future__ import annotations
