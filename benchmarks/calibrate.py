@@ -8,7 +8,7 @@ Usage::
         [--scale pour=0.5 --scale heat=0.6]
     python benchmarks/calibrate.py --residuals-only [--goal-seeds 30] [--json]
 
-The shipped table was made by ``python benchmarks/calibrate.py --units 6 --seeds 4 --write`` (no
+The shipped table was made by ``python benchmarks/calibrate.py --units 6 --seeds 4 --write --json`` (no
 second-stage factors: the fixed pours and the heating model's power and zone no longer need them;
 59 s for the curves on a shared 2-core machine). Its residuals,
 ``python benchmarks/calibrate.py --residuals-only --goal-seeds 30`` (course goals of at most 40 FUs,
