@@ -16,7 +16,7 @@ import mujoco
 
 from executor.scene.kinds import APPLIANCE, CONTAINER, FIXTURE, UTENSIL, KindSpec
 
-PARTICLES = 6  # spheres per liquid / powder
+PARTICLES = 4  # spheres per liquid / powder (6 cost 1.6-2.5x more per step in a full bowl)
 PARTICLE_RADIUS = 0.011
 PARTICLE_ROLL = 0.002  # m: rolling friction (condim 6), so a settled heap stops rolling and can sleep
 PARTICLE_DENSITY = 800.0
