@@ -125,8 +125,11 @@ def test_golden_mcap_has_the_whole_scene_at_t0_and_key_frames_within_a_second() 
     tf = [(lt, d) for t, lt, d in msgs if t == L.TOPIC_TF]
     assert tf[0][0] == 0 and {x["child_frame_id"] for x in tf[0][1]["transforms"]} == bodies
     keys = [lt for lt, d in tf if len(d["transforms"]) == len(bodies)]
-    assert max(np.diff(keys)) <= KEY_FRAME_NS
-    assert tf[-1][0] - keys[-1] <= KEY_FRAME_NS
+    # the key frame is the first sample at least a second after the last one: within a second and one
+    # pose-sample period (21 ms at 3 ms steps and 50 Hz; a second is not a whole number of 3 ms steps)
+    period = int(np.diff(sorted({lt for lt, _ in tf})).min())
+    assert max(np.diff(keys)) <= KEY_FRAME_NS + period
+    assert tf[-1][0] - keys[-1] <= KEY_FRAME_NS + period
 
 
 def test_golden_scene_update_is_open_and_labelled() -> None:
