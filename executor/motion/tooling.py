@@ -91,6 +91,9 @@ def cut(
             best[0] = math.inf
             drv.move_to((c[0], c[1], top + drop - CUT_DEPTH), speed=0.3, monitor=watch)
             edge = _edge(drv, tool)
+            # did the blade come down within the object's footprint? Judged at the object's centre
+            # height, so that an object resting tilted (on pieces) is judged by where it lies
+            edge[2] = drv.centre(subj)[2]
             off = drv.outside_by(subj, edge)
             worst = max(worst, off)
             if best[0] <= CUT_HIT and off <= 0.0:
