@@ -10,22 +10,22 @@ Usage::
 
 The shipped table was made by ``python benchmarks/calibrate.py --units 6 --seeds 4 --write --json`` (no
 second-stage factors: the fixed pours and the heating model's power and zone no longer need them;
-45 s for the curves on a shared 2-core machine). Its residuals,
+45-73 s for the curves on a shared 2-core machine). Its residuals,
 ``python benchmarks/calibrate.py --residuals-only --goal-seeds 30`` (course goals of at most 40 FUs,
 h2, seeds 0-29, physical mode; about 3 minutes):
 
     ======  =====  =====  ========  ===
     family  sim    table  residual  n
     ======  =====  =====  ========  ===
-    carry   0.634  0.721  -0.087    476
-    cut     0.213  0.141  +0.072    947
+    carry   0.635  0.721  -0.086    477
+    cut     0.205  0.141  +0.064    956
     heat    0.297  0.370  -0.074    118
-    mix     1.000  0.900  +0.100     25
-    pour    0.595  0.578  +0.017    803
+    mix     1.000  0.900  +0.100     24
+    pour    0.592  0.576  +0.016    796
     switch  0.357  0.300  +0.057     84
     ======  =====  =====  ========  ===
 
-Per motion (the ``by_motion`` table) most are within 0.15 too; not: pour and scrape +0.25 (n 51) and
+Per motion (the ``by_motion`` table) most are within 0.15 too; not: pour and scrape +0.24 (n 49) and
 scoop and pour +0.34 (16) (pours of a solid, carried: the carry curve is gentler), spray +0.24 (99),
 scrape -0.60 (6: a mixture its bowl does not hold).
 
