@@ -29,6 +29,11 @@ Per motion (the ``by_motion`` table) most are within 0.15 too; not: pour and scr
 scoop and pour +0.34 (16) (pours of a solid, carried: the carry curve is gentler), spray +0.24 (99),
 scrape -0.60 (6: a mixture its bowl does not hold).
 
+Over every strict-reachable course goal (``--residuals-only --goal-seeds 10 --max-steps 200``: 20 goals,
+200 runs, about 5 minutes, slowest 26x real time): carry -0.03 (n 227), cut +0.03 (651), heat -0.05
+(47), mix +0.08 (56: beat, blend, fold, mix, stir; fold, rated 0.15, simulates 0.13 over 8), pour
+-0.05 (707), switch -0.01 (101).
+
 With 3 goal seeds heat had 5 attempts and mix 1 (they come late in the plans, and a run stops at its
 first unrecoverable failure): their residuals were noise, hence 30 seeds by default. The mix attempts on
 these goals are all of motions rated 0.9, whose sigma (8 mm) the tool's stirring absorbs.
