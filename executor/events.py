@@ -155,7 +155,8 @@ class FUAttempt(Event):
     threshold: float | None = None
     symbolic: bool = False  # the unit has no physical effect the simulation models: nothing ran
     # the seeded physical perturbation of the attempt (physical mode): aim and grasp errors (m, x y),
-    # pour tilt error (rad), and the motion's calibrated scale sigma (m)
+    # pour tilt error (rad), appliance power error (relative: heat delivered is 1 + power times
+    # nominal), and the motion's calibrated scale sigma (m)
     perturbation: dict[str, Any] | None = None
 
 

@@ -354,6 +354,7 @@ class _Run:
                             "aim": list(noise.aim),
                             "grasp": list(noise.grasp),
                             "tilt": noise.tilt,
+                            "power": noise.power,
                             "sigma": noise.sigma,
                         }
                         if cfg.success == "physical" and not check.symbolic

@@ -183,8 +183,9 @@ class McapSink(Recorder):
         """One ``foxglove.FrameTransforms`` per pose sample, holding the bodies whose pose changed.
 
         Key frames hold every body: the run's first sample (t = 0), the first after each FU start,
-        and then at least one each simulated second (:data:`KEY_FRAME_NS`), so a viewer that seeks
-        anywhere without preloading has the whole scene within 1 s. A body left out of a sample
+        and then the first sample a simulated second (:data:`KEY_FRAME_NS`) or more after the last key
+        frame, so a viewer that seeks anywhere without preloading has the whole scene within 1 s and
+        one pose-sample period (a second is not a whole number of 3 ms steps). A body left out of a sample
         rests where the last message put it, which is how a transform tree reads ``/tf``. A sample
         where nothing moved is an empty message, so every sample keeps its time.
         """
