@@ -24,6 +24,10 @@ from foon_cli.common import one_line
 # That teardown was 40 ms of a 170 ms course ``retrieve`` and about 1 s at 1M units
 # (benchmarks/bench_startup.py); ``run``, ``demo``, ``sweep`` and the offline tools exit normally.
 QUICK_EXIT = frozenset({"info", "retrieve", "check"})
+# Commands that record end the same way when they fail with a bad input or a write error (exit 2):
+# nothing of theirs is left to finish, and after a full disk killed rerun-sdk's file writer, its
+# clean-up at interpreter exit would wait for that writer for ever.
+QUICK_EXIT_ON_ERROR = frozenset({"run", "demo"})
 
 # command name -> the module that registers it, in the order ``foon --help`` lists them
 COMMANDS: dict[str, str] = {
@@ -97,9 +101,10 @@ def main(argv: list[str] | None = None) -> int:
 
 def entry() -> NoReturn:
     """The ``foon`` command and ``python -m foon_cli``: :func:`main`, then the exit (see
-    :data:`QUICK_EXIT`)."""
+    :data:`QUICK_EXIT` and :data:`QUICK_EXIT_ON_ERROR`)."""
     code = main()
-    if _command_of(sys.argv[1:]) in QUICK_EXIT:
+    command = _command_of(sys.argv[1:])
+    if command in QUICK_EXIT or (code == 2 and command in QUICK_EXIT_ON_ERROR):
         try:
             sys.stdout.flush()
             sys.stderr.flush()

@@ -30,6 +30,7 @@ task tree, log lines, camera frames and the run header/summary are logged as the
 
 from __future__ import annotations
 
+import errno
 import re
 import uuid
 from datetime import timedelta
@@ -132,6 +133,9 @@ def default_blueprint(*, camera: bool = False) -> rrb.Blueprint:
         rrb.BlueprintPanel(state="collapsed"),
         collapse_panels=False,
     )
+
+
+FLUSH_TIMEOUT_S = 10.0  # a flush of one FU's rows takes milliseconds; far longer: the writer died
 
 
 def deterministic_batcher() -> rr.ChunkBatcherConfig:
@@ -330,7 +334,7 @@ class RerunSink(Recorder):
         )
         self.rec.log(L.ENTITY_TIMING_BARS, bars)
         self._send_buffered()
-        self.rec.flush()  # the FU is in the file: a killed run keeps every finished FU
+        self.flush_bounded()  # the FU is in the file: a killed run keeps every finished FU
 
     def on_state_transition(self, ev: StateTransition) -> None:
         before = describe(ev.before) if ev.before else "∅"
@@ -451,6 +455,22 @@ class RerunSink(Recorder):
                 f"run {ev.status}: {ev.reason}", level="INFO" if ev.status == "succeeded" else "ERROR"
             ),
         )
+
+    def flush_bounded(self) -> None:
+        """Flush, waiting at most :data:`FLUSH_TIMEOUT_S`. When rerun-sdk's file writer dies (a full
+        disk, a file-size limit) its flush either raises ("File-writer …") or, now and then, waits
+        for ever; the wait becomes an ``OSError``, a write error like the other, and rerun-sdk's
+        flush at exit is called off (it would wait for ever too)."""
+        try:
+            self.rec.flush(timeout_sec=FLUSH_TIMEOUT_S)
+        except RuntimeError as e:
+            # the writer is dead: rerun-sdk's own flush at interpreter exit would wait for it for ever
+            rr.unregister_shutdown()
+            self._closed = True  # and so would a flush in close()
+            if "File-writer" in str(e):
+                raise
+            why = f"the .rrd writer stopped taking data: disk full or file too large? ({e})"
+            raise OSError(errno.EIO, why) from e
 
     def close(self) -> None:
         """Send the buffered columns, flush and disconnect: writes the footer, after which
