@@ -62,8 +62,12 @@ def summary(runs: list[dict[str, float]]) -> dict[str, float]:
     return out
 
 
-def foon_cmd(*args: str) -> list[str]:
-    return [sys.executable, "-m", "foon_cli", *args]
+def retrieve_cmd(d: Path, foon: str, kitchen: str, goals: str, motions: str, utensils: str) -> list[str]:
+    """``foon retrieve`` of the files in ``d``: h1, classic, ``--format json`` (its last two words)."""
+    files = ["--kitchen", kitchen, "--goals", goals, "--motions", motions, "--utensils", utensils]
+    args = [str(d / a) if i % 2 else a for i, a in enumerate(files)]
+    return [sys.executable, "-m", "foon_cli", "retrieve", str(d / foon), *args,
+            "--method", "h1", "--semantics", "classic", "--format", "json"]  # fmt: skip
 
 
 def bench_course(repeats: int) -> dict[str, Any] | None:
@@ -71,24 +75,7 @@ def bench_course(repeats: int) -> dict[str, Any] | None:
     if not (data / "FOON.txt").is_file():
         print(f"course data not found under {data}: skipped", file=sys.stderr)
         return None
-    cmd = foon_cmd(
-        "retrieve",
-        str(data / "FOON.txt"),
-        "--kitchen",
-        str(data / "kitchen.json"),
-        "--goals",
-        str(data / "goal_nodes.json"),
-        "--motions",
-        str(data / "motion.txt"),
-        "--utensils",
-        str(data / "utensils.txt"),
-        "--method",
-        "h1",
-        "--semantics",
-        "classic",
-        "--format",
-        "json",
-    )
+    cmd = retrieve_cmd(data, "FOON.txt", "kitchen.json", "goal_nodes.json", "motion.txt", "utensils.txt")
     plain = [sys.executable, str(REPO / "benchmarks" / "plain_retrieve.py"), str(data)]
     same_trees(cmd, plain)  # also warms the file cache and the bytecode
     cmds = {"retrieve_25_goals": cmd, "plain_script": plain, "python_floor": [sys.executable, "-c", "pass"]}
@@ -120,24 +107,7 @@ def bench_large(n: int) -> dict[str, Any]:
         (d / "motions.txt").write_text("".join(f"{m}\t{r}\n" for m, r in motion_rates().items()))
         (d / "utensils.txt").write_text("".join(f"{u}\n" for u in utensils()))
         del text
-        cmd = foon_cmd(
-            "retrieve",
-            str(d / "foon.txt"),
-            "--kitchen",
-            str(d / "kitchen.json"),
-            "--goals",
-            str(d / "goal.json"),
-            "--motions",
-            str(d / "motions.txt"),
-            "--utensils",
-            str(d / "utensils.txt"),
-            "--method",
-            "h1",
-            "--semantics",
-            "classic",
-            "--format",
-            "json",
-        )
+        cmd = retrieve_cmd(d, "foon.txt", "kitchen.json", "goal.json", "motions.txt", "utensils.txt")
         return {"units": n, **child(cmd)}
 
 
