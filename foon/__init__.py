@@ -12,6 +12,7 @@ Execution, recording and the offline tools are in the separate package :mod:`exe
 
 from foon.errors import Diagnostic, FoonError
 from foon.model import FoonObject, FunctionalUnit, Motion, State
+from foon.parser import ReadProgress
 from foon.problem import Problem, check, load, load_problem, retrieve
 from foon.retrieval import METHODS, OBJECTIVES, SEMANTICS
 from foon.tasktree import CheckResult, InputDigest, TaskTree
@@ -32,6 +33,7 @@ __all__ = [
     "InputDigest",
     "Motion",
     "Problem",
+    "ReadProgress",
     "State",
     "TaskTree",
     "__version__",

@@ -9,7 +9,7 @@ from pathlib import Path
 from foon.errors import Diagnostic, FoonError
 from foon.examples import FOON
 from foon.gc_pause import paused_gc
-from foon.parser import ParseResult, parse_file, read_bytes
+from foon.parser import ParseResult, ReadProgress, parse_file, read_bytes
 from foon.universal import Foon
 
 
@@ -24,30 +24,35 @@ def default_paths() -> tuple[Path, ...]:
     return (FOON,)
 
 
-def parse_all(paths: Sequence[str | Path] = (), strict: bool = False) -> tuple[ParseResult, ...]:
+def parse_all(
+    paths: Sequence[str | Path] = (), strict: bool = False, progress: ReadProgress | None = None
+) -> tuple[ParseResult, ...]:
     """Parse each file in order (the bundled example when ``paths`` is empty).
 
     ``strict``: raise :class:`FoonError` on the first diagnostic (in file order, then line order).
+    ``progress``: told after each chunk of each file (see :data:`foon.parser.ReadProgress`).
     """
     if isinstance(paths, (str, Path)):  # one path given bare
         paths = (paths,)
     results = []
     for p in paths or default_paths():
-        res = parse_file(p)
+        res = parse_file(p, progress)
         if strict and res.diagnostics:
             raise FoonError.from_diagnostic(res.diagnostics[0])
         results.append(res)
     return tuple(results)
 
 
-def load_foon(paths: Sequence[str | Path] = (), strict: bool = False) -> Foon:
+def load_foon(
+    paths: Sequence[str | Path] = (), strict: bool = False, progress: ReadProgress | None = None
+) -> Foon:
     """Parse and merge FOON files in order into one universal FOON (duplicates removed).
 
     With no paths, the bundled example (:data:`foon.examples.FOON`). Every diagnostic of every
     file is kept on the result; ``strict`` turns the first into a :class:`FoonError`.
     """
     with paused_gc():
-        return merge_results(parse_all(paths, strict))
+        return merge_results(parse_all(paths, strict, progress))
 
 
 def merge_results(results: Sequence[ParseResult]) -> Foon:

@@ -33,7 +33,7 @@ from __future__ import annotations
 import os
 import re
 import stat
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -82,6 +82,11 @@ _BROKEN = Motion("?")
 # A named tuple made by ``tuple.__new__`` directly: its generated ``__new__`` is a Python-level
 # call, 4% of the parse of a large synthetic FOON (py-spy)
 _new = tuple.__new__
+
+
+# Told, after each chunk of a file's text is read: (file name, characters read, characters in all).
+# A 1M-unit FOON takes seconds to read; the CLI shows a progress bar with it.
+ReadProgress = Callable[[str, int, int], None]
 
 
 @dataclass(frozen=True, slots=True)
@@ -274,12 +279,12 @@ class Parser:
         return bad
 
     # -- whole text ---------------------------------------------------------------------------
-    def text(self, text: str, chunk: int = _CHUNK) -> None:
+    def text(self, text: str, chunk: int = _CHUNK, progress: ReadProgress | None = None) -> None:
         """Read a whole text, ``chunk`` characters at a time (cut at ``//`` separator lines).
 
         Cutting at a separator line changes nothing for either reader (a unit never spans it), and
         it keeps only one chunk's parts alive at a time instead of a copy of the whole text split
-        into a million strings.
+        into a million strings. ``progress`` is told after each chunk.
         """
         if "\r" in text:
             text = text.replace("\r\n", "\n").replace("\r", "\n")
@@ -295,6 +300,8 @@ class Parser:
             # starts with the newline that ends its separator line
             piece = "\n" + text[:stop] if start == 0 else text[start:stop]
             self.chunk(piece, base)
+            if progress is not None:
+                progress(self.path, stop, end)
             if cut < 0:
                 return
             base += piece.count("\n") + 1  # the chunk's lines and the separator line
@@ -456,11 +463,11 @@ class Parser:
         finish_unit()
 
 
-def parse_text(text: str, path: str = "<string>") -> ParseResult:
+def parse_text(text: str, path: str = "<string>", progress: ReadProgress | None = None) -> ParseResult:
     """Parse FOON text. Never raises for bad content: every defect is a diagnostic."""
     p = Parser(path)
     with paused_gc():
-        p.text(text)
+        p.text(text, progress=progress)
     diags = sorted(p.diags, key=lambda d: d.line)
     return ParseResult(path, tuple(p.units), tuple(diags), _DIALECTS[p.level])
 
@@ -543,9 +550,11 @@ def _nonempty(res: ParseResult) -> ParseResult:
     return res
 
 
-def parse_file(path: str | Path) -> ParseResult:
-    """Parse one FOON file. ``FoonError`` for a directory, a missing/unreadable or empty file, binary data."""
+def parse_file(path: str | Path, progress: ReadProgress | None = None) -> ParseResult:
+    """Parse one FOON file. ``FoonError`` for a directory, a missing/unreadable or empty file, binary data.
+
+    ``progress``: told after each chunk of the text (see :data:`ReadProgress`)."""
 
     name = display_path(path)
     # the file's bytes are freed once decoded (a large file is not held twice while parsing)
-    return _nonempty(parse_text(decode_text(read_bytes(path), name), name))
+    return _nonempty(parse_text(decode_text(read_bytes(path), name), name, progress))

@@ -30,6 +30,7 @@ from foon.gc_pause import paused_gc
 from foon.goals import Goal, resolve_goal
 from foon.loading import load_foon
 from foon.model import FoonObject
+from foon.parser import ReadProgress
 from foon.retrieval import Planner
 from foon.tasktree import CheckResult, InputDigest, TaskTree, check_units
 from foon.universal import Foon
@@ -123,13 +124,14 @@ class Problem:
         return other
 
 
-def load(files: Paths = (), *, strict: bool = False) -> Foon:
+def load(files: Paths = (), *, strict: bool = False, progress: ReadProgress | None = None) -> Foon:
     """Parse and merge FOON files into one universal FOON (the bundled example when none are given).
 
     ``strict``: the first diagnostic (a line the parser dropped or repaired) raises :class:`FoonError`.
+    ``progress(file, characters read, characters in all)`` is called as each file is read.
     """
 
-    return load_foon(list(_paths(files)), strict=strict)
+    return load_foon(list(_paths(files)), strict=strict, progress=progress)
 
 
 def load_problem(
@@ -142,11 +144,14 @@ def load_problem(
     utensils: str | Path | None = None,
     strict: bool = False,
     supply: str = "stock",
+    progress: ReadProgress | None = None,
 ) -> Problem:
     """Load and digest the inputs and select the goal.
 
     ``supply``: ``"stock"`` (kitchen objects are never used up, unless the kitchen file gives an
     entry a ``"count"``) or ``"once"`` (every kitchen object has a count of 1).
+    ``progress(file, characters read, characters in all)`` is called as each FOON file is read
+    (seconds for a million units).
 
     ``goal`` is a label, a full object or JSON (:func:`foon.goals.resolve_goal`; labels are looked up
     in the goals file first), or a :class:`FoonObject`; without one, the first goal of the goals file
@@ -161,7 +166,7 @@ def load_problem(
     # collector counts few long-lived objects, so the kitchen's (90k objects at 1M synthetic
     # units) set off full collections, six of them, 2.1 s (see foon.gc_pause)
     with paused_gc():
-        universal = load(inp.files, strict=strict)
+        universal = load(inp.files, strict=strict, progress=progress)
         known = load_goals(inp.goals) if inp.goals else ()
         if isinstance(goal, FoonObject):
             target = goal

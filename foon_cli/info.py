@@ -11,6 +11,7 @@ from foon.errors import FoonError
 from foon.gc_pause import paused_gc
 from foon.loading import default_paths, merge_results, parse_all
 from foon_cli.common import bounded_int, print_json
+from foon_cli.reading import read_progress
 from foon_cli.show import console, err_console, escape
 
 
@@ -34,8 +35,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
 
 def summary(files: list[str], strict: bool, top: int = 10) -> dict[str, Any]:
     """The facts ``foon info`` prints, as JSON-ready data."""
-    with paused_gc():
-        results = parse_all(files, strict=strict)
+    with read_progress(files) as progress, paused_gc():
+        results = parse_all(files, strict=strict, progress=progress)
         foon = merge_results(results)
     stats = foon.stats()
     paths = [str(p) for p in (files or default_paths())]

@@ -28,6 +28,7 @@ from executor.success import MODES
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
 from foon_cli.common import add_retry_options, bounded_int, print_json
+from foon_cli.reading import read_progress
 from foon_cli.show import console
 
 DEFAULT_ROOT = Path("recordings") / "runs"
@@ -121,15 +122,17 @@ def print_result(r: RunResult, console: Any) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    problem = foon.load_problem(
-        args.files,
-        goal=args.goal,
-        goals=args.goals,
-        kitchen=args.kitchen,
-        motions=args.motions,
-        utensils=args.utensils,
-        supply=args.supply,
-    )
+    with read_progress(args.files) as progress:
+        problem = foon.load_problem(
+            args.files,
+            goal=args.goal,
+            goals=args.goals,
+            kitchen=args.kitchen,
+            motions=args.motions,
+            utensils=args.utensils,
+            supply=args.supply,
+            progress=progress,
+        )
     config = run_config(args)
     tree = foon.retrieve(problem, args.method, args.semantics)
 

@@ -1,0 +1,66 @@
+"""A progress bar on stderr while large FOON files are read.
+
+A FOON of a million units takes seconds to read. When the FOON files add up to at least
+:data:`LARGE_BYTES` and stderr is a terminal, the commands that load them show which file is
+being read and how far along it is; the bar is removed once reading is done. Otherwise (small
+files, output to a pipe or a file, ``--json`` consumers) nothing is printed and rich is not
+imported for it.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+from foon.parser import ReadProgress
+
+LARGE_BYTES = 16 << 20  # about 100k units of the course's format
+
+
+def total_bytes(files: Sequence[str | os.PathLike[str]]) -> int:
+    """The files' sizes added up (a file that cannot be read counts 0: the loader reports it)."""
+    total = 0
+    for f in files:
+        try:
+            total += os.stat(f).st_size
+        except (OSError, ValueError):
+            continue
+    return total
+
+
+@contextmanager
+def read_progress(
+    files: Sequence[str | os.PathLike[str]], console: Any = None, threshold: int = LARGE_BYTES
+) -> Iterator[ReadProgress | None]:
+    """A :data:`~foon.parser.ReadProgress` that draws the bar on ``console`` (default: the CLI's
+    stderr console), or None when there is nothing worth showing or no terminal to show it on."""
+    if not files or total_bytes(files) < threshold:
+        yield None
+        return
+    from rich.progress import BarColumn, Progress, TaskID, TextColumn, TimeRemainingColumn
+
+    from foon_cli.show import err_console, escape
+
+    out = err_console if console is None else console
+    if not out.is_terminal:
+        yield None
+        return
+    tasks: dict[str, TaskID] = {}
+    with Progress(
+        TextColumn("reading {task.description}"),
+        BarColumn(),
+        TextColumn("{task.percentage:>3.0f}%"),
+        TimeRemainingColumn(),
+        console=out,
+        transient=True,
+    ) as bar:
+
+        def update(name: str, done: int, total: int) -> None:
+            task = tasks.get(name)
+            if task is None:
+                task = tasks[name] = bar.add_task(escape(name), total=total)
+            bar.update(task, completed=done)
+
+        yield update

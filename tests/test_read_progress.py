@@ -1,0 +1,77 @@
+"""Progress while FOON files are read: the parser tells after each chunk; the CLI draws a bar only
+for large files on a terminal."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+from rich.console import Console
+
+import foon
+from foon.examples import FOON
+from foon.parser import Parser, parse_text
+from foon_cli.reading import read_progress
+
+UNIT = "O\tbowl\nS\tempty\nO\tegg\nS\twhole\nM\tcrack\nO\tbowl\nS\tcontains\t{egg}\n//\n"
+
+
+def test_parser_tells_after_each_chunk_up_to_the_whole_text() -> None:
+    text = UNIT * 200
+    seen: list[tuple[str, int, int]] = []
+    p = Parser("f.txt")
+    p.text(text, chunk=500, progress=lambda *a: seen.append(a))
+    assert len(seen) > 5  # many chunks
+    assert all(name == "f.txt" for name, _, _ in seen)
+    done = [d for _, d, _ in seen]
+    assert done == sorted(done) and len(set(done)) == len(done)
+    total = seen[-1][2]
+    assert done[-1] == total == len(text.rstrip("\n"))
+    assert len(p.units) == 200  # the progress changes nothing read
+
+
+def test_progress_leaves_the_result_unchanged() -> None:
+    text = FOON.read_text()
+    calls: list[int] = []
+    with_bar = parse_text(text, "x", progress=lambda _n, d, _t: calls.append(d))
+    assert calls and with_bar == parse_text(text, "x")
+
+
+def test_load_problem_passes_progress_for_every_foon_file(tmp_path: Path) -> None:
+    a = tmp_path / "a.txt"
+    a.write_text(UNIT)
+    names: list[str] = []
+    kitchen = FOON.with_name("kitchen.json")
+    foon.load_problem([FOON, a], kitchen=kitchen, progress=lambda n, *_: names.append(n))
+    assert {Path(n).name for n in names} == {"kitchen_foon.txt", "a.txt"}
+
+
+def _terminal() -> tuple[Console, io.StringIO]:
+    buf = io.StringIO()
+    return Console(file=buf, force_terminal=True, width=100), buf
+
+
+def test_no_bar_for_small_files_or_without_a_terminal(tmp_path: Path) -> None:
+    term, buf = _terminal()
+    with read_progress([FOON], console=term) as progress:  # far below the threshold
+        assert progress is None
+    pipe = Console(file=io.StringIO(), force_terminal=False)
+    with read_progress([FOON], console=pipe, threshold=0) as progress:
+        assert progress is None
+    with read_progress([], console=term, threshold=0) as progress:  # the bundled example
+        assert progress is None
+    with read_progress([tmp_path / "missing.txt"], console=term, threshold=1) as progress:
+        assert progress is None  # unreadable files count 0; the loader reports them
+    assert buf.getvalue() == ""
+
+
+def test_bar_names_the_file_escaped_and_goes_away(tmp_path: Path) -> None:
+    odd = tmp_path / "[bold]big.txt"
+    odd.write_text(UNIT * 50)
+    term, buf = _terminal()
+    with read_progress([odd], console=term, threshold=0) as progress:
+        assert progress is not None
+        foon.load([odd], progress=progress)
+    out = buf.getvalue()
+    assert "reading" in out and "[bold]big.txt" in out  # markup in a name is shown, not applied
+    assert "100%" in out
