@@ -30,10 +30,13 @@ Unambiguous variants are normalised silently: ``assumed``/``Assume`` → ``Assum
 
 from __future__ import annotations
 
+import hashlib
 import os
 import re
 import stat
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -498,6 +501,22 @@ def decode_text(data: bytes, name: str) -> str:
 
 
 MAX_INPUT_BYTES = 512 << 20  # an input file larger than this is refused (the course FOON: ~1 MB)
+_read_digests: ContextVar[dict[str, str] | None] = ContextVar("foon_read_digests", default=None)
+
+
+@contextmanager
+def digests_of_reads() -> Iterator[dict[str, str]]:
+    """Within it, :func:`read_bytes` records the SHA-256 of the bytes it read, by ``os.fspath(path)``.
+
+    The digests a problem records are then those of the bytes that were parsed, not of a second
+    read (which could see a file changed or replaced in between, and doubled the reading of a
+    large FOON)."""
+    memo: dict[str, str] = {}
+    token = _read_digests.set(memo)
+    try:
+        yield memo
+    finally:
+        _read_digests.reset(token)
 
 
 def read_bytes(path: str | Path, limit: int = MAX_INPUT_BYTES) -> bytes:
@@ -531,6 +550,9 @@ def read_bytes(path: str | Path, limit: int = MAX_INPUT_BYTES) -> bytes:
             os.close(fd)
     if len(data) > limit:
         raise FoonError(f"file is over the {limit >> 20} MiB limit", name)
+    memo = _read_digests.get()
+    if memo is not None:
+        memo[os.fspath(path)] = hashlib.sha256(data).hexdigest()
     return data
 
 

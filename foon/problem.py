@@ -17,6 +17,7 @@ is looked up in the goals file first.
 from __future__ import annotations
 
 import dataclasses
+import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -30,7 +31,7 @@ from foon.gc_pause import paused_gc
 from foon.goals import Goal, resolve_goal
 from foon.loading import load_foon
 from foon.model import FoonObject
-from foon.parser import ReadProgress
+from foon.parser import ReadProgress, digests_of_reads
 from foon.retrieval import Planner
 from foon.tasktree import CheckResult, InputDigest, TaskTree, check_units
 from foon.universal import Foon
@@ -49,8 +50,11 @@ class Inputs:
     utensils: Path | None
     goals: Path | None
 
-    def digests(self) -> tuple[InputDigest, ...]:
-        out = [InputDigest.of("foon", f) for f in self.files]
+    def digests(self, read: Mapping[str, str] | None = None) -> tuple[InputDigest, ...]:
+        """Each input's digest; ``read``: the digests of the bytes already read, by
+        ``os.fspath(path)`` (:func:`foon.parser.digests_of_reads`); a file not in it is read."""
+        got = read or {}
+        out = [InputDigest.of("foon", f, got.get(os.fspath(f))) for f in self.files]
         for role, path in (
             ("kitchen", self.kitchen),
             ("motions", self.motions),
@@ -58,7 +62,7 @@ class Inputs:
             ("goals", self.goals),
         ):
             if path is not None:
-                out.append(InputDigest.of(role, path))
+                out.append(InputDigest.of(role, path, got.get(os.fspath(path))))
         return tuple(out)
 
 
@@ -164,8 +168,9 @@ def load_problem(
     inp = resolve_inputs(paths, kitchen=kitchen, motions=motions, utensils=utensils, goals=goals)
     # the kitchen and goals are read in the FOON's pause: right after a large FOON's pause the
     # collector counts few long-lived objects, so the kitchen's (90k objects at 1M synthetic
-    # units) set off full collections, six of them, 2.1 s (see foon.gc_pause)
-    with paused_gc():
+    # units) set off full collections, six of them, 2.1 s (see foon.gc_pause). The digests recorded
+    # are of the bytes read here.
+    with digests_of_reads() as read, paused_gc():
         universal = load(inp.files, strict=strict, progress=progress)
         known = load_goals(inp.goals) if inp.goals else ()
         if isinstance(goal, FoonObject):
@@ -181,14 +186,16 @@ def load_problem(
         stock = load_kitchen_stock(inp.kitchen)
         if supply == "once":
             stock = stock.supply_once()
+        rates = load_motion_table(inp.motions) if inp.motions else None
+        utensil_labels = load_utensils(inp.utensils) if inp.utensils else frozenset()
     return Problem(
         foon=universal,
         goal=target,
         kitchen=stock.objects,
         counts=stock.counts,
-        motions=load_motion_table(inp.motions) if inp.motions else None,
-        utensils=load_utensils(inp.utensils) if inp.utensils else frozenset(),
-        inputs=inp.digests(),
+        motions=rates,
+        utensils=utensil_labels,
+        inputs=inp.digests(read),
         goals=known,
     )
 

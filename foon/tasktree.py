@@ -39,11 +39,13 @@ class InputDigest:
     sha256: str
 
     @classmethod
-    def of(cls, role: str, path: str | Path) -> InputDigest:
-        """Digest of ``path``. A bundled-example file is recorded as ``foon/examples/<name>``, so
-        that trees and recordings of the example are the same bytes in every checkout."""
-
-        return cls(role, display_path(path), hashlib.sha256(Path(path).read_bytes()).hexdigest())
+    def of(cls, role: str, path: str | Path, sha256: str | None = None) -> InputDigest:
+        """Digest of ``path`` (``sha256``: of the bytes already read from it; without it the file
+        is read). A bundled-example file is recorded as ``foon/examples/<name>``, so that trees
+        and recordings of the example are the same bytes in every checkout."""
+        if sha256 is None:
+            sha256 = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+        return cls(role, display_path(path), sha256)
 
     def to_dict(self) -> dict[str, str]:
         return {"role": self.role, "path": self.path, "sha256": self.sha256}

@@ -3,6 +3,7 @@ for large files on a terminal."""
 
 from __future__ import annotations
 
+import hashlib
 import io
 from pathlib import Path
 
@@ -75,3 +76,22 @@ def test_bar_names_the_file_escaped_and_goes_away(tmp_path: Path) -> None:
     out = buf.getvalue()
     assert "reading" in out and "[bold]big.txt" in out  # markup in a name is shown, not applied
     assert "100%" in out
+
+
+def test_recorded_digests_are_of_the_bytes_parsed(tmp_path: Path) -> None:
+    """A FOON file rewritten while it is being read (here from the progress callback, after its
+    text was read) does not change what the problem records: the digest is of the parsed bytes."""
+    f = tmp_path / "foon.txt"
+    f.write_text(UNIT)
+    kitchen = tmp_path / "kitchen.json"
+    kitchen.write_text('[{"label": "bowl", "states": ["empty"]}, {"label": "egg", "states": ["whole"]}]')
+    original = hashlib.sha256(f.read_bytes()).hexdigest()
+
+    def rewrite(*_: object) -> None:
+        f.write_text(UNIT.replace("crack", "whisk"))
+
+    p = foon.load_problem([f], kitchen=kitchen, goal="bowl", progress=rewrite)
+    assert [u.motion.name for u in p.foon.units] == ["crack"]
+    digests = {d.role: d.sha256 for d in p.inputs}
+    assert digests["foon"] == original != hashlib.sha256(f.read_bytes()).hexdigest()
+    assert digests["kitchen"] == hashlib.sha256(kitchen.read_bytes()).hexdigest()
