@@ -11,6 +11,7 @@ RSS" is this process's peak resident memory so far, in MB.
     python benchmarks/bench_parse.py                  # course FOON + 10k, 100k, 1M units
     python benchmarks/bench_parse.py --sizes 10000 100000 --json
     python benchmarks/bench_parse.py --floor          # where the course FOON's load time goes
+    python benchmarks/bench_parse.py --floor --sizes 1000000 --repeats 1   # the same at 1M units
 """
 
 from __future__ import annotations
@@ -135,9 +136,25 @@ def floor(path: Path, repeats: int) -> list[tuple[str, float]]:
     ]
 
 
+def synthetic(n: int, seed: int, tmp: Path) -> Path:
+    """A synthetic FOON of ``n`` units in ``tmp``, made in a child process (see the docstring)."""
+    out = tmp / str(n)
+    cmd = [sys.executable, str(SYNTH), str(n), "--seed", str(seed), "--out", str(out)]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return out / "foon.txt"
+
+
+def print_floor(rows: list[tuple[str, float]]) -> int:
+    for what, ms in rows:
+        print(f"{what:<60} {ms:8.1f} ms (best CPU time)")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--sizes", type=int, nargs="*", default=[10_000, 100_000, 1_000_000])
+    p.add_argument(
+        "--sizes", type=int, nargs="*", help="synthetic sizes (default 10k 100k 1M; with --floor: one size)"
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--repeats", type=int, default=0, help="runs per case (default: by size)")
     p.add_argument("--json", action="store_true")
@@ -146,9 +163,12 @@ def main(argv: list[str] | None = None) -> int:
 
     course = DATA_DIR / "course" / "FOON.txt"
     if args.floor:
-        for what, ms in floor(course, args.repeats or 31):
-            print(f"{what:<60} {ms:8.1f} ms (best CPU time)")
-        return 0
+        if not args.sizes:
+            return print_floor(floor(course, args.repeats or 31))
+        with tempfile.TemporaryDirectory() as tmp:
+            path = synthetic(args.sizes[0], args.seed, Path(tmp))
+            return print_floor(floor(path, args.repeats or default_repeats(args.sizes[0])))
+    args.sizes = [10_000, 100_000, 1_000_000] if args.sizes is None else args.sizes
 
     rows: list[dict[str, Any]] = []
     if course.is_file():
@@ -157,13 +177,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"(course FOON not found at {course}; set FOON_DATA_DIR)", file=sys.stderr)
     with tempfile.TemporaryDirectory() as tmp:
         for n in args.sizes:
-            out = Path(tmp) / str(n)
-            subprocess.run(
-                [sys.executable, str(SYNTH), str(n), "--seed", str(args.seed), "--out", str(out)],
-                check=True,
-                stdout=subprocess.DEVNULL,
-            )
-            path = out / "foon.txt"
+            path = synthetic(n, args.seed, Path(tmp))
             rows.append({"case": f"synthetic {n:,}", **time_load(path, args.repeats or default_repeats(n))})
             path.unlink()
 
