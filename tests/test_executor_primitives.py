@@ -381,3 +381,54 @@ def test_a_held_vessel_never_sleeps() -> None:
     assert scene.data.body_awake[carton.body]
     drv.release()
     assert scene.model.tree_sleep_policy[tree] != mujoco.mjtSleepPolicy.mjSLEEP_NEVER
+
+
+def test_pieces_put_on_a_crowded_board_have_landed() -> None:
+    """Pieces carried onto a board that already holds things come to rest on them; they are on the
+    board, as a whole object resting on them would be (the pieces' count once used a fixed 3 cm
+    above the board: 0/3 bacon pieces "landed" on a course board that held other food)."""
+    held = ("bread", "toast", "bun", "burger")
+    board = obj("cutting board", ingredients=held)
+    cut = unit([obj("bacon", "whole"), obj("knife")], "chop", [obj("bacon", "chopped"), obj("knife")])
+    place = unit(
+        [obj("bacon", "chopped"), board],
+        "pick-and-place",
+        [
+            obj("bacon", "chopped", container="cutting board"),
+            obj("cutting board", ingredients=("bacon", *held)),
+        ],
+    )
+    kitchen = [obj(x, "sliced", container="cutting board") for x in held] + [board]
+    labels = ["bacon", "knife", "cutting board", *held]
+    scene = build_scene([cut, place], kitchen, labels=labels, cut_labels=["bacon"])
+    drv = Driver(scene)
+    assert run_primitive(drv, P.resolve_roles(cut, scene)).ok
+    check = run_primitive(drv, P.resolve_roles(place, scene))
+    assert check.ok, check.why
+    on_top = [
+        b
+        for b in scene.objects["bacon"].particles
+        if drv.local(scene.objects["cutting board"], drv.d.xpos[b])[2] > 0.06
+    ]
+    assert on_top  # the case this is about: some pieces rest on the food, not on the board
+
+
+def test_mixing_solids_on_a_board_keeps_them_on_it() -> None:
+    """Solids stirred on a board stay on it with their whole height above it; the share kept in
+    the vessel is judged as :func:`contents` chose them (once: "100% knocked out" of a board whose
+    food had not moved off it)."""
+    held = ("packet", "packet 2")  # their centres rest 3-4 cm above the board's
+    board = obj("cutting board", ingredients=held)
+    mix = unit(
+        [board, *(obj(x, container="cutting board") for x in held)],
+        "mix",
+        [obj("cutting board", "mixed", ingredients=held)],
+    )
+    kitchen = [obj(x, container="cutting board") for x in held] + [board]
+    scene = build_scene([mix], kitchen, labels=["cutting board", *held])
+    drv = Driver(scene)
+    check = run_primitive(drv, P.resolve_roles(mix, scene))
+    assert check.ok, check.why
+    assert all(
+        drv.outside_by(scene.objects["cutting board"], drv.d.xpos[scene.objects[x].body]) == 0 for x in held
+    )

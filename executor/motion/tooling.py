@@ -137,7 +137,12 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
     """Circle the tool (else the finger) through ``vessel``'s contents, aimed at ``aim``; succeeds when
     the tool touched the contents and they moved (mean displacement ≥ :data:`MIX_MOVE`)."""
     sc = drv.scene
-    bodies = [so.body for so in contents(drv, vessel)] + contents_particles(drv, vessel)
+    solids = contents(drv, vessel)
+    particles = contents_particles(drv, vessel)
+    bodies = [so.body for so in solids] + particles
+    # how far above the vessel's top each may lie and still be in it: what :func:`contents` and
+    # :func:`contents_particles` counted (a solid rests on a board with its whole height above it)
+    margins = [2 * so.spec.size[2] + 0.01 for so in solids] + [0.02] * len(particles)
     if not bodies:
         return fail(f"{vessel.label} holds nothing to mix", "mean displacement (m)")
     start_pos = drv.d.xpos[bodies].copy()
@@ -201,7 +206,9 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
         drv.move_to(drv.pos, (1, 0, 0, 0))
         drv.put_back(tool)
     moved = float(np.linalg.norm(drv.d.xpos[bodies] - start_pos, axis=1).mean())
-    still_in = sum(1 for b in bodies if drv.inside(vessel, drv.d.xpos[b], above=0.02)) / len(bodies)
+    still_in = sum(
+        1 for b, up in zip(bodies, margins, strict=True) if drv.inside(vessel, drv.d.xpos[b], above=up)
+    ) / len(bodies)
     who = tool.label if tool is not None else "finger"
     ok = touched[0] > 0 and moved >= MIX_MOVE and still_in >= 0.5
     if touched[0] == 0:

@@ -77,9 +77,21 @@ def carry_one(
 
 
 def carry_pieces(drv: Driver, matter: SceneObject, target: SceneObject, aim: SceneObject) -> PrimitiveCheck:
-    """Carry the pieces of a cut object one by one into ``target``; succeeds when most landed."""
+    """Carry the pieces of a cut object one by one into ``target``; succeeds when most landed.
+
+    A piece has landed when it lies in the target's footprint no higher than resting on what the
+    target held before (the criterion :func:`carry_one` applies to each piece): pieces put on a
+    board that already carries something rest on it, not on the board."""
+    heap = 0.0
+    if target.body >= 0:
+        rim = float(drv.d.xpos[target.body][2] + target.spec.size[2])
+        heap = max(0.0, contents_top(drv, target) - rim)
     checks = [carry_one(drv, part, target, aim) for part in matter.piece_parts]
-    landed = sum(1 for p in matter.piece_parts if drv.inside(target, drv.d.xpos[p.body], above=0.03))
+    landed = sum(
+        1
+        for p in matter.piece_parts
+        if drv.inside(target, drv.d.xpos[p.body], above=heap + 2 * p.spec.size[2] + 0.01)
+    )
     share = landed / len(matter.piece_parts)
     why = f"{landed}/{len(matter.piece_parts)} pieces of {matter.label} landed in {target.label}"
     bad = next((c for c in checks if not c.ok), None)
