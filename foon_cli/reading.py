@@ -1,4 +1,4 @@
-"""A progress bar on stderr while large FOON files are read.
+"""Loading a command's problem, with a progress bar on stderr while large FOON files are read.
 
 A FOON of a million units takes seconds to read. When the FOON files add up to at least
 :data:`LARGE_BYTES` and stderr is a terminal, the commands that load them show which file is
@@ -9,11 +9,13 @@ imported for it.
 
 from __future__ import annotations
 
+import argparse
 import os
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
+import foon
 from foon.parser import ReadProgress
 
 LARGE_BYTES = 16 << 20  # about 100k units of the course's format
@@ -64,3 +66,18 @@ def read_progress(
             bar.update(task, completed=done)
 
         yield update
+
+
+def load_problem(args: argparse.Namespace, **options: Any) -> foon.Problem:
+    """:func:`foon.load_problem` of the FOON files, kitchen, motions and utensils a command was
+    given (``options``: the rest, such as ``goal``, ``goals``, ``supply``), drawing the bar while
+    the FOON files are read."""
+    with read_progress(args.files) as progress:
+        return foon.load_problem(
+            args.files,
+            kitchen=args.kitchen,
+            motions=args.motions,
+            utensils=args.utensils,
+            progress=progress,
+            **options,
+        )

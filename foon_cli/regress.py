@@ -18,6 +18,7 @@ import foon
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEARCH_METHODS, SEMANTICS
 from foon_cli.common import bounded_int, print_json
+from foon_cli.reading import load_problem
 from foon_cli.show import console
 
 
@@ -61,13 +62,7 @@ def run(args: argparse.Namespace) -> int:
     semantics = _choices(args.semantics, SEMANTICS, "--semantics")
     if args.files and not args.goals:
         raise foon.FoonError("give --goals FILE when FOON files are given")
-    problem = foon.load_problem(
-        args.files,
-        goals=args.goals,
-        kitchen=args.kitchen,
-        motions=args.motions,
-        utensils=args.utensils,
-    )
+    problem = load_problem(args, goals=args.goals)
     rep = executor.regress(
         problem,
         args.baseline,

@@ -28,7 +28,7 @@ from foon.pddl import texts
 from foon.problem import resolve_goals
 from foon.retrieval import METHODS, OBJECTIVES, SEMANTICS
 from foon_cli.common import bounded_int, one_line, print_json
-from foon_cli.reading import read_progress
+from foon_cli.reading import load_problem
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -81,17 +81,7 @@ def run(args: argparse.Namespace) -> int:
     if args.files and not args.goal and not args.goals:
         raise FoonError("give --goal G or --goals FILE when FOON files are given")
     fmt = args.format or (_format_of(args.out) if args.out else None)
-    with read_progress(args.files) as progress:
-        problem = foon.load_problem(
-            args.files,
-            goals=args.goals,
-            kitchen=args.kitchen,
-            motions=args.motions,
-            utensils=args.utensils,
-            strict=args.strict,
-            supply=args.supply,
-            progress=progress,
-        )
+    problem = load_problem(args, goals=args.goals, strict=args.strict, supply=args.supply)
     goals = resolve_goals(problem, args.goal or ())
     if fmt == "pddl":
         return _pddl(problem, goals, args.out)

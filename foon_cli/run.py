@@ -28,7 +28,7 @@ from executor.success import MODES
 from foon.errors import FoonError
 from foon.retrieval import METHODS, SEMANTICS
 from foon_cli.common import add_retry_options, bounded_int, print_json
-from foon_cli.reading import read_progress
+from foon_cli.reading import load_problem
 from foon_cli.show import console
 
 DEFAULT_ROOT = Path("recordings") / "runs"
@@ -122,17 +122,7 @@ def print_result(r: RunResult, console: Any) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    with read_progress(args.files) as progress:
-        problem = foon.load_problem(
-            args.files,
-            goal=args.goal,
-            goals=args.goals,
-            kitchen=args.kitchen,
-            motions=args.motions,
-            utensils=args.utensils,
-            supply=args.supply,
-            progress=progress,
-        )
+    problem = load_problem(args, goal=args.goal, goals=args.goals, supply=args.supply)
     config = run_config(args)
     tree = foon.retrieve(problem, args.method, args.semantics)
 
