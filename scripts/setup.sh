@@ -26,5 +26,9 @@ fi
 PY="${PYTHON:-python3}"
 "$PY" -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "foon needs Python >= 3.11")'
 [ -x .venv/bin/python ] || "$PY" -m venv .venv
-.venv/bin/python -m pip install -q --disable-pip-version-check -e ".[dev]" 2>&1 | grep -v "^WARNING: Location" || true
-.venv/bin/python -c 'import foon, executor, mujoco, rerun, mcap' # fail loudly if the install is broken
+bash scripts/install.sh # pip install -e ".[dev]", retried when the index gives a bad answer
+# fail loudly, in one line (the error's last line), if the install is broken
+if ! err="$(.venv/bin/python -c 'import foon, executor, mujoco, rerun, mcap' 2>&1)"; then
+  echo "setup: the install is broken: ${err##*$'\n'}" >&2
+  exit 1
+fi
