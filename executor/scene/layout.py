@@ -8,7 +8,9 @@
   first uses, else of its first appearance; for a made label, of the output that makes it), when ``X``
   has a body and can hold things: a vessel (container or fixture), or an appliance (it holds things on
   its top: the pot on the stove, the jar on the blender). Appliances and fixtures are never held, a
-  vessel is held by another only if it fits inside it (else it stands beside it), and a holder chain
+  body (a vessel, a piece of food, a utensil) is held by a vessel only if it fits inside it (else it
+  stands beside it: a 5.6 cm bacon in a packet 4.8 cm wide inside would be wedged between its walls
+  and lift the packet with it), and a holder chain
   that would loop (``plate in [napkin]``, ``napkin in [plate]``) is cut where it would close.
 """
 
@@ -100,9 +102,9 @@ def can_hold(holder: KindSpec, child: KindSpec) -> bool:
         return False
     if child.kind == PARTICLE:
         return not holder.flat  # a liquid on a sheet is drawn as a piece
-    if child.kind in (CONTAINER,):
-        return fits_inside(child, holder)
-    return True
+    # a body wider than the vessel's inside would be laid across its walls, pressed into them: wedged
+    # there, it lifts the vessel (and whatever else is wedged in it) when it is picked up
+    return fits_inside(child, holder)
 
 
 def holders(
