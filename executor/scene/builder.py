@@ -318,6 +318,7 @@ def _held_position(
     base = z0 - hs.size[2] + _floor_top(hs)
     if s.kind == PARTICLE:
         return (x0, y0, base + B.particle_radius(hs))
+    base += _particle_layers(plan, h)  # solids start on the liquid or powder the holder holds
     k = fill.get(h, 0)
     fill[h] = k + 1
     ix = (hs.size[0] - (0 if hs.kind == APPLIANCE or hs.flat else hs.wall)) - hx - 0.002
@@ -326,6 +327,22 @@ def _held_position(
     step_y = max(0.0, min(iy, hy * 2.05))
     col, row, layer = (k % 3) - 1, ((k // 3) % 3) - 1, k // 9
     return (x0 + col * step_x, y0 + row * step_y, base + hz + 0.002 + layer * (2 * hz + 0.002))
+
+
+def _particle_layers(plan: _Plan, holder: str) -> float:
+    """Height of the particle layers :func:`particle_grid` lays on ``holder``'s floor at the start
+    (0 when it holds none): solids placed on that floor too would start inside the particles."""
+    hs = plan.specs[holder]
+    n = sum(
+        1
+        for lab in plan.names
+        if plan.holder.get(lab) == holder and plan.specs[lab].kind == PARTICLE and lab not in plan.made
+    )
+    if n == 0 or hs.kind == APPLIANCE or hs.flat:
+        return 0.0
+    r = B.particle_radius(hs)
+    grid = particle_grid(hs, (0.0, 0.0, r), n - 1)  # the last material's grid: the top layer
+    return max(z for _, _, z in grid) + r + 0.001
 
 
 def _add_particles(

@@ -92,6 +92,10 @@ def _i(h: float, rgba: tuple[float, float, float, float]) -> KindSpec:
     return KindSpec(INGREDIENT, (h, h, h), rgba)
 
 
+def _slab(hx: float, hy: float, hz: float, rgba: tuple[float, float, float, float]) -> KindSpec:
+    return KindSpec(INGREDIENT, (hx, hy, hz), rgba)
+
+
 def _p(rgba: tuple[float, float, float, float]) -> KindSpec:
     return KindSpec(PARTICLE, (0.011, 0.011, 0.011), rgba)
 
@@ -192,7 +196,6 @@ TABLE: dict[str, KindSpec] = {
     "aluminium foil": _c(0.12, 0.09, 0.004, STEEL),
     "foil": _c(0.12, 0.09, 0.004, STEEL),
     "saran wrap": _c(0.12, 0.09, 0.004, GLASS),
-    "wrap": _c(0.12, 0.09, 0.004, GLASS),
     "plastic wrap": _c(0.12, 0.09, 0.004, GLASS),
     "aluminium": _c(0.12, 0.09, 0.004, STEEL),
     "wrapper": _c(0.06, 0.06, 0.003, WHITE),
@@ -317,7 +320,16 @@ TABLE: dict[str, KindSpec] = {
     "egg": _i(0.022, (0.97, 0.93, 0.85, 1.0)),
     "butter": _i(0.02, (0.98, 0.92, 0.6, 1.0)),
     "cheese": _i(0.025, (0.98, 0.85, 0.35, 1.0)),
-    "bread": _BREAD,
+    # flat foods are slabs, as they lie in a recipe: a slice of bread (43 of the 70 bread inputs of
+    # the course FOON are sliced), a tortilla, a rack of ribs; what is spread, sprinkled or sprayed
+    # on them lands on their top
+    "bread": _slab(0.05, 0.05, 0.008, (0.85, 0.65, 0.40, 1.0)),
+    "tortilla": _slab(0.07, 0.07, 0.003, (0.93, 0.85, 0.62, 1.0)),
+    "rib": _slab(0.07, 0.04, 0.015, (0.75, 0.35, 0.30, 1.0)),
+    "ribs": _slab(0.07, 0.04, 0.015, (0.75, 0.35, 0.30, 1.0)),
+    # the food: in both data sets a bare "wrap" is a rolled tortilla (plastic wrap is "plastic wrap"
+    # or "saran wrap")
+    "wrap": _slab(0.07, 0.035, 0.02, (0.93, 0.85, 0.62, 1.0)),
     "chicken": _MEAT,
     "beef": _MEAT,
     "pork": _MEAT,

@@ -1,0 +1,142 @@
+"""Bodies start where they fit: flat foods are slabs, a food stands in its holder only if it fits,
+and solids in a vessel start on the liquid or powder it holds, not inside it.
+
+A slice of bread, a tortilla, a rolled wrap and a rack of ribs were drawn as 5-6 cm cubes (and a bare
+"wrap" as plastic wrap), so what a recipe spreads, sprinkles or sprays on them fell off: unperturbed
+course runs failed at "0/4 of the crayfish mixture particles landed in tortilla" (wrap, FU 6) and
+"0/3 of the black pepper particles landed in rib" (rib, FU 4). A rack of ribs "in [packet]" was laid
+into a packet narrower than itself, and pineapple into the lemon juice of its bowl: on the 20
+strict-reachable course goals (h2), 39 body pairs started inside each other by more than 5 mm."""
+
+from __future__ import annotations
+
+import mujoco
+import pytest
+
+import executor
+import foon
+from executor.motion import families as P
+from executor.motion.driver import Driver
+from executor.motion.primitives import run_primitive
+from executor.scene import build_scene
+from executor.scene.kinds import CONTAINER, INGREDIENT, classify
+from executor.scene.layout import holders
+from foon.model import FoonObject, FunctionalUnit, Motion
+
+
+def obj(
+    label: str, *states: str, ingredients: tuple[str, ...] = (), container: str | None = None
+) -> FoonObject:
+    return FoonObject.make(label, states, ingredients, container)
+
+
+@pytest.mark.parametrize("label", ["bread", "tortilla", "rib", "ribs"])
+def test_flat_foods_are_slabs(label: str) -> None:
+    s = classify(label)
+    hx, hy, hz = s.size
+    assert s.kind == INGREDIENT
+    assert hz <= min(hx, hy) / 2, f"{label}: {s.size} is not flat"
+
+
+def test_a_wrap_is_food_and_plastic_wrap_a_sheet() -> None:
+    assert classify("wrap").kind == INGREDIENT  # the rolled tortilla of both data sets
+    for label in ("plastic wrap", "saran wrap"):
+        s = classify(label)
+        assert s.kind == CONTAINER and s.flat
+
+
+def test_a_food_that_does_not_fit_its_holder_stands_beside_it() -> None:
+    names = ["packet", "bowl", "rib", "banana"]
+    specs = {lab: classify(lab) for lab in names}
+    starts = {"rib": obj("rib", "raw", container="packet"), "banana": obj("banana", container="bowl")}
+    held = holders(names, specs, starts, {})
+    assert "rib" not in held  # 14 cm of ribs in a 9 cm packet
+    assert held["banana"] == "bowl"  # what fits is still held
+
+
+def test_ribs_taken_from_their_packet_are_seasoned_in_the_tray() -> None:
+    """The rib run's first steps on the slab: out of the packet (which it no longer overlaps), into
+    the tray on the oven, salt and pepper sprinkled on it. A guard for the new shape: the old cube
+    passed this too; the course run below is the one that failed."""
+    packet = obj("packet", ingredients=("ribs",))
+    raw = obj("rib", "raw", container="packet")
+    rib = obj("rib", "raw", container="baking tray")
+    salted = obj("rib", "raw", ingredients=("salt",), container="baking tray")
+    place = unit(
+        [packet, obj("baking tray", "empty"), raw],
+        "pick-and-place",
+        [obj("baking tray", ingredients=("ribs",)), rib],
+    )
+    oven = unit(
+        [obj("baking tray", ingredients=("ribs",)), obj("oven", "on", "empty")],
+        "put inside",
+        [
+            obj("oven", "on", ingredients=("baking tray",)),
+            obj("baking tray", ingredients=("ribs",), container="oven"),
+        ],
+    )
+    salt = unit(
+        [obj("bowl", ingredients=("salt",)), obj("salt", container="bowl"), rib],
+        "sprinkle",
+        [salted, obj("salt", container="ribs")],
+    )
+    pepper = unit(
+        [obj("bowl 2", ingredients=("black pepper",)), obj("black pepper", container="bowl 2"), salted],
+        "sprinkle",
+        [
+            obj("rib", "raw", ingredients=("black pepper", "salt"), container="baking tray"),
+            obj("black pepper", container="ribs"),
+        ],
+    )
+    kitchen = [
+        packet,
+        raw,
+        obj("baking tray", "empty"),
+        obj("oven", "on", "empty"),
+        obj("salt", container="bowl"),
+    ]
+    kitchen.append(obj("black pepper", container="bowl 2"))
+    labels = ["packet", "rib", "baking tray", "oven", "bowl", "salt", "bowl 2", "black pepper"]
+    scene = build_scene([place, oven, salt, pepper], kitchen, labels=labels)
+    drv = Driver(scene)
+    for u in (place, oven, salt, pepper):
+        check = run_primitive(drv, P.resolve_roles(u, scene))
+        assert check.ok, f"{u.motion.name}: {check.why}"
+
+
+def unit(ins: list[FoonObject], motion: str, outs: list[FoonObject]) -> FunctionalUnit:
+    return FunctionalUnit(tuple(ins), Motion(motion), tuple(outs))
+
+
+def test_solids_start_on_the_particles_of_their_vessel() -> None:
+    """Pineapple and raisins in a bowl of lemon juice: they start resting on it, not inside it."""
+    bowl = obj("bowl", ingredients=("lemon juice", "pineapple", "raisin"))
+    kitchen = [bowl, *(obj(x, container="bowl") for x in ("lemon juice", "pineapple", "raisin"))]
+    mix = unit(kitchen, "mix", [obj("bowl", "mixed", ingredients=("lemon juice", "pineapple", "raisin"))])
+    scene = build_scene([mix], kitchen, labels=["bowl", "lemon juice", "pineapple", "raisin"])
+    m, d = scene.model, scene.data
+    mujoco.mj_forward(m, d)
+    deepest = min((c.dist for c in d.contact[: d.ncon]), default=0.0)
+    assert deepest > -0.002, f"bodies start {-100 * deepest:.1f} cm inside each other"
+    juice_top = max(d.xpos[b][2] for b in scene.objects["lemon juice"].particles)
+    for x in ("pineapple", "raisin"):
+        so = scene.objects[x]
+        assert d.xpos[so.body][2] - so.spec.size[2] > juice_top
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("goal", ["rib"])
+def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str) -> None:
+    """Unperturbed (physics only, no retries), the whole course run succeeds."""
+    problem = foon.load_problem(
+        [course_dir / "FOON.txt"],
+        kitchen=course_dir / "kitchen.json",
+        motions=course_dir / "motion.txt",
+        utensils=course_dir / "utensils.txt",
+        goals=course_dir / "goal_nodes.json",
+        goal=goal,
+    )
+    tree = foon.retrieve(problem, method="h2")
+    cfg = executor.RunConfig(seed=0, success="always", max_retries=0, max_replans=0)
+    result = executor.run(tree, problem, config=cfg)
+    assert result.status == "succeeded", result.reason
