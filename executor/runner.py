@@ -50,6 +50,7 @@ from executor.motion.primitives import run_primitive
 from executor.result import FUResult, RunConfig, RunResult, derive_run_id, versions
 from executor.sampling import PoseSampler
 from executor.scene import appear, build_scene, scene_labels
+from executor.scene.aliases import VesselAliases
 from executor.success import SuccessModel
 from executor.world import World
 from foon.errors import FoonError
@@ -127,6 +128,7 @@ class _Run:
             cut_labels=cut_labels(self.tree.units),
         )
         self.scene = scene
+        self.aliases = VesselAliases(scene.twins)  # which kitchen vessel has a body of its own
         initial = tuple(o.to_dict() for o in self.kitchen)  # the World's state at t = 0
         self.emit(SceneBuilt(scene.bodies, cfg.timestep, scene.model_sha256, scene.unknown_labels, initial))
         self.sampler = PoseSampler(scene, max(1, round(1.0 / (cfg.pose_hz * cfg.timestep))))
@@ -284,7 +286,8 @@ class _Run:
 
     def _fu(self, unit: FunctionalUnit, index: int, revision: int, plan_index: int, world: World) -> bool:
         cfg, drv = self.config, self.drv
-        roles = resolve_roles(unit, self.scene, family_of(unit.motion.name))
+        in_scene = self.aliases.unit(unit)  # the unit on the bodies it takes (events keep ``unit``)
+        roles = resolve_roles(in_scene, self.scene, family_of(unit.motion.name))
         ns0, step0, w0 = drv.sim_ns, drv.step, self.wall()
         self.emit(
             FUStarted(
@@ -379,7 +382,8 @@ class _Run:
                         step=drv.step,
                     )
                 )
-            for o in unit.outputs:  # objects the unit makes appear now
+            self.aliases.advance(unit)
+            for o in in_scene.outputs:  # objects the unit makes appear now
                 appear(self.scene, o.label, o.container)
         outcome = "succeeded" if ok else "failed"
         self.emit(

@@ -19,6 +19,7 @@ from executor.motion import families as P
 from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
+from executor.scene.aliases import VesselAliases
 from executor.scene.kinds import CONTAINER, INGREDIENT, classify
 from executor.scene.layout import holders
 from foon.model import FoonObject, FunctionalUnit, Motion
@@ -125,7 +126,7 @@ def test_solids_start_on_the_particles_of_their_vessel() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("goal", ["rib"])
+@pytest.mark.parametrize("goal", ["wrap", "rib"])
 def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str) -> None:
     """Unperturbed (physics only, no retries), the whole course run succeeds."""
     problem = foon.load_problem(
@@ -140,3 +141,58 @@ def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str) ->
     cfg = executor.RunConfig(seed=0, success="always", max_retries=0, max_replans=0)
     result = executor.run(tree, problem, config=cfg)
     assert result.status == "succeeded", result.reason
+
+
+def test_a_kitchen_bowl_of_pepper_is_not_the_bowl_the_salt_went_into() -> None:
+    """The rib recipe: salt is poured into the empty bowl, and pepper comes in the kitchen's own bowl
+    of pepper. One body for both bowls poured the salt out with the pepper."""
+    ribs = obj("rib", "raw", container="baking tray")
+    kitchen = [
+        obj("bowl", "empty"),
+        obj("bowl", ingredients=("black pepper",)),
+        obj("black pepper", "ground", container="bowl"),
+        obj("shaker", ingredients=("salt",)),
+        obj("salt", container="shaker"),
+        obj("baking tray", ingredients=("ribs",)),
+        ribs,
+    ]
+    pour_salt = unit(
+        [kitchen[3], kitchen[4], kitchen[0]],
+        "pour",
+        [obj("bowl", ingredients=("salt",)), obj("salt", container="bowl")],
+    )
+    pepper = unit(
+        [kitchen[1], kitchen[2], ribs],
+        "sprinkle",
+        [
+            obj("rib", "raw", ingredients=("black pepper",), container="baking tray"),
+            obj("black pepper", container="ribs"),
+        ],
+    )
+    scene = build_scene([pour_salt, pepper], kitchen)
+    assert set(scene.twins) == {"bowl #2"} and scene.twins["bowl #2"] == kitchen[1]
+    assert scene.holders["black pepper"] == "bowl #2"
+    drv = Driver(scene)
+    aliases = VesselAliases(scene.twins)
+    for u in (pour_salt, pepper):
+        check = run_primitive(drv, P.resolve_roles(aliases.unit(u), scene))
+        assert check.ok, f"{u.motion.name}: {check.why}"
+        aliases.advance(u)
+    bowl = scene.objects["bowl"]
+    assert all(drv.inside(bowl, drv.d.xpos[b], above=0.02) for b in scene.objects["salt"].particles)
+
+
+def test_a_unit_on_a_second_vessel_runs_on_its_body_until_it_is_used_up() -> None:
+    mixed = obj("bowl", "mixed", ingredients=("flour", "sugar"))
+    kitchen_bowl = obj("bowl", ingredients=("flour", "sugar"))
+    aliases = VesselAliases({"bowl #2": kitchen_bowl})
+    mix = unit([kitchen_bowl, obj("flour", container="bowl"), obj("whisk")], "mix", [mixed, obj("whisk")])
+    pour = unit([mixed, obj("pan", "empty")], "pour", [obj("pan", ingredients=("flour", "sugar"))])
+    other = unit([obj("bowl", "empty"), obj("egg")], "crack", [obj("bowl", ingredients=("egg",))])
+    m = aliases.unit(mix)
+    assert [o.label for o in m.inputs] == ["bowl #2", "flour", "whisk"]
+    assert m.inputs[1].container == "bowl #2" and m.outputs[0].label == "bowl #2"
+    assert aliases.unit(pour) is pour  # not yet: the mixed bowl is made by the mix
+    aliases.advance(mix)
+    assert aliases.unit(pour).inputs[0].label == "bowl #2"
+    assert aliases.unit(other) is other  # the tree's own bowl keeps its body

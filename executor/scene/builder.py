@@ -43,7 +43,15 @@ from executor.scene.kinds import (
     KindSpec,
     classify,
 )
-from executor.scene.layout import depth_order, first_objects, holders, made_labels, scene_labels
+from executor.scene.layout import (
+    can_hold,
+    depth_order,
+    first_objects,
+    holders,
+    made_labels,
+    scene_labels,
+    separate_vessels,
+)
 from executor.scene.model import Scene, SceneObject, model_digest, set_collision
 from foon.model import FoonObject, FunctionalUnit
 
@@ -70,6 +78,7 @@ class _Plan:
     made: dict[str, FoonObject]
     starts: Mapping[str, FoonObject]
     cut: frozenset[str]  # labels that get pieces
+    twins: dict[str, FoonObject]  # second vessels of a label -> the kitchen object each stands for
 
 
 def build_scene(
@@ -130,6 +139,7 @@ def build_scene(
         holders=dict(plan.holder),
         slots=dict(slots),
         park={model.body(n).id: p for n, p in parking.at.items()},
+        twins=dict(plan.twins),
     )
 
 
@@ -143,14 +153,23 @@ def _plan(
     utensil_set = frozenset(utensils)
     names = list(labels) if labels is not None else scene_labels(units)
     specs = {lab: classify(lab, utensil_set) for lab in names}
-    starts = first_objects(names, kitchen, units)
+    starts = dict(first_objects(names, kitchen, units))
     made = made_labels(names, kitchen, units) if labels is None else {}
     holder = holders(names, specs, starts, made)
+    twins, moved = separate_vessels(names, specs, starts, made, kitchen)
+    for twin, start in twins.items():  # last: the bodies the tree names keep their table slots
+        base = start.label
+        names.append(twin)
+        specs[twin] = specs[base]
+        starts[twin] = start
+    for lab, twin in moved.items():
+        if can_hold(specs[twin], specs[lab]):
+            holder[lab] = twin
     for lab, s in list(specs.items()):
         if s.kind == PARTICLE and lab not in holder:  # a loose liquid/powder: a small piece
             specs[lab] = KindSpec(INGREDIENT, (0.02, 0.02, 0.012), s.rgba, s.rule + ", loose", s.wall)
     cut = frozenset(lab for lab in cut_labels if lab in specs and specs[lab].kind == INGREDIENT)
-    return _Plan(depth_order(names, holder), specs, holder, made, starts, cut)
+    return _Plan(depth_order(names, holder), specs, holder, made, starts, cut, twins)
 
 
 def _new_spec(timestep: float) -> mujoco.MjSpec:
