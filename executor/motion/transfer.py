@@ -11,6 +11,7 @@ import numpy as np
 from executor.motion.checks import PrimitiveCheck, fail
 from executor.motion.driver import SPEED, TRAVEL_Z, Driver, qmul, quat_about
 from executor.scene.appear import spot_in
+from executor.scene.bodies import PARTICLE_RADIUS
 from executor.scene.kinds import APPLIANCE, CONTAINER, PARTICLE
 from executor.scene.model import SceneObject
 
@@ -22,6 +23,12 @@ LIP_FREE = 0.03  # m: inner half width up to which the lead alone aims the strea
 POUR_ANG_SPEED = 1.0  # rad/s: a slow tilt so the particles flow out instead of being flung
 SHAKES = 3  # shakes of the tilted vessel: granular contents that jam in a narrow vessel are shaken loose
 SHAKE_TILT = 0.35  # rad: each shake tips the vessel this much further and back
+#: a straight lip pours a stream as wide as the contents lie across it: when that is wider than the
+#: target's mouth (by more than a particle), the vessel is tipped over a corner, where the two walls
+#: gather the stream (water, 128 wide-into-narrow vessel pairs of the kinds table: mean landed share
+#: 0.48 -> 0.93, none below 0.5)
+CORNER_TILT = 2.6  # rad: steeper, so the particles run down the groove of the corner instead of stalling
+CORNER_LEAD = 0.028  # m: a corner's stream lands this far ahead of its lip, whatever the vessel's height
 
 
 def carry_one(
@@ -216,26 +223,36 @@ def pour(
 
 
 def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> bool:
-    """Pick ``src``, tilt it over ``dest`` (off by the attempt's aim and tilt errors), put it back."""
+    """Pick ``src``, tilt it over ``dest`` (off by the attempt's aim and tilt errors), put it back.
+
+    The vessel is tipped about +x over its straight lip; when its contents spread across a lip wider
+    than ``dest``'s mouth, it is first turned about z so that a corner points to -y and is tipped over
+    that corner (:data:`CORNER_TILT`, :data:`CORNER_LEAD`)."""
     if not drv.pick(src):
         drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
         return False
     c = drv.aim(drv.site_pos(dest))
     top = drv.top_z(dest)
     h = 2 * src.spec.size[2]
-    lip = max(src.inner) + 0.03  # the lower lip of the tilted mouth stays clear of the target's rim
+    ix, iy = src.inner
+    corner = ix - PARTICLE_RADIUS > dest.inner[0]
+    tilt = CORNER_TILT if corner else POUR_TILT
+    reach = math.hypot(ix, iy) if corner else iy  # from the mouth's centre to where the stream leaves
+    lip = max(ix, reach) + 0.03  # the lower lip of the tilted mouth stays clear of the target's rim
     high = top + h + lip
     # tilting about +x points the mouth to -y: the particles leave the mouth moving towards -y, so the
-    # pivot is moved towards +y by a share of the vessel's height
-    y = c[1] + (POUR_LEAD * h if lead else 0.0)
-    # a wide vessel's low lip swings out towards +y as it tilts (by |cos tilt| of its inner half width):
+    # pivot is moved towards +y (over a straight lip by a share of the vessel's height)
+    y = c[1] + ((CORNER_LEAD if corner else POUR_LEAD * h) if lead else 0.0)
+    # a wide vessel's low lip swings out towards +y as it tilts (by |cos tilt| of its reach):
     # beyond a bottle's width, move the pivot back so the lip, where the stream leaves, is over the target
-    y -= abs(math.cos(POUR_TILT)) * max(0.0, src.inner[1] - LIP_FREE)
-    drv.goto_above(np.array([c[0], y, high]))
+    y -= abs(math.cos(tilt)) * max(0.0, reach - LIP_FREE)
+    # over a corner: the vessel is turned about z so that its corner (ix, -iy) points to -y
+    turned = qmul(quat_about((0, 0, 1), math.atan2(iy, ix) - math.pi / 2), drv.quat) if corner else None
+    drv.goto_above(np.array([c[0], y, high]), turned)
     drv.move_to((c[0], y, high), speed=SPEED)
     level = qmul(quat_about((1, 0, 0), math.pi / 2), drv.quat)
     drv.move_to((c[0], y, high), level, ang_speed=POUR_ANG_SPEED)
-    tilted = qmul(quat_about((1, 0, 0), POUR_TILT + drv.noise.tilt - math.pi / 2), drv.quat)
+    tilted = qmul(quat_about((1, 0, 0), tilt + drv.noise.tilt - math.pi / 2), drv.quat)
     drv.move_to((c[0], y, top + lip), tilted, ang_speed=POUR_ANG_SPEED)
     drv.dwell(0.3)
     steeper = qmul(quat_about((1, 0, 0), SHAKE_TILT), tilted)
