@@ -1,6 +1,7 @@
 """Unperturbed pours into a small vessel: a wide vessel tipped over its straight lip poured a stream as
 wide as its contents lay across it (a pot into a measuring cup: 1/4 landed; cilantro-lime rice FU 3),
-so it is tipped over a corner."""
+so it is tipped over a corner; and matter that rests on what else lies in the target (solids that came
+along with the pour heap above a shallow strainer's rim) has landed (chocolate chip muffin FU 10)."""
 
 from __future__ import annotations
 
@@ -43,3 +44,17 @@ def test_a_bottle_still_pours_over_its_lip() -> None:
     for dst in ("shot glass", "bowl"):
         check, _, _ = pour("water", "bottle", dst)
         assert check.ok and check.value == 1.0, check.why
+
+
+def test_matter_resting_on_the_targets_contents_has_landed() -> None:
+    held = ("apple", "orange", "banana", "potato", "bread")  # pieces that fill a shallow strainer
+    check, drv, scene = pour("flour", "jar", "strainer", held)
+    assert check.ok, check.why  # before: 0/4 landed, the 3 on the pieces counted as spilled
+    strainer = scene.objects["strainer"]
+    over_rim = [
+        b
+        for b in scene.objects["flour"].particles
+        if drv.local(strainer, drv.d.xpos[b])[2] > strainer.spec.size[2] + 0.01
+        and drv.inside(strainer, drv.d.xpos[b], above=0.1)
+    ]
+    assert over_rim  # the case this is about: particles resting on the pieces, above the rim

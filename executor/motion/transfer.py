@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 
+import mujoco
 import numpy as np
 
 from executor.motion.checks import PrimitiveCheck, fail
@@ -211,7 +212,21 @@ def pour(
         )
     # into a vessel: below its rim (+1 cm); onto a piece or a sheet: resting on its top
     above = 0.01 if target.vessel and not target.spec.flat else 0.03
-    landed = sum(1 for b in tracked if drv.inside(target, drv.d.xpos[b], above=above))
+    # what else lies in the target now (what it held, solids that came along with the pour) may heap
+    # above its rim: matter resting on that heap has landed as well
+    heap = -math.inf  # top of the other contents above the rim
+    if target.body >= 0:
+        mine = set(tracked)
+        rim = float(drv.d.xpos[target.body][2] + target.spec.size[2])
+        tops = [drv.top_z(so) for so in contents(drv, target) if so.body not in mine]
+        tops += [float(drv.d.xpos[b][2]) for b in contents_particles(drv, target) if b not in mine]
+        heap = max(tops, default=-math.inf) - rim
+    m = drv.m
+    landed = 0
+    for b in tracked:
+        g = int(m.body_geomadr[b])
+        hz = float(m.geom_size[g][0] if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE else m.geom_size[g][2])
+        landed += drv.inside(target, drv.d.xpos[b], above=max(above, heap + hz + 0.01))
     share = landed / len(tracked)
     spilled = sum(1 for b in tracked if not drv.inside(source, drv.d.xpos[b], above=0.02)) - landed
     why = (
