@@ -126,9 +126,11 @@ def test_solids_start_on_the_particles_of_their_vessel() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("goal", ["wrap", "rib"])
-def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str) -> None:
-    """Unperturbed (physics only, no retries), the whole course run succeeds."""
+@pytest.mark.parametrize(("goal", "method"), [("wrap", "h2"), ("wrap", "h1"), ("rib", "h2")])
+def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str, method: str) -> None:
+    """Unperturbed (physics only, no retries), the whole course run succeeds. (wrap with h1 puts the
+    tortilla on a board that holds lemon slices: it rests on them, and the board's contents were
+    once judged by the slices' centres, not their tops: "tortilla landed 0.0 cm outside".)"""
     problem = foon.load_problem(
         [course_dir / "FOON.txt"],
         kitchen=course_dir / "kitchen.json",
@@ -137,7 +139,7 @@ def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str) ->
         goals=course_dir / "goal_nodes.json",
         goal=goal,
     )
-    tree = foon.retrieve(problem, method="h2")
+    tree = foon.retrieve(problem, method=method)
     cfg = executor.RunConfig(seed=0, success="always", max_retries=0, max_replans=0)
     result = executor.run(tree, problem, config=cfg)
     assert result.status == "succeeded", result.reason

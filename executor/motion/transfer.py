@@ -122,8 +122,11 @@ def contents_top(drv: Driver, vessel: SceneObject) -> float:
     top = float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor)
     for so in contents(drv, vessel):
         top = max(top, drv.top_z(so))
-    for b in contents_particles(drv, vessel):
-        top = max(top, float(drv.d.xpos[b][2]))
+    m = drv.m
+    for b in contents_particles(drv, vessel):  # a particle's or a piece's top, not its centre
+        g = int(m.body_geomadr[b])
+        half = m.geom_size[g][0] if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE else m.geom_size[g][2]
+        top = max(top, float(drv.d.xpos[b][2] + half))
     return top
 
 
