@@ -78,8 +78,7 @@ def cut(
         if aim.in_pieces:  # cut again: the piece nearest to where the pieces lie
             xs = drv.d.xpos[list(aim.particles)]
             k = int(np.argmin(np.linalg.norm(xs - xs.mean(axis=0), axis=1)))
-            g = aim.particle_geoms[k]
-            return xs[k].copy(), float(xs[k][2] + drv.m.geom_size[g][2])
+            return xs[k].copy(), _piece_top(drv, aim.particle_geoms[k])
         return drv.centre(aim), drv.top_z(aim)
 
     with Finger(drv) if tool is None else _nothing():
@@ -111,6 +110,13 @@ def cut(
     else:
         why = f"{who} did not reach {subj.label} ({hits}/{CUT_STROKES} strokes cut)"
     return PrimitiveCheck(ok, why, float(hits), float(CUT_NEED), "strokes through the object")
+
+
+def _piece_top(drv: Driver, geom: int) -> float:
+    """Highest point of a piece (a box) as it lies now: a slab-shaped piece that fell on its side is
+    as high as its thickness, not its length."""
+    r = drv.d.geom_xmat[geom].reshape(3, 3)
+    return float(drv.d.geom_xpos[geom][2] + np.abs(r[2]) @ drv.m.geom_size[geom])
 
 
 class _nothing:
