@@ -1,5 +1,6 @@
 """Cut and mix succeed unperturbed where the physics allows it: each test sets up the situation an
-unperturbed course run met (pieces lying on their side) on a minimal scene and runs the primitive."""
+unperturbed course run met (pieces lying on their side, a thick tool in a bowl) on a minimal scene and
+runs the primitive."""
 
 from __future__ import annotations
 
@@ -57,3 +58,36 @@ def test_cutting_again_reaches_pieces_lying_on_their_side() -> None:
         assert scene.data.xpos[b][2] < scene.model.geom_size[g][2], "its centre is lower than its half length"
     check = run_primitive(drv, roles)
     assert check.ok, check.why
+
+
+def _stir_scene(tool: str | None):
+    ins = [FoonObject.make("bowl", (), ("sugar",), None), obj("sugar", container="bowl")]
+    if tool is not None:
+        ins.append(obj(tool))
+    u = unit(ins, "stir", [FoonObject.make("bowl", ("mixed",), ("sugar",), None), *ins[2:]])
+    labels = ["bowl", "sugar", *([tool] if tool else [])]
+    scene = build_scene([u], [obj("sugar", container="bowl")], labels=labels)
+    return u, scene
+
+
+def test_a_thick_stirring_tool_keeps_off_the_walls() -> None:
+    """macaroni and cheese (h2, seed 0, always) FU 12: the whisk (3 cm across) was stirred out to 0.85 of
+    the bowl's inner half width, its side 3 mm into the walls: it rammed them, pushed the bowl and
+    swept particles over the rim (with a packet it dragged out, 54% of the contents ended outside)."""
+    u, scene = _stir_scene("whisk")
+    bowl, whisk = scene.objects["bowl"], scene.objects["whisk"]
+    walls = {int(g) for g in bowl.geoms}  # floor and walls
+    rammed = [0]
+
+    def watch(drv: Driver) -> None:
+        d = drv.d
+        for i in range(d.ncon):
+            g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
+            if (g1 in whisk.geoms and g2 in walls) or (g2 in whisk.geoms and g1 in walls):
+                rammed[0] += 1
+                return
+
+    drv = Driver(scene, observers=[watch])
+    check = run_primitive(drv, P.resolve_roles(u, scene))
+    assert check.ok, check.why
+    assert rammed[0] == 0, f"the whisk touched the bowl in {rammed[0]} steps"

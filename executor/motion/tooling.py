@@ -23,6 +23,7 @@ MIX_TURNS = 2
 MIX_MOVE = 0.01  # m: mean displacement of the contents that counts as mixed
 MIX_RIM_SLACK = 0.02
 MIX_REACH = 0.85  # share of the inner half width the stirring path reaches out to
+MIX_WALL_GAP = 0.002  # m: the stirring tool's side stays at least this far from the walls
 
 
 class Finger:
@@ -119,6 +120,17 @@ def _piece_top(drv: Driver, geom: int) -> float:
     return float(drv.d.geom_xpos[geom][2] + np.abs(r[2]) @ drv.m.geom_size[geom])
 
 
+def _footprint_half(drv: Driver, geoms: tuple[int, ...]) -> np.ndarray:
+    """Half extents (world x, y) of the footprint of ``geoms`` now (a tool as it is held)."""
+    m, d = drv.m, drv.d
+    lo, hi = np.full(2, math.inf), np.full(2, -math.inf)
+    for g in geoms:
+        h = np.abs(d.geom_xmat[g].reshape(3, 3)[:2]) @ m.geom_size[g]
+        lo = np.minimum(lo, d.geom_xpos[g][:2] - h)
+        hi = np.maximum(hi, d.geom_xpos[g][:2] + h)
+    return (hi - lo) / 2
+
+
 class _nothing:
     def __enter__(self) -> None:
         return None
@@ -196,17 +208,14 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
     floor = float(drv.d.xpos[aim.body][2] - aim.spec.size[2] + 2 * aim.spec.floor)
     rim = float(drv.d.xpos[aim.body][2] + aim.spec.size[2])
     depth = min(floor + 0.005, rim + MIX_RIM_SLACK - 0.008)  # the tip skims the floor: it pushes the contents
-    radius = MIX_REACH * min(aim.inner)
+    path = _stir_path(aim.inner, _footprint_half(drv, tool_geoms))
     with Finger(drv) if tool is None else _nothing():
         drv.goto_above(c)
-        start = np.array([c[0] + radius, c[1], depth]) + offset
+        start = np.array([c[0] + path[0][0], c[1] + path[0][1], depth]) + offset
         drv.move_to((start[0], start[1], TRAVEL_Z))
         drv.move_to(start, speed=0.3)
-        for k in range(1, 12 * MIX_TURNS + 1):
-            a = 2 * math.pi * k / 12
-            rr = radius * (0.35 + 0.65 * (k % 2))  # in and out: the tool sweeps the floor to the walls
-            p = np.array([c[0] + rr * math.cos(a), c[1] + rr * math.sin(a), depth]) + offset
-            drv.move_to(p, speed=0.35, monitor=watch)
+        for dx, dy in path[1:]:
+            drv.move_to(np.array([c[0] + dx, c[1] + dy, depth]) + offset, speed=0.35, monitor=watch)
         drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
     if tool is not None:
         drv.move_to(drv.pos, (1, 0, 0, 0))
@@ -228,6 +237,23 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
     else:
         why = f"{who} stirred {vessel.label}: contents moved {100 * moved:.1f} cm on average"
     return PrimitiveCheck(ok, why, moved, MIX_MOVE, "mean displacement (m)")
+
+
+def _stir_path(inner: tuple[float, float], tool_half: np.ndarray) -> list[tuple[float, float]]:
+    """The stirring path (x, y offsets from the vessel's centre): in and out, 12 spokes a turn, the tool
+    sweeping the floor to the walls. The outer points reach :data:`MIX_REACH` of the inner half width,
+    but with the tool's own width counted they keep its side :data:`MIX_WALL_GAP` from the walls (a
+    whisk 3 cm across reaching 0.85 of a bowl's inside rammed its walls 3 mm deep)."""
+    reach = min(
+        MIX_REACH * min(inner), min(h - t for h, t in zip(inner, tool_half, strict=True)) - MIX_WALL_GAP
+    )
+    reach = max(reach, 0.0)
+    out = [(reach, 0.0)]
+    for k in range(1, 12 * MIX_TURNS + 1):
+        a = 2 * math.pi * k / 12
+        rr = reach * (0.35 + 0.65 * (k % 2))
+        out.append((rr * math.cos(a), rr * math.sin(a)))
+    return out
 
 
 __all__ = ["cut", "mix", "qmul"]
