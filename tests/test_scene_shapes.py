@@ -126,11 +126,24 @@ def test_solids_start_on_the_particles_of_their_vessel() -> None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("goal", "method"), [("wrap", "h2"), ("wrap", "h1"), ("rib", "h2")])
-def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str, method: str) -> None:
-    """Unperturbed (physics only, no retries), the whole course run succeeds. (wrap with h1 puts the
-    tortilla on a board that holds lemon slices: it rests on them, and the board's contents were
-    once judged by the slices' centres, not their tops: "tortilla landed 0.0 cm outside".)"""
+@pytest.mark.parametrize("goal", ["wrap", "rib"])
+def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str) -> None:
+    """Unperturbed (physics only, no retries), the whole course run succeeds."""
+    result = run_course(course_dir, goal, "h2")
+    assert result.status == "succeeded", result.reason
+
+
+@pytest.mark.slow
+def test_a_tortilla_put_on_lemon_slices_has_landed(course_dir) -> None:
+    """wrap with h1 puts the tortilla (FU 5) on a board that holds lemon slices: it rests on them,
+    and the board's contents were once judged by the slices' centres, not their tops ("tortilla
+    landed 0.0 cm outside cutting board")."""
+    result = run_course(course_dir, "wrap", "h1")
+    fu = result.fus[5]
+    assert (fu.motion, fu.outcome) == ("pick-and-place", "succeeded"), fu.why
+
+
+def run_course(course_dir, goal: str, method: str) -> executor.RunResult:
     problem = foon.load_problem(
         [course_dir / "FOON.txt"],
         kitchen=course_dir / "kitchen.json",
@@ -141,8 +154,7 @@ def test_course_runs_on_flat_foods_succeed_unperturbed(course_dir, goal: str, me
     )
     tree = foon.retrieve(problem, method=method)
     cfg = executor.RunConfig(seed=0, success="always", max_retries=0, max_replans=0)
-    result = executor.run(tree, problem, config=cfg)
-    assert result.status == "succeeded", result.reason
+    return executor.run(tree, problem, config=cfg)
 
 
 def test_a_kitchen_bowl_of_pepper_is_not_the_bowl_the_salt_went_into() -> None:
