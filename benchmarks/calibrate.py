@@ -17,22 +17,22 @@ h2, seeds 0-29, physical mode; about 3 minutes):
     ======  =====  =====  ========  ===
     family  sim    table  residual  n
     ======  =====  =====  ========  ===
-    carry   0.635  0.721  -0.086    477
-    cut     0.205  0.141  +0.064    956
-    heat    0.297  0.370  -0.074    118
-    mix     1.000  0.900  +0.100     24
-    pour    0.592  0.576  +0.016    796
+    carry   0.648  0.721  -0.073    477
+    cut     0.209  0.140  +0.069    944
+    heat    0.299  0.373  -0.074    117
+    mix     0.852  0.785  +0.067     27
+    pour    0.534  0.568  -0.033    859
     switch  0.357  0.300  +0.057     84
     ======  =====  =====  ========  ===
 
-Per motion (the ``by_motion`` table) most are within 0.15 too; not: pour and scrape +0.24 (n 49) and
-scoop and pour +0.34 (16) (pours of a solid, carried: the carry curve is gentler), spray +0.24 (99),
-scrape -0.60 (6: a mixture its bowl does not hold).
+Per motion (the ``by_motion`` table) most are within 0.15 too; not: crack +0.19 (n 93), fill -0.19
+(61), and motions with few attempts (insert -0.70 over 3, combine +0.40 over 2, brush +0.30 over 1,
+bake, grind and scrape -0.20 over 5).
 
 Over every strict-reachable course goal (``--residuals-only --goal-seeds 10 --max-steps 200``: 20 goals,
-200 runs, about 5 minutes, slowest 26x real time): carry -0.03 (n 227), cut +0.03 (651), heat -0.05
-(47), mix +0.08 (56: beat, blend, fold, mix, stir; fold, rated 0.15, simulates 0.13 over 8), pour
--0.05 (707), switch -0.01 (101).
+200 runs, about 5 minutes): carry -0.03 (n 220), cut +0.03 (622), heat -0.05 (56), mix +0.11 (35:
+beat, blend, fold, mix, stir), pour -0.08 (717), switch -0.02 (99). (Re-measured on Dec 21, after the
+scene and check fixes changed the pour and mix curves.)
 
 With 3 goal seeds heat had 5 attempts and mix 1 (they come late in the plans, and a run stops at its
 first unrecoverable failure): their residuals were noise, hence 30 seeds by default. The mix attempts on
