@@ -7,6 +7,7 @@ them, above the board)."""
 from __future__ import annotations
 
 import numpy as np
+from units import obj, unit
 
 from executor.motion import families as P
 from executor.motion.driver import Driver
@@ -15,18 +16,6 @@ from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
 from executor.scene.kinds import classify
 from executor.scene.layout import can_hold
-from foon.model import FoonObject, FunctionalUnit, Motion
-
-
-def obj(
-    label: str, *states: str, ingredients: tuple[str, ...] = (), container: str | None = None
-) -> FoonObject:
-    return FoonObject.make(label, states, ingredients, container)
-
-
-def unit(ins: list[FoonObject], motion: str, outs: list[FoonObject]) -> FunctionalUnit:
-    return FunctionalUnit(tuple(ins), Motion(motion), tuple(outs))
-
 
 # the course's unit: bacon taken out of its packet and put on the griddle
 BACON_TO_GRIDDLE = unit(

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from units import obj, unit
 
 from executor.motion import appliance as A
 from executor.motion import families as P
@@ -18,19 +19,9 @@ from executor.motion.perturb import Noise
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
 from executor.scene.kinds import APPLIANCE, CONTAINER, GENERIC, INGREDIENT, PARTICLE, UTENSIL, classify
-from foon.model import FoonObject, FunctionalUnit, Motion
+from foon.model import FoonObject, FunctionalUnit
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "foon" / "examples"
-
-
-def obj(
-    label: str, *states: str, ingredients: tuple[str, ...] = (), container: str | None = None
-) -> FoonObject:
-    return FoonObject.make(label, states, ingredients, container)
-
-
-def unit(ins: list[FoonObject], motion: str, outs: list[FoonObject]) -> FunctionalUnit:
-    return FunctionalUnit(tuple(ins), Motion(motion), tuple(outs))
 
 
 def scene_for(u: FunctionalUnit, labels: list[str], kitchen=()):

@@ -6,17 +6,14 @@ along with the pour heap above a shallow strainer's rim) has landed (chocolate c
 from __future__ import annotations
 
 import pytest
+from units import obj
 
 from executor.motion import families as P
 from executor.motion.driver import Driver
 from executor.motion.families import cut_labels
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
-from foon.model import FoonObject, FunctionalUnit, Motion
-
-
-def obj(label: str, *states: str, ingredients: tuple[str, ...] = (), container: str | None = None):
-    return FoonObject.make(label, states, ingredients, container)
+from foon.model import FunctionalUnit, Motion
 
 
 def pour_unit(matter: str, src: str, dst: str, held: tuple[str, ...] = ()) -> FunctionalUnit:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import mujoco
 import pytest
+from units import obj, unit
 
 import executor
 import foon
@@ -22,13 +23,6 @@ from executor.scene import build_scene
 from executor.scene.aliases import VesselAliases
 from executor.scene.kinds import CONTAINER, INGREDIENT, classify
 from executor.scene.layout import holders
-from foon.model import FoonObject, FunctionalUnit, Motion
-
-
-def obj(
-    label: str, *states: str, ingredients: tuple[str, ...] = (), container: str | None = None
-) -> FoonObject:
-    return FoonObject.make(label, states, ingredients, container)
 
 
 @pytest.mark.parametrize("label", ["bread", "tortilla", "rib", "ribs"])
@@ -103,10 +97,6 @@ def test_ribs_taken_from_their_packet_are_seasoned_in_the_tray() -> None:
     for u in (place, oven, salt, pepper):
         check = run_primitive(drv, P.resolve_roles(u, scene))
         assert check.ok, f"{u.motion.name}: {check.why}"
-
-
-def unit(ins: list[FoonObject], motion: str, outs: list[FoonObject]) -> FunctionalUnit:
-    return FunctionalUnit(tuple(ins), Motion(motion), tuple(outs))
 
 
 def test_solids_start_on_the_particles_of_their_vessel() -> None:

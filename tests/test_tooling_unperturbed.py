@@ -8,20 +8,13 @@ import math
 
 import mujoco
 import numpy as np
+from units import obj, unit
 
 from executor.motion import families as P
 from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
-from foon.model import FoonObject, FunctionalUnit, Motion
-
-
-def obj(label: str, *states: str, container: str | None = None) -> FoonObject:
-    return FoonObject.make(label, states, (), container)
-
-
-def unit(ins: list[FoonObject], motion: str, outs: list[FoonObject]) -> FunctionalUnit:
-    return FunctionalUnit(tuple(ins), Motion(motion), tuple(outs))
+from foon.model import FoonObject
 
 
 def _lay_on_side(scene, body: int, xy: tuple[float, float], floor: float) -> None:
