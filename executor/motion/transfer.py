@@ -122,12 +122,16 @@ def contents_top(drv: Driver, vessel: SceneObject) -> float:
     top = float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor)
     for so in contents(drv, vessel):
         top = max(top, drv.top_z(so))
-    m = drv.m
     for b in contents_particles(drv, vessel):  # a particle's or a piece's top, not its centre
-        g = int(m.body_geomadr[b])
-        half = m.geom_size[g][0] if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE else m.geom_size[g][2]
-        top = max(top, float(drv.d.xpos[b][2] + half))
+        top = max(top, float(drv.d.xpos[b][2]) + half_height(drv, b))
     return top
+
+
+def half_height(drv: Driver, body: int) -> float:
+    """Half height of a particle (its radius) or of a piece (its box), from the body's geom."""
+    m = drv.m
+    g = int(m.body_geomadr[body])
+    return float(m.geom_size[g][0] if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE else m.geom_size[g][2])
 
 
 def contents(drv: Driver, vessel: SceneObject) -> list[SceneObject]:
@@ -224,12 +228,10 @@ def pour(
         tops = [drv.top_z(so) for so in contents(drv, target) if so.body not in mine]
         tops += [float(drv.d.xpos[b][2]) for b in contents_particles(drv, target) if b not in mine]
         heap = max(tops, default=-math.inf) - rim
-    m = drv.m
-    landed = 0
-    for b in tracked:
-        g = int(m.body_geomadr[b])
-        hz = float(m.geom_size[g][0] if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE else m.geom_size[g][2])
-        landed += drv.inside(target, drv.d.xpos[b], above=max(above, heap + hz + 0.01))
+    landed = sum(
+        drv.inside(target, drv.d.xpos[b], above=max(above, heap + half_height(drv, b) + 0.01))
+        for b in tracked
+    )
     share = landed / len(tracked)
     spilled = sum(1 for b in tracked if not drv.inside(source, drv.d.xpos[b], above=0.02)) - landed
     why = (

@@ -157,7 +157,7 @@ def _plan(
     made = made_labels(names, kitchen, units) if labels is None else {}
     holder = holders(names, specs, starts, made)
     twins, moved = separate_vessels(names, specs, starts, made, kitchen)
-    for twin, start in twins.items():  # last: the bodies the tree names keep their table slots
+    for twin, start in twins.items():  # a body of the vessel's kind, holding what moved to it
         base = start.label
         names.append(twin)
         specs[twin] = specs[base]
