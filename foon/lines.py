@@ -276,70 +276,89 @@ def _parse_time(text: str) -> tuple[str, bool]:
 
 
 def parse_motion(line: str) -> MotionHit:
-    problems: list[Problem] = []
+    """Parse an ``M`` line: ``M[ID] TAB name``, then optionally the times (``<start,end>``,
+    ``<Assumed>`` or ``start TAB end``), then optionally ``agent TAB rate``."""
     fields = _split(line)
     ok, mid = _node_id(fields[0], "M")
     if not ok:
-        return MotionHit(
-            None, [Problem(0, "unrecognised line (expected 'M[ID] TAB motion ...')", line, ERROR)], 0
-        )
+        return _motion_error("unrecognised line (expected 'M[ID] TAB motion ...')", line, 0)
     level = 2 if mid is not None else 0
     if len(fields) < 2 or not fields[1] or not fields[1].rstrip("*").strip():
-        return MotionHit(None, [Problem(0, "motion line without a motion name", line, ERROR)], level)
-    name = fields[1]
-    rest = fields[2:]
-    start = end = None
+        return _motion_error("motion line without a motion name", line, level)
+    times = _motion_times(fields[2:])
+    if isinstance(times, str):
+        return _motion_error(times, line, level)
+    start, end, rest = times
+    problems: list[Problem] = []
+    agent = rate = None
+    if rest:
+        tail = _motion_tail(rest, line, problems)
+        if isinstance(tail, str):
+            return _motion_error(tail, line, level)
+        agent, rate = tail
+    if start is not None and end is not None:
+        level = max(level, 1)
+        start = _checked_time(start, line, problems)
+        end = _checked_time(end, line, problems)
+    return MotionHit(Motion(fields[1], id=mid, start=start, end=end, agent=agent, rate=rate), problems, level)
+
+
+def _motion_error(message: str, line: str, level: int) -> MotionHit:
+    """An ``M`` line that gives no motion: one error."""
+    return MotionHit(None, [Problem(0, message, line, ERROR)], level)
+
+
+def _motion_times(rest: list[str]) -> tuple[str | None, str | None, list[str]] | str:
+    """(start, end, the fields after them) of the fields after the motion name (no times: None,
+    None), or the error message."""
     if rest and rest[0].startswith("<"):
-        one = rest.pop(0)
+        one = rest[0]
         if not one.endswith(">"):
-            return MotionHit(None, [Problem(0, "unclosed '<start,end>' field", line, ERROR)], level)
+            return "unclosed '<start,end>' field"
         parts = [p.strip() for p in one[1:-1].split(",")]
         if len(parts) == 1 and parts[0].lower() in ("assumed", "assume"):
             parts = [parts[0], parts[0]]
         if len(parts) != 2:
-            return MotionHit(None, [Problem(0, "expected '<start,end>' or '<Assumed>'", line, ERROR)], level)
-        start, end = parts
-    elif rest:
-        if len(rest) < 2:
-            return MotionHit(
-                None, [Problem(0, "motion line has a start time but no end time", line, ERROR)], level
-            )
-        start, end = rest[0], rest[1]
-        rest = rest[2:]
-    agent = None
-    rate = None
+            return "expected '<start,end>' or '<Assumed>'"
+        return parts[0], parts[1], rest[1:]
     if rest:
-        if len(rest) != 2:
-            return MotionHit(None, [Problem(0, "motion tail must be 'agent TAB rate'", line, ERROR)], level)
-        agent_text, rate_text = rest
-        agent = AGENTS.get(agent_text.lower())
-        if agent is None:
-            problems.append(
-                Problem(0, f"unknown agent {agent_text!r} (expected Robot or Human; kept)", line, WARNING)
+        if len(rest) < 2:
+            return "motion line has a start time but no end time"
+        return rest[0], rest[1], rest[2:]
+    return None, None, rest
+
+
+def _motion_tail(rest: list[str], line: str, problems: list[Problem]) -> tuple[str, float] | str:
+    """(agent, rate) of the fields after the times, or the error message; an unknown agent is kept
+    with a warning added to ``problems``."""
+    if len(rest) != 2:
+        return "motion tail must be 'agent TAB rate'"
+    agent_text, rate_text = rest
+    agent = AGENTS.get(agent_text.lower())
+    if agent is None:
+        problems.append(
+            Problem(0, f"unknown agent {agent_text!r} (expected Robot or Human; kept)", line, WARNING)
+        )
+        agent = agent_text
+    try:
+        rate = float(rate_text)
+    except ValueError:
+        rate = None
+    if rate is None or not 0.0 <= rate <= 1.0:
+        return f"bad success rate {rate_text!r} (expected a number in [0, 1])"
+    return agent, rate
+
+
+def _checked_time(text: str, line: str, problems: list[Problem]) -> str:
+    """A timestamp normalised (:func:`_parse_time`); one that cannot be read adds a warning."""
+    value, good = _parse_time(text)
+    if not good:
+        problems.append(
+            Problem(
+                0,
+                f"ambiguous timestamp {value!r} (expected m:ss, h:mm:ss or Assumed; kept as written)",
+                line,
+                WARNING,
             )
-            agent = agent_text
-        try:
-            rate = float(rate_text)
-        except ValueError:
-            rate = None
-        if rate is None or not 0.0 <= rate <= 1.0:
-            return MotionHit(
-                None,
-                [Problem(0, f"bad success rate {rate_text!r} (expected a number in [0, 1])", line, ERROR)],
-                level,
-            )
-    if start is not None and end is not None:
-        level = max(level, 1)
-        start, ok_s = _parse_time(start)
-        end, ok_e = _parse_time(end)
-        for value, good in ((start, ok_s), (end, ok_e)):
-            if not good:
-                problems.append(
-                    Problem(
-                        0,
-                        f"ambiguous timestamp {value!r} (expected m:ss, h:mm:ss or Assumed; kept as written)",
-                        line,
-                        WARNING,
-                    )
-                )
-    return MotionHit(Motion(name, id=mid, start=start, end=end, agent=agent, rate=rate), problems, level)
+        )
+    return value

@@ -371,52 +371,31 @@ class Parser:
 
     def lines_slow(self, lines: list[str], first: int) -> None:
         """The reference reader: ``lines`` start at line number ``first``; reports every defect."""
-        path = self.path
-        diags = self.diags
-        u = _Unit()
-        block_start = -1  # index of the current block's O line, -1 if none open
+        _LineReader(self, lines, first).run()
 
-        def close_block(end: int) -> None:
-            nonlocal block_start
-            if block_start < 0:
-                return
-            obj, problems = self.block("\n".join(lines[block_start:end])[1:])
-            if problems and self.report(first + block_start, problems):
-                u.defective = True
-            if obj is not None:
-                if u.motion is None:
-                    if obj.marker is not None:
-                        msg = "category marker on an input object (markers belong to outputs; kept)"
-                        diags.append(Diagnostic(path, first + block_start, msg, lines[block_start], WARNING))
-                    u.inputs.append(obj)
-                else:
-                    u.outputs.append(obj)
-            block_start = -1
 
-        def finish_unit() -> None:
-            nonlocal u
-            if u.open and not u.defective:
-                if u.motion is None:
-                    diags.append(
-                        Diagnostic(path, u.line, "unit has no motion ('M' line); dropped", "", ERROR)
-                    )
-                elif not u.inputs:
-                    diags.append(Diagnostic(path, u.line, "unit has no input objects; dropped", "", ERROR))
-                else:
-                    if not u.outputs:
-                        msg = "unit has no output objects (kept; it produces nothing)"
-                        diags.append(Diagnostic(path, u.line, msg, "", WARNING))
-                    ref = SourceRef(path, u.line)
-                    self.units.append(FunctionalUnit(tuple(u.inputs), u.motion, tuple(u.outputs), ref))
-            u = _Unit()
+class _LineReader:
+    """One run of :meth:`Parser.lines_slow`: the lines, the unit being read and its open block.
 
-        def open_unit(lineno: int) -> None:
-            if not u.open:
-                u.open = True
-                u.line = lineno
+    Each line goes to the handler of its first character (:data:`_LINE_KINDS`; a line of another
+    kind is unrecognised unless it is inside a block, whose parser then reports it).
+    """
 
+    __slots__ = ("block_start", "diags", "first", "lines", "parser", "path", "u")
+
+    def __init__(self, parser: Parser, lines: list[str], first: int) -> None:
+        self.parser = parser
+        self.path = parser.path
+        self.diags = parser.diags
+        self.lines = lines
+        self.first = first
+        self.u = _Unit()
+        self.block_start = -1  # index of the current block's O line, -1 if none open
+
+    def run(self) -> None:
+        lines = self.lines
+        kinds = _LINE_KINDS.get
         for i, line in enumerate(lines):
-            lineno = first + i
             c = line[:1]
             if c not in _FAST:  # blank, leading spaces or an unknown line: look at the trimmed text
                 s = line.strip()
@@ -425,45 +404,108 @@ class Parser:
                 if s != line:
                     lines[i] = line = s
                 c = s[0]
-            if c == "S":
-                if block_start < 0:
-                    open_unit(lineno)
-                    u.defective = True
-                    diags.append(Diagnostic(path, lineno, "state line outside an object block", line, ERROR))
-                continue
-            if c == "O":
-                close_block(i)
-                open_unit(lineno)
-                block_start = i
-                continue
-            if c == "M":
-                close_block(i)
-                open_unit(lineno)
-                if u.motion is not None:
-                    u.defective = True
-                    diags.append(Diagnostic(path, lineno, "second motion line in one unit", line, ERROR))
-                    continue
-                motion, problems, _ = self.motion(line)
-                if problems and self.report(lineno, problems):
-                    u.defective = True
-                # a broken M line still ends the inputs: later blocks are outputs of the dropped unit
-                u.motion = motion if motion is not None else _BROKEN
-                if motion is None:
-                    u.defective = True
-                continue
-            if c == "#":
-                continue
-            if c == "/" and line.strip() == "//":
-                close_block(i)
-                finish_unit()
-                continue
-            if block_start >= 0:
-                continue  # inside a block: the block parser reports it with its line number
-            open_unit(lineno)
+            kinds(c, _LineReader.other_line)(self, i, line)
+        self.close_block(len(lines))
+        self.finish_unit()
+
+    # -- one handler per kind of line -------------------------------------------------------------
+    def state_line(self, i: int, line: str) -> None:
+        if self.block_start < 0:
+            lineno = self.first + i
+            self.open_unit(lineno)
+            self.u.defective = True
+            msg = "state line outside an object block"
+            self.diags.append(Diagnostic(self.path, lineno, msg, line, ERROR))
+
+    def object_line(self, i: int, line: str) -> None:
+        self.close_block(i)
+        self.open_unit(self.first + i)
+        self.block_start = i
+
+    def motion_line(self, i: int, line: str) -> None:
+        lineno = self.first + i
+        self.close_block(i)
+        self.open_unit(lineno)
+        u = self.u
+        if u.motion is not None:
             u.defective = True
-            diags.append(Diagnostic(path, lineno, "unrecognised line", line, ERROR))
-        close_block(len(lines))
-        finish_unit()
+            self.diags.append(Diagnostic(self.path, lineno, "second motion line in one unit", line, ERROR))
+            return
+        motion, problems, _ = self.parser.motion(line)
+        if problems and self.parser.report(lineno, problems):
+            u.defective = True
+        # a broken M line still ends the inputs: later blocks are outputs of the dropped unit
+        u.motion = motion if motion is not None else _BROKEN
+        if motion is None:
+            u.defective = True
+
+    def comment_line(self, i: int, line: str) -> None:
+        pass
+
+    def separator_line(self, i: int, line: str) -> None:
+        if line.strip() != "//":
+            self.other_line(i, line)
+            return
+        self.close_block(i)
+        self.finish_unit()
+
+    def other_line(self, i: int, line: str) -> None:
+        if self.block_start >= 0:
+            return  # inside a block: the block parser reports it with its line number
+        lineno = self.first + i
+        self.open_unit(lineno)
+        self.u.defective = True
+        self.diags.append(Diagnostic(self.path, lineno, "unrecognised line", line, ERROR))
+
+    # -- blocks and units -------------------------------------------------------------------------
+    def close_block(self, end: int) -> None:
+        start = self.block_start
+        if start < 0:
+            return
+        lines, u, lineno = self.lines, self.u, self.first + start
+        obj, problems = self.parser.block("\n".join(lines[start:end])[1:])
+        if problems and self.parser.report(lineno, problems):
+            u.defective = True
+        if obj is not None:
+            if u.motion is None:
+                if obj.marker is not None:
+                    msg = "category marker on an input object (markers belong to outputs; kept)"
+                    self.diags.append(Diagnostic(self.path, lineno, msg, lines[start], WARNING))
+                u.inputs.append(obj)
+            else:
+                u.outputs.append(obj)
+        self.block_start = -1
+
+    def finish_unit(self) -> None:
+        u, path, diags = self.u, self.path, self.diags
+        if u.open and not u.defective:
+            if u.motion is None:
+                diags.append(Diagnostic(path, u.line, "unit has no motion ('M' line); dropped", "", ERROR))
+            elif not u.inputs:
+                diags.append(Diagnostic(path, u.line, "unit has no input objects; dropped", "", ERROR))
+            else:
+                if not u.outputs:
+                    msg = "unit has no output objects (kept; it produces nothing)"
+                    diags.append(Diagnostic(path, u.line, msg, "", WARNING))
+                ref = SourceRef(path, u.line)
+                self.parser.units.append(FunctionalUnit(tuple(u.inputs), u.motion, tuple(u.outputs), ref))
+        self.u = _Unit()
+
+    def open_unit(self, lineno: int) -> None:
+        u = self.u
+        if not u.open:
+            u.open = True
+            u.line = lineno
+
+
+# the handler of a line by its first character (after trimming); any other line: _LineReader.other_line
+_LINE_KINDS: dict[str, Callable[[_LineReader, int, str], None]] = {
+    "S": _LineReader.state_line,
+    "O": _LineReader.object_line,
+    "M": _LineReader.motion_line,
+    "#": _LineReader.comment_line,
+    "/": _LineReader.separator_line,
+}
 
 
 def parse_text(text: str, path: str = "<string>", progress: ReadProgress | None = None) -> ParseResult:

@@ -178,43 +178,108 @@ def _build(
 ) -> SearchIndex:
     """One pass over the units; every object is hashed once per occurrence, the rest is ints.
 
-    What the pass asks of an object (its label, whether it has states, whether it is a utensil
-    holding one item) is looked up once per distinct object, in lists indexed by object id.
+    The index build of a large FOON (``benchmarks/bench_retrieval.py``, "prepare"): the pass is
+    :func:`_unit_rows`, objects get their ids from :class:`_Interner`; what the pass asks of an
+    object (whether it has states, whether it is a utensil holding one item) is looked up once per
+    distinct object, in lists indexed by object id.
     """
-    obj_id: dict[FoonObject, int] = {}
-    objects: list[FoonObject] = []
-    has_states: list[bool] = []
-    holds_one: list[bool] = []  # a utensil with exactly one ingredient (the utensil rule's case)
-    get = obj_id.get
-    # The parser shares one instance per distinct object, so most lookups go by identity (an
-    # int) and only the first sighting of each instance pays for the object's own hash.
-    by_identity: dict[int, int] = {}
-    seen_instance = by_identity.get
-
-    def ids_of(objs: tuple[FoonObject, ...]) -> list[int]:
-        out = []
-        for o in objs:
-            i = seen_instance(id(o))
-            if i is None:
-                i = get(o)
-                if i is None:
-                    i = obj_id[o] = len(objects)
-                    objects.append(o)
-                    has_states.append(bool(o.states))
-                    holds_one.append(o.label in utensils and len(o.ingredients) == 1)
-                by_identity[id(o)] = i
-            out.append(i)
-        return out
-
-    inputs: list[tuple[int, ...]] = []
-    explored: list[tuple[int, ...]] = []
-    needs: list[tuple[int, ...]] = []
-    outputs: list[tuple[int, ...]] = []
-    adds: list[tuple[int, ...]] = []
-    consumed: list[tuple[int, ...]] = []
-    prod: dict[int, list[int]] = {}
     subset = None if part is None else part[0]
     units = foon.units if subset is None else tuple(foon.units[i] for i in subset)
+    objs = _Interner(utensils)
+    rows = _unit_rows(units, utensils, objs)
+    objects = objs.objects
+    n = len(objects)
+    empty: tuple[int, ...] = ()
+    producers = [empty] * n
+    for o, us in rows.prod.items():
+        producers[o] = tuple(us)
+    closed = None
+    if part is not None:  # the objects a search may start from: stock, or every producer indexed
+        stop, fp, prod = part[1], foon.producers, rows.prod
+        closed = frozenset(
+            o for o, obj in enumerate(objects) if obj in stop or len(prod.get(o, ())) == len(fp.get(obj, ()))
+        )
+    return SearchIndex(
+        foon=foon,
+        utensils=utensils,
+        units=units,
+        fu_index=None if subset is None else tuple(subset),
+        closed=closed,
+        objects=tuple(objects),
+        obj_id=objs.obj_id,
+        inputs=tuple(rows.inputs),
+        explored=tuple(rows.explored),
+        needs=tuple(rows.needs),
+        outputs=tuple(rows.outputs),
+        adds=tuple(rows.adds),
+        consumed=tuple(rows.consumed),
+        producers=tuple(producers),
+        steps=tuple(zip(rows.inputs, rows.consumed, rows.adds, strict=True)),
+        motion=tuple(u.motion.base for u in units),
+        n_inputs=tuple(len(u.inputs) for u in units),
+    )
+
+
+class _Interner:
+    """Object ids in order of first appearance, and per id whether the object has states and whether
+    it is a utensil with exactly one ingredient (the utensil rule's case).
+
+    :attr:`ids_of` is a closure, not a method: it runs twice per unit of the index build, and reads
+    its dicts and lists from cells rather than from ``self``.
+    """
+
+    __slots__ = ("has_states", "holds_one", "ids_of", "obj_id", "objects")
+
+    def __init__(self, utensils: frozenset[str]) -> None:
+        obj_id: dict[FoonObject, int] = {}
+        objects: list[FoonObject] = []
+        has_states: list[bool] = []
+        holds_one: list[bool] = []
+        get = obj_id.get
+        # The parser shares one instance per distinct object, so most lookups go by identity (an
+        # int) and only the first sighting of each instance pays for the object's own hash.
+        by_identity: dict[int, int] = {}
+        seen_instance = by_identity.get
+
+        def ids_of(objs: tuple[FoonObject, ...]) -> list[int]:
+            out = []
+            for o in objs:
+                i = seen_instance(id(o))
+                if i is None:
+                    i = get(o)
+                    if i is None:
+                        i = obj_id[o] = len(objects)
+                        objects.append(o)
+                        has_states.append(bool(o.states))
+                        holds_one.append(o.label in utensils and len(o.ingredients) == 1)
+                    by_identity[id(o)] = i
+                out.append(i)
+            return out
+
+        self.obj_id, self.objects, self.has_states, self.holds_one = obj_id, objects, has_states, holds_one
+        self.ids_of = ids_of
+
+
+@dataclass
+class _Rows:
+    """The per-FU rows of the index (see the module docstring) and the producers of each object."""
+
+    inputs: list[tuple[int, ...]] = field(default_factory=list)
+    explored: list[tuple[int, ...]] = field(default_factory=list)
+    needs: list[tuple[int, ...]] = field(default_factory=list)
+    outputs: list[tuple[int, ...]] = field(default_factory=list)
+    adds: list[tuple[int, ...]] = field(default_factory=list)
+    consumed: list[tuple[int, ...]] = field(default_factory=list)
+    prod: dict[int, list[int]] = field(default_factory=dict)
+
+
+def _unit_rows(units: tuple[FunctionalUnit, ...], utensils: frozenset[str], objs: _Interner) -> _Rows:
+    """The pass over the units of :func:`_build` (its hot loop: locals only, no call per unit but
+    the two :attr:`_Interner.ids_of` and the tuple builds)."""
+    rows = _Rows()
+    inputs, explored, needs, outputs = rows.inputs, rows.explored, rows.needs, rows.outputs
+    adds, consumed, prod = rows.adds, rows.consumed, rows.prod
+    ids_of, has_states, holds_one = objs.ids_of, objs.has_states, objs.holds_one
     for ui, u in enumerate(units):
         ins_o, outs_o = u.inputs, u.outputs
         in_ids = ids_of(ins_o)
@@ -241,36 +306,7 @@ def _build(
             consumed.append(ins)
         for o in made:
             prod.setdefault(o, []).append(ui)
-    n = len(objects)
-    empty: tuple[int, ...] = ()
-    producers = [empty] * n
-    for o, us in prod.items():
-        producers[o] = tuple(us)
-    closed = None
-    if part is not None:  # the objects a search may start from: stock, or every producer indexed
-        stop, fp = part[1], foon.producers
-        closed = frozenset(
-            o for o, obj in enumerate(objects) if obj in stop or len(prod.get(o, ())) == len(fp.get(obj, ()))
-        )
-    return SearchIndex(
-        foon=foon,
-        utensils=utensils,
-        units=units,
-        fu_index=None if subset is None else tuple(subset),
-        closed=closed,
-        objects=tuple(objects),
-        obj_id=obj_id,
-        inputs=tuple(inputs),
-        explored=tuple(explored),
-        needs=tuple(needs),
-        outputs=tuple(outputs),
-        adds=tuple(adds),
-        consumed=tuple(consumed),
-        producers=tuple(producers),
-        steps=tuple(zip(inputs, consumed, adds, strict=True)),
-        motion=tuple(u.motion.base for u in units),
-        n_inputs=tuple(len(u.inputs) for u in units),
-    )
+    return rows
 
 
 def _utensil_skipped(node: FoonObject, inputs: tuple[FoonObject, ...], utensils: frozenset[str]) -> bool:
