@@ -8,7 +8,10 @@ steps), walking the steps in order:
 
 * An **input** is bound to an instance present with its identity, the one that got it last (the output
   of the nearest earlier step that made it, or a tool a step handed back); when none is present, to a
-  fresh instance of the kitchen item (stock: a stock item used twice is two instances). An input that is
+  fresh instance of the kitchen item (stock: a stock item used twice is two instances), except a filled
+  vessel whose contents, inputs of the same step, all lie in one present instance of its label: it is
+  that instance (``bowl (contains {peanut butter}) in [mixer]`` where no step put the bowl in a mixer is
+  the bowl the peanut butter was scooped into). An input that is
   neither (a plan the check rejects) gets a fresh instance too, so that every step has a binding.
 * An **output** handed back identically (a knife) is its input's instance. Any other output continues a
   consumed input of the same label (the onion that is chopped, the bowl that gains the salt): of several
@@ -163,13 +166,20 @@ class Binder:
                 return i
         return None
 
-    def _present(self, label: str, holding: str | None) -> int | None:
-        """The latest present instance of ``label`` (that contains ``holding``, when given)."""
+    def _present(self, label: str, holding: str | None, avoid: str | None = None) -> int | None:
+        """The latest present instance of ``label`` (that contains ``holding``, when given; that holds
+        no instance of ``avoid`` now or from the start, when given)."""
+        taken = set() if avoid is None else self._holders_of(avoid)
         for i in reversed(self._now):
             o = self._now[i]
-            if o.label == label and _holds(o, holding):
+            if o.label == label and _holds(o, holding) and i not in taken:
                 return i
         return None
+
+    def _holders_of(self, label: str) -> set[int]:
+        """Instances that hold an instance of ``label`` now, or held one when it first appeared."""
+        out = {h for j, h in self._start_at.items() if self._insts[j].label == label}
+        return out | {h for j, h in self._at.items() if j in self._now and self._insts[j].label == label}
 
     def _from_kitchen(self, label: str, holding: str | None) -> int | None:
         k = next(
@@ -179,10 +189,31 @@ class Binder:
         # a kitchen ``X`` that does not hold it is a vessel of that kind, no longer that object
         return None if k is None else self._new(k, KITCHEN, pooled=holding is not None)
 
-    def _holder(self, obj: FoonObject, first: Sequence[tuple[int, FoonObject]], elsewhere: bool) -> int:
+    def _holding(self, obj: FoonObject, ins: Sequence[FoonObject], taken: set[int]) -> int | None:
+        """The present instance of ``obj.label`` that holds the step's inputs ``obj`` contains (the
+        bowl the peanut butter is in, which the step names ``in [mixer]`` where no step put it), when
+        every such input that is present lies in that one instance; else None."""
+        found: set[int | None] = set()
+        for c in ins:
+            if c.container != obj.label or c.label not in obj.ingredients or not self._pool.get(c):
+                continue
+            found.add(self._at.get(self._pool[c][-1]))
+        if len(found) != 1:
+            return None
+        h = found.pop()
+        if h is None or h in taken or h not in self._now or self._insts[h].label != obj.label:
+            return None
+        return h
+
+    def _holder(
+        self, obj: FoonObject, first: Sequence[tuple[int, FoonObject]], elsewhere: bool, fresh: bool = False
+    ) -> int:
         """The instance of ``obj.container`` holding ``obj``: one of ``first`` (the step's instances and
         their objects) that contains it, else (``elsewhere``) one present or in the kitchen that does,
-        then the same without "contains it", then a new bare one."""
+        then the same without "contains it", then a new bare one. ``fresh`` (a stock instance taken
+        for the first time): a present holder that holds, or held from the start, another instance of
+        its label is not it (the second olive oil of the kitchen comes in its own spray bottle: in the
+        first one, the first spray emptied both)."""
         x, lab = obj.container or "", obj.label
         if x in self._single:
             k = next((i for i, o in first if o.label == x), None)
@@ -194,7 +225,7 @@ class Binder:
         for holding in (lab, None):
             i = next((i for i, o in first if o.label == x and _holds(o, holding)), None)
             if i is None and elsewhere:
-                i = self._present(x, holding)
+                i = self._present(x, holding, lab if fresh else None)
                 if i is None:
                     i = self._from_kitchen(x, holding)
             if i is not None:
@@ -215,8 +246,11 @@ class Binder:
                 bound[o] = self._only(o)
                 if o in self._kset and bound[o] not in self._changed:
                     self._first_in.setdefault(bound[o], o)  # it starts as the plan first takes it
+            elif pool:
+                bound[o] = pool[-1]
             else:
-                bound[o] = pool[-1] if pool else self._new(o, KITCHEN)
+                h = self._holding(o, ins, set(bound.values()))
+                bound[o] = h if h is not None else self._new(o, KITCHEN)
         local = [(bound[o], o) for o in ins]
         held: dict[FoonObject, int] = {}  # the holder of every input and output with ``in [X]``
         for o in ins:
@@ -225,7 +259,8 @@ class Binder:
             i = bound[o]
             h = self._at.get(i)
             if h is None or self._insts[h].label != o.container:
-                h = self._holder(o, local, True)
+                fresh = self._insts[i].origin == KITCHEN and i not in self._start_at and h is None
+                h = self._holder(o, local, True, fresh)
                 self._start_at.setdefault(i, h)
             held[o] = h
         made = self._continue(unit, ins, bound, back, index)
@@ -323,7 +358,9 @@ class Binder:
             i = bound[o]
             if o in back or i in self._one.values():
                 continue
-            self._pool[o].remove(i)
+            pooled = self._pool.get(self._now.get(i, o), [])  # its identity now (a holder it is taken as)
+            if i in pooled:
+                pooled.remove(i)
             self._now.pop(i, None)
             self._at.pop(i, None)
             if i not in continued and self._tool(o):

@@ -21,8 +21,8 @@ from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.offline.diff import Side, Step, diff_sides
 from executor.read import read_recording
-from executor.runner import RunConfig, execute
-from executor.runs import execute_with
+from executor.run_api import execute_with
+from executor.run_loop import RunConfig, execute
 from executor.scene import build_scene
 from foon.binding import KITCHEN, bind
 from foon.loading import load_foon
@@ -101,6 +101,59 @@ def test_an_appliance_is_one_instance_and_a_board_holding_food_is_not_empty() ->
     assert [s.inputs for s in b.steps] == [("pot", "spoon"), ("pot #2", "spoon")]  # one spoon, put back
 
 
+def test_a_filled_bowl_named_in_a_holder_no_step_put_it_in_is_the_bowl_its_contents_are_in() -> None:
+    """Official 0008 (buckeye candy): peanut butter is scooped into the bowl, then ``blend*`` takes
+    ``bowl (contains {peanut butter}) in [mixer]`` with ``peanut butter in [bowl]``. No step put a bowl
+    in a mixer, so that bowl is recipe stock, but the peanut butter the step lists lies in the first
+    bowl: the blend acts on that bowl (it stirred an empty second bowl: "finger never touched the
+    contents of bowl #2"). A stock bowl whose contents lie elsewhere stays a second bowl."""
+    jar, pb = obj("jar", ingredients=("peanut butter",)), obj("peanut butter", container="jar")
+    bowl = obj("bowl", "empty")
+    scoop = unit(
+        [bowl, jar, pb],
+        "scoop",
+        [obj("bowl", ingredients=("peanut butter",)), obj("peanut butter", container="bowl")],
+    )
+    in_mixer = obj("bowl", ingredients=("peanut butter",), container="mixer")
+    blend = unit(
+        [in_mixer, obj("peanut butter", container="bowl")],
+        "blend",
+        [obj("bowl", ingredients=("peanut mixture",)), obj("peanut mixture", container="bowl")],
+    )
+    b = bind([scoop, blend], [bowl, jar, pb, in_mixer])
+    assert b.steps[1].inputs == ("bowl", "peanut butter")
+    assert [i.name for i in b.instances if i.label == "bowl"] == ["bowl"]
+    # the same bowl from the kitchen, its peanut butter in it too: no present bowl holds it, a new bowl
+    b = bind([blend], [in_mixer, obj("peanut butter", container="bowl")])
+    assert b.steps[0].inputs == ("bowl", "peanut butter")
+    b = bind([scoop, unit([bowl, jar, pb], "scoop", scoop.outputs), blend], [bowl, jar, pb, in_mixer])
+    assert b.steps[2].inputs == ("bowl #2", "peanut butter #2")  # the latest bowl holding peanut butter
+
+
+def test_a_second_stock_liquid_comes_in_its_own_vessel() -> None:
+    """Course grilled cheese sandwich (all four methods), FU 6 ``spray``: every slice is sprayed with
+    ``olive oil (liquid; in [spray bottle])`` from the stock. Four uses are four olive oils; in one spray
+    bottle, the first spray emptied all of them ("spray bottle holds none of the olive oil #2
+    particles"). Each stock instance starts in a spray bottle of its own."""
+    bread, plate = obj("bread", "sliced", container="plate"), obj("plate", ingredients=("bread",))
+    oil = obj("olive oil", "liquid", container="spray bottle")
+    spray = unit(
+        [plate, bread, obj("cooking spray", ingredients=("olive oil",)), oil],
+        "spray",
+        [
+            obj("bread", "sliced", ingredients=("olive oil",), container="plate"),
+            obj("olive oil", container="bread"),
+        ],
+    )
+    b = bind(
+        [spray, spray],
+        [plate, bread, oil, obj("spray bottle"), obj("cooking spray", ingredients=("olive oil",))],
+    )
+    assert [s.unit.inputs[3].container for s in b.steps] == ["spray bottle", "spray bottle #2"]
+    starts = {k.label: k.container for k in b.kitchen if k.label.startswith("olive oil")}
+    assert starts == {"olive oil": "spray bottle", "olive oil #2": "spray bottle #2"}
+
+
 def test_a_stock_item_used_twice_gets_two_bodies() -> None:
     """Two pours from the kitchen's shaker of salt into an empty bowl: two shakers, two bowls, each
     bowl with its own salt (one body per label poured the emptied shaker again, "salt already in bowl")."""
@@ -144,7 +197,9 @@ def test_a_repeated_sub_plan_acts_on_its_own_instances() -> None:
         ("onion #2", "bowl #2"),
     ]
     units = [s.unit for s in b.steps]
-    assert units[2].inputs[0].container == "cutting board"  # the board the first onion was cut on
+    # the second stock onion lies on a board of its own: the first board held the first onion from
+    # the start (one holder per stock instance of a label, see the olive oil test below)
+    assert units[2].inputs[0].container == "cutting board #2"
     scene = build_scene(units, b.kitchen, cut_labels=["onion", "onion #2"], kinds_of=b.label_of())
     drv = Driver(scene)
     for u in units:
@@ -187,6 +242,7 @@ def test_the_binding_is_a_function_of_the_plan(course_dir: Path) -> None:
         first.setdefault(u, s.inputs)
 
 
+@pytest.mark.slow
 def test_the_binding_is_in_summary_json_and_the_mcap(tmp_path: Path) -> None:
     p = foon.load_problem(goal="salad")
     t = foon.retrieve(p, method="h2")
