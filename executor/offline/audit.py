@@ -41,9 +41,10 @@ from pathlib import Path
 from typing import Any
 
 from executor.offline.causal import causal_problems
-from executor.offline.rrd_checks import rrd_tail_problems, rrd_verify_problems
 from executor.read import RawMessage, Recording, read_mcap, recording_format, run_recordings
-from executor.read.verify import (
+from executor.read.rrd_checks import rrd_tail_problems, rrd_verify_problems
+from executor.record import layout as L
+from executor.record.schemas import (
     known_schema,
     message_checker,
     message_error,
@@ -51,7 +52,6 @@ from executor.read.verify import (
     package_validator,
     wire_form,
 )
-from executor.record import layout as L
 from foon.errors import FoonError
 
 MAGIC = b"\x89MCAP0\r\n"

@@ -4,7 +4,7 @@ Messages come in file order, which is the order the executor emitted the events.
 early (a killed run) or breaks in the middle yields everything before the damage: the result says
 ``truncated``/``error`` and how many messages were recovered, instead of raising. Message bodies of the
 ``foon.*`` channels are ``Event.to_dict()`` JSON (see :mod:`executor.record.layout`); ``/tf`` messages
-are kept raw. With ``validate_crcs`` the checks of :mod:`executor.read.verify` run during the same pass.
+are kept raw. With ``validate_crcs`` the checks of :mod:`executor.read.mcap_checks` run during the same pass.
 """
 
 from __future__ import annotations
@@ -18,8 +18,7 @@ from typing import Any
 
 import orjson
 
-from executor.read.recording import EVENT_TOPICS, RawMessage, Recording
-from executor.read.verify import (
+from executor.read.mcap_checks import (
     _INDEX_HEAD,
     RawIndex,
     check_chunk,
@@ -27,11 +26,10 @@ from executor.read.verify import (
     check_statistics,
     check_tail,
     data_section_crc,
-    message_error,
-    wire_form,
 )
+from executor.read.recording import EVENT_TOPICS, RawMessage, Recording
 from executor.record import layout as L
-from executor.record.schemas import from_wire
+from executor.record.schemas import from_wire, message_error, wire_form
 from foon.errors import FoonError
 
 _loads = orjson.loads  # the same values as json.loads (floats round-trip exactly), 2-4x faster
@@ -79,12 +77,26 @@ def read_mcap(
     return rp.recording(name)
 
 
+# The mcap versions whose private StreamReader API (``_read_record(opcode, length)`` reading from
+# ``self._stream``) _index_reader relies on; pyproject.toml pins mcap to them and
+# tests/test_mcap_private_api.py fails on any other installed version.
+MCAP_VERSIONS = ("1.6.0",)
+
+
 def _index_reader(keep: bool) -> type:
     """A stream reader that hands message-index records over as :class:`RawIndex` (``keep``: only
     the audit checks them) or skips them; either way one read of the record's bytes, where the
-    library parses every entry with two small reads."""
+    library parses every entry with two small reads.
+
+    It overrides the private ``StreamReader._read_record`` (see :data:`MCAP_VERSIONS`): the library
+    has no public hook for one record type, and its own ``MessageIndex.read`` reads as many entries
+    as the record declares, past the record's end when that is damaged (the audit reports such an
+    index as malformed instead)."""
     from mcap.opcode import Opcode
     from mcap.stream_reader import StreamReader
+
+    if not callable(getattr(StreamReader, "_read_record", None)):
+        raise FoonError(f"mcap {_mcap_version()}: no StreamReader._read_record (tested: {MCAP_VERSIONS})")
 
     class IndexStreamReader(StreamReader):
         def _read_record(self, opcode: int, length: int) -> Any:
@@ -99,6 +111,12 @@ def _index_reader(keep: bool) -> type:
             return super()._read_record(opcode, length)
 
     return IndexStreamReader
+
+
+def _mcap_version() -> str:
+    from importlib.metadata import version
+
+    return version("mcap")
 
 
 class McapPass:

@@ -24,6 +24,7 @@ import orjson
 from mcap.writer import CompressionType, Writer
 
 from executor.events import (
+    BodyInfo,
     CameraFrame,
     FUAttempt,
     FUFinished,
@@ -424,58 +425,53 @@ def scene_update(ev: SceneBuilt, t_ns: int) -> dict[str, Any]:
     for p in D.scene_prims(ev.bodies, ev.geoms):
         prims.setdefault(p.body, []).append(p)
     for b, with_label in zip(ev.bodies, D.labelled(ev.bodies), strict=True):
-        shapes = _prim_entries(prims.get(b.name, []))
-        cubes, spheres, cylinders = shapes["cubes"], shapes["spheres"], shapes["cylinders"]
         label = D.body_label(b)
-        texts = []
-        if with_label:
-            texts.append(
-                {
-                    "pose": _pose(*D.label_anchor(b)),
-                    "billboard": True,
-                    "font_size": LABEL_FONT_PX,
-                    "scale_invariant": True,
-                    "color": _color((*D.label_rgb(b.rgba), 1.0)),
-                    "text": label,
-                }
-            )
-        entities.append(
-            {
-                "timestamp": ts,
-                "frame_id": b.name,
-                "id": b.name,
-                "lifetime": {"sec": 0, "nsec": 0},
-                "frame_locked": True,
-                "metadata": [{"key": "label", "value": label}, {"key": "kind", "value": b.kind}],
-                "arrows": [],
-                "cubes": cubes,
-                "spheres": spheres,
-                "cylinders": cylinders,
-                "lines": [],
-                "triangles": [],
-                "texts": texts,
-                "models": [],
-            }
-        )
+        metadata = [{"key": "label", "value": label}, {"key": "kind", "value": b.kind}]
+        texts = [_label_text(b, label)] if with_label else []
+        entities.append(_entity(ts, b.name, b.name, metadata, _prim_entries(prims.get(b.name, [])), texts))
     static = prims.get("", [])
     if static:
-        entities.append(
-            {
-                "timestamp": ts,
-                "frame_id": WORLD_FRAME,
-                "id": "static",
-                "lifetime": {"sec": 0, "nsec": 0},
-                "frame_locked": True,
-                "metadata": [{"key": "kind", "value": "static"}],
-                "arrows": [],
-                **_prim_entries(static),
-                "lines": [],
-                "triangles": [],
-                "texts": [],
-                "models": [],
-            }
-        )
+        metadata = [{"key": "kind", "value": "static"}]
+        entities.append(_entity(ts, WORLD_FRAME, "static", metadata, _prim_entries(static), []))
     return {"deletions": [], "entities": entities}
+
+
+def _label_text(b: BodyInfo, label: str) -> dict[str, Any]:
+    """The text primitive of a body's label, above it, facing the camera."""
+    return {
+        "pose": _pose(*D.label_anchor(b)),
+        "billboard": True,
+        "font_size": LABEL_FONT_PX,
+        "scale_invariant": True,
+        "color": _color((*D.label_rgb(b.rgba), 1.0)),
+        "text": label,
+    }
+
+
+def _entity(
+    ts: dict[str, int],
+    frame_id: str,
+    entity_id: str,
+    metadata: list[dict[str, str]],
+    shapes: dict[str, list[dict[str, Any]]],
+    texts: list[dict[str, Any]],
+) -> dict[str, Any]:
+    """A ``foxglove.SceneEntity`` locked to ``frame_id``: the cubes, spheres and cylinders of
+    :func:`_prim_entries` and ``texts``, no other primitive."""
+    return {
+        "timestamp": ts,
+        "frame_id": frame_id,
+        "id": entity_id,
+        "lifetime": {"sec": 0, "nsec": 0},
+        "frame_locked": True,
+        "metadata": metadata,
+        "arrows": [],
+        **shapes,
+        "lines": [],
+        "triangles": [],
+        "texts": texts,
+        "models": [],
+    }
 
 
 __all__ = [

@@ -20,6 +20,11 @@ null (:func:`to_wire`); a reader puts them back (:func:`from_wire`), so readers 
 the strict schema once its nulls are back. Recordings made before (their schemas are the strict
 files as they were then, :data:`LEGACY_SHA256`) wrote the dict shape itself: their messages are
 checked against the strict schemas as they are.
+
+Validation is here too: :func:`validator` and :func:`strict_validator` (``jsonschema``, each schema
+checked against its metaschema first) and the compiled validators the readers and the audit use on
+every message (:func:`package_validator`, :func:`message_error`, :func:`message_checker`,
+``jsonschema_rs``).
 """
 
 from __future__ import annotations
@@ -326,6 +331,92 @@ def registered_text(name: str) -> str:
 
 def foon_schema_names() -> list[str]:
     return sorted(p.name.removesuffix(".schema.json") for p in STRICT_DIR.glob("foon.*.schema.json"))
+
+
+# -- validation of recordings: the package's schemas compiled by jsonschema_rs ---------------------
+def _no_retrieval(uri: str) -> Any:
+    raise ValueError(f"external $ref {uri!r} is not followed")
+
+
+def _compile(p: Any) -> Any:
+    import jsonschema_rs
+
+    return jsonschema_rs.validator_for(p.read_text(encoding="utf-8"), retriever=_no_retrieval)
+
+
+@cache
+def package_validator(name: str) -> Any:
+    """The compiled validator of the package's strict schema ``name`` (``jsonschema_rs``, draft
+    2020-12; the dict shape, nulls included), None when the package has no such schema. Only the
+    package's schemas validate a recording: a schema a file carries is compared with them, never
+    compiled, and no ``$ref`` is ever fetched."""
+    p = strict_path(name)
+    return _compile(p) if p.is_file() else None
+
+
+@cache
+def registered_validator(name: str) -> Any:
+    """The compiled validator of the registered schema ``name`` (the wire form), None without one."""
+    p = schema_path(name)
+    return _compile(p) if p.is_file() else None
+
+
+@cache
+def package_schema_bytes(name: str) -> bytes | None:
+    """The registered schema ``name`` as the package writes it into a recording."""
+    p = schema_path(name)
+    return p.read_bytes() if p.is_file() else None
+
+
+def known_schema(name: str, data: bytes) -> bool:
+    """``data`` is the package's schema ``name``: the registered one, or one older recordings carry."""
+    return data == package_schema_bytes(name) or is_legacy(name, data)
+
+
+def wire_form(name: str, data: bytes | None) -> bool:
+    """Messages under the schema record ``data`` are the wire form (nulls left out): every
+    recording but those made before the registered/strict split (:data:`LEGACY_SHA256`)."""
+    return data is None or not is_legacy(name, data)
+
+
+def message_checker(name: str, wire: bool) -> Any:
+    """``check(doc) -> bool``: the decoded message is valid for schema ``name``. The wire form must
+    satisfy the registered schema as written and the strict one with its nulls back; a legacy
+    message (the dict shape) the strict one. None when the package has no strict schema ``name``."""
+    strict = package_validator(name)
+    if strict is None:
+        return None
+    if not wire:
+        return strict.is_valid
+    reg = registered_validator(name)
+    ok_reg = reg.is_valid if reg is not None else (lambda _d: True)
+    ok_strict = strict.is_valid
+    return lambda doc: ok_reg(doc) and ok_strict(from_wire(name, doc))
+
+
+def message_error(name: str, doc: Any, wire: bool) -> str | None:
+    """The first violation of a decoded message (see :func:`message_checker`), None when valid or
+    when the package has no schema ``name``."""
+    strict = package_validator(name)
+    if strict is None:
+        return None
+    if wire:
+        reg = registered_validator(name)
+        err = field_error(reg, doc) if reg is not None else None
+        if err is not None:
+            return err
+        doc = from_wire(name, doc)
+    return field_error(strict, doc)
+
+
+def field_error(validator: Any, doc: Any) -> str | None:
+    """The first schema violation of ``doc`` as ``<json path>: <message>`` (None: valid)."""
+    if validator.is_valid(doc):
+        return None
+    e0 = next(iter(validator.iter_errors(doc)))
+    where = "/".join(str(x) for x in e0.instance_path) or "(root)"
+    msg = e0.message if len(e0.message) <= 120 else e0.message[:117] + "..."
+    return f"{where}: {msg}"
 
 
 def main(argv: list[str]) -> int:

@@ -1,5 +1,6 @@
 """File-level checks of a ``.rrd``: it ends exactly with its stream footer, and ``rerun rrd verify``
-(the SDK's own structural check, run as a child process) finds nothing."""
+(the SDK's own structural check, run as a child process) finds nothing. The MCAP file's checks are
+beside it, in :mod:`executor.read.mcap_checks`."""
 
 from __future__ import annotations
 

@@ -7,14 +7,10 @@ attachment's CRC. Problems are appended to the pass's ``integrity`` list (they d
 
 from __future__ import annotations
 
-import functools
 import io
 import struct
 import zlib
-from typing import TYPE_CHECKING, Any, NamedTuple
-
-if TYPE_CHECKING:
-    from executor.read.mcap import McapPass
+from typing import Any, NamedTuple, Protocol
 
 _MAGIC = b"\x89MCAP0\r\n"
 _FOOTER_LEN = 1 + 8 + 8 + 8 + 4  # opcode, length, summary_start, summary_offset_start, summary_crc
@@ -30,6 +26,21 @@ class RawIndex(NamedTuple):
     channel_id: int
     entries: bytes
     declared: int  # the entries' length the record declares
+
+
+class McapPass(Protocol):
+    """What the checks read and write of the reader's pass (:class:`executor.read.mcap.McapPass`):
+    declared here so that this module does not import the reader that calls it."""
+
+    integrity: list[str]  # the problems found (appended to)
+    chunk_no: int  # the chunk being read (1-based)
+    chunk_index: dict[int, list[tuple[int, int]]]  # channel -> (log time, offset) of the last chunk
+    indexed_chunk: bool  # the last chunk has had a message index
+    per_channel: dict[int, int]  # messages read per channel
+    channels: dict[int, tuple[str, str]]  # channel id -> (topic, schema name)
+    stats: dict[str, Any] | None  # the Statistics record, if read
+    footer: Any  # the Footer record
+    attachment_index: list[tuple[int, int, str]]  # (offset, length, name) per attachment index
 
 
 def data_section_crc(f: Any) -> int | None:
@@ -152,103 +163,3 @@ def _attachment_crc_span(raw: bytes) -> int | None:
     (n,) = _U64.unpack_from(raw, off)
     off += 8 + n
     return off if off + 4 <= len(raw) else None
-
-
-# -- the package's schemas ----------------------------------------------------------------------
-def _no_retrieval(uri: str) -> Any:
-    raise ValueError(f"external $ref {uri!r} is not followed")
-
-
-def _compile(p: Any) -> Any:
-    import jsonschema_rs
-
-    return jsonschema_rs.validator_for(p.read_text(encoding="utf-8"), retriever=_no_retrieval)
-
-
-@functools.cache
-def package_validator(name: str) -> Any:
-    """The compiled validator of the package's strict schema ``name`` (``jsonschema_rs``, draft
-    2020-12; the dict shape, nulls included), None when the package has no such schema. Only the
-    package's schemas validate a recording: a schema a file carries is compared with them, never
-    compiled, and no ``$ref`` is ever fetched."""
-    from executor.record.schemas import strict_path
-
-    p = strict_path(name)
-    return _compile(p) if p.is_file() else None
-
-
-@functools.cache
-def registered_validator(name: str) -> Any:
-    """The compiled validator of the registered schema ``name`` (the wire form), None without one."""
-    from executor.record.schemas import schema_path
-
-    p = schema_path(name)
-    return _compile(p) if p.is_file() else None
-
-
-@functools.cache
-def package_schema_bytes(name: str) -> bytes | None:
-    """The registered schema ``name`` as the package writes it into a recording."""
-    from executor.record.schemas import schema_path
-
-    p = schema_path(name)
-    return p.read_bytes() if p.is_file() else None
-
-
-def known_schema(name: str, data: bytes) -> bool:
-    """``data`` is the package's schema ``name``: the registered one, or one older recordings carry."""
-    from executor.record.schemas import is_legacy
-
-    return data == package_schema_bytes(name) or is_legacy(name, data)
-
-
-def wire_form(name: str, data: bytes | None) -> bool:
-    """Messages under the schema record ``data`` are the wire form (nulls left out): every
-    recording but those made before the registered/strict split (:data:`LEGACY_SHA256`)."""
-    from executor.record.schemas import is_legacy
-
-    return data is None or not is_legacy(name, data)
-
-
-def message_checker(name: str, wire: bool) -> Any:
-    """``check(doc) -> bool``: the decoded message is valid for schema ``name``. The wire form must
-    satisfy the registered schema as written and the strict one with its nulls back; a legacy
-    message (the dict shape) the strict one. None when the package has no strict schema ``name``."""
-    from executor.record.schemas import from_wire
-
-    strict = package_validator(name)
-    if strict is None:
-        return None
-    if not wire:
-        return strict.is_valid
-    reg = registered_validator(name)
-    ok_reg = reg.is_valid if reg is not None else (lambda _d: True)
-    ok_strict = strict.is_valid
-    return lambda doc: ok_reg(doc) and ok_strict(from_wire(name, doc))
-
-
-def message_error(name: str, doc: Any, wire: bool) -> str | None:
-    """The first violation of a decoded message (see :func:`message_checker`), None when valid or
-    when the package has no schema ``name``."""
-    from executor.record.schemas import from_wire
-
-    strict = package_validator(name)
-    if strict is None:
-        return None
-    if wire:
-        reg = registered_validator(name)
-        err = field_error(reg, doc) if reg is not None else None
-        if err is not None:
-            return err
-        doc = from_wire(name, doc)
-    return field_error(strict, doc)
-
-
-def field_error(validator: Any, doc: Any) -> str | None:
-    """The first schema violation of ``doc`` as ``<json path>: <message>`` (None: valid)."""
-    if validator.is_valid(doc):
-        return None
-    e0 = next(iter(validator.iter_errors(doc)))
-    where = "/".join(str(x) for x in e0.instance_path) or "(root)"
-    msg = e0.message if len(e0.message) <= 120 else e0.message[:117] + "..."
-    return f"{where}: {msg}"
