@@ -23,11 +23,14 @@ ANG_SPEED = 2.5  # rad/s
 MIN_T = 0.12  # s, shortest segment
 TRAVEL_Z = 0.42  # gripper height while travelling
 
+NEVER = 1 << 62  # a step no run reaches
+
 Monitor = Callable[[], None]
 
 
 class Driver:
-    """Steps the simulation while moving the mocap gripper. ``observers`` run after every step."""
+    """Steps the simulation while moving the mocap gripper. ``observers`` run after a step: one with
+    an ``every`` attribute (steps) at the steps that are multiples of it, any other after every step."""
 
     def __init__(self, scene: Scene, observers: Iterable[Callable[[Driver], None]] = ()) -> None:
         self.scene = scene
@@ -55,17 +58,42 @@ class Driver:
         return self.d.mocap_quat[self.scene.gripper_mocap].copy()
 
     def advance(self, n: int, monitor: Monitor | None = None) -> None:
+        """``n`` steps with the control held. Without a monitor, the steps between two observer calls
+        are taken by one ``mj_step(nstep=k)`` (the same steps as ``k`` calls: MuJoCo loops in C)."""
         m, d = self.m, self.d
-        for _ in range(n):
+        end = self.step + n
+        nxt = self._next_observed()
+        if monitor is None:
+            while self.step < end:
+                k = min(end, nxt) - self.step
+                mujoco.mj_step(m, d, nstep=k)
+                self.step += k
+                if self.step == nxt:
+                    self._observe()
+                    nxt = self._next_observed()
+            return
+        while self.step < end:
             mujoco.mj_step(m, d)
             self.step += 1
-            if monitor is not None:
-                monitor()
-            for ob in self.observers:
-                ob(self)
+            monitor()
+            if self.step == nxt:
+                self._observe()
+                nxt = self._next_observed()
 
     def dwell(self, seconds: float, monitor: Monitor | None = None) -> None:
         self.advance(max(1, round(seconds / self.m.opt.timestep)), monitor)
+
+    def _next_observed(self) -> int:
+        """The first step after this one at which an observer is due (one with an ``every`` attribute
+        at its multiples of ``every``, any other at every step)."""
+        if not self.observers:
+            return NEVER
+        return min((self.step // e + 1) * e for e in map(_every, self.observers))
+
+    def _observe(self) -> None:
+        for ob in self.observers:
+            if self.step % _every(ob) == 0:
+                ob(self)
 
     def move_to(
         self,
@@ -76,7 +104,8 @@ class Driver:
         ang_speed: float = ANG_SPEED,
         monitor: Monitor | None = None,
     ) -> None:
-        """Minimum-jerk segment from the current mocap pose to ``pos`` (and ``quat``, wxyz)."""
+        """Minimum-jerk segment from the current mocap pose to ``pos`` (and ``quat``, wxyz): the mocap
+        set-point of every step, computed at once (:func:`min_jerk`), then one step after each."""
         p0, q0 = self.pos, self.quat
         p1 = np.asarray(list(pos), dtype=float)
         q1 = q0 if quat is None else _unit(np.asarray(list(quat), dtype=float))
@@ -85,19 +114,21 @@ class Driver:
         ang = 2 * math.acos(min(1.0, abs(float(np.dot(q0, q1)))))
         t = max(MIN_T, float(np.linalg.norm(p1 - p0)) / speed, ang / ang_speed)
         n = max(1, round(t / self.m.opt.timestep))
+        ps, qs = min_jerk(p0, p1, q0, q1, n)
         mid = self.scene.gripper_mocap
         m, d = self.m, self.d
-        for i in range(1, n + 1):
-            x = i / n
-            s = x * x * x * (10 - 15 * x + 6 * x * x)
-            d.mocap_pos[mid] = p0 + s * (p1 - p0)
-            d.mocap_quat[mid] = _unit(q0 + s * (q1 - q0))
-            mujoco.mj_step(m, d)
+        mpos, mquat, step = d.mocap_pos, d.mocap_quat, mujoco.mj_step
+        nxt = self._next_observed()
+        for p, q in zip(ps, qs, strict=True):
+            mpos[mid] = p
+            mquat[mid] = q
+            step(m, d)
             self.step += 1
             if monitor is not None:
                 monitor()
-            for ob in self.observers:
-                ob(self)
+            if self.step == nxt:
+                self._observe()
+                nxt = self._next_observed()
 
     def grasp(self, site: int, eq: int | None) -> bool:
         """Engage the weld ``eq`` if the gripper is within :data:`GRASP_TOL` of ``site``; True if engaged."""
@@ -189,6 +220,21 @@ class Driver:
         ix, iy = so.inner
         return float(math.hypot(max(0.0, abs(lx) - ix), max(0.0, abs(ly) - iy)))
 
+    def geom_mask(self, geoms: Iterable[int]) -> np.ndarray:
+        """A boolean mask over the model's geoms, true at ``geoms`` (for :meth:`touching`)."""
+        mask = np.zeros(self.m.ngeom, dtype=bool)
+        mask[list(geoms)] = True
+        return mask
+
+    def touching(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Is there a contact now between a geom of mask ``a`` and a geom of mask ``b``
+        (:meth:`geom_mask`)? One look at MuJoCo's contact arrays, not a Python loop over contacts."""
+        if self.d.ncon == 0:
+            return False
+        c = self.d.contact
+        g1, g2 = c.geom1, c.geom2
+        return bool(np.any((a[g1] & b[g2]) | (a[g2] & b[g1])))
+
     def goto_above(self, p: np.ndarray, quat: Iterable[float] | None = None) -> None:
         self.move_to((p[0], p[1], TRAVEL_Z), quat)
 
@@ -226,6 +272,23 @@ class Driver:
 
 def _unit(q: np.ndarray) -> np.ndarray:
     return q / np.linalg.norm(q)
+
+
+def _every(observer: Callable[[Driver], None]) -> int:
+    return max(1, int(getattr(observer, "every", 1)))
+
+
+def min_jerk(
+    p0: np.ndarray, p1: np.ndarray, q0: np.ndarray, q1: np.ndarray, n: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """The ``n`` set-points (positions ``(n, 3)``, unit quaternions ``(n, 4)``) of a minimum-jerk
+    segment from ``(p0, q0)`` to ``(p1, q1)``, at steps ``1 .. n``: the same floating-point values as
+    evaluating ``s(x) = x³(10 − 15x + 6x²)`` at ``x = i / n`` step by step (same operations, same order;
+    a 4-vector's norm sums its squares in order along either axis)."""
+    x = np.arange(1, n + 1) / n
+    s = (x * x * x * (10 - 15 * x + 6 * x * x))[:, None]
+    q = q0 + s * (q1 - q0)
+    return p0 + s * (p1 - p0), q / np.linalg.norm(q, axis=1)[:, None]
 
 
 def quat_about(axis: tuple[float, float, float], angle: float) -> np.ndarray:
