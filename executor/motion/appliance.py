@@ -30,8 +30,9 @@ from executor.motion.checks import (
 )
 from executor.motion.driver import TRAVEL_Z, Driver
 from executor.motion.tooling import Finger
-from executor.motion.transfer import carry_one
+from executor.motion.transfer import carry_one, contents
 from executor.scene.bodies import KNOB_LEVER, KNOB_ON
+from executor.scene.kinds import APPLIANCE
 from executor.scene.model import SceneObject
 
 SWEEP_START = 0.8  # rad behind the lever where the finger comes down
@@ -110,10 +111,30 @@ def on_top_share(drv: Driver, subj: SceneObject, app: SceneObject) -> float:
     return float(ox * oy / (4 * min(sx, ax) * min(sy, ay)))
 
 
+def clear_zone(drv: Driver, subj: SceneObject, app: SceneObject) -> None:
+    """Take what stands on ``app``'s heated zone, other than ``subj`` and what it holds, off to its table
+    spot: the pot a cook is done with makes room on the burner for the next (a second pot set down
+    beside it stood off the zone and stayed at room temperature)."""
+    sc = drv.scene
+    held = {subj.label, *(so.label for so in contents(drv, subj))}
+    for so in list(sc.objects.values()):
+        if (
+            so.label in held
+            or so.label not in sc.present
+            or so.body < 0
+            or not so.free
+            or so.kind == APPLIANCE
+        ):
+            continue
+        if on_top_share(drv, so, app) > 0.0:
+            carry_one(drv, so, None, None)
+
+
 def heat(drv: Driver, subj: SceneObject, app: SceneObject, motion: str, aim: SceneObject) -> PrimitiveCheck:
     """Set ``subj`` down on ``app`` (aimed at ``aim``), then integrate its temperature (module docstring)."""
     need = NEED_C.get(motion, DEFAULT_NEED_C)
     if subj.free:
+        clear_zone(drv, subj, app)
         placed = carry_one(drv, subj, app, aim)
         if placed.measure == "grasp":
             return placed

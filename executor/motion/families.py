@@ -34,8 +34,9 @@ A motion absent from :data:`MOTIONS` is matched by the first word of its name (`
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from typing import Any
 
 from executor.scene.kinds import APPLIANCE, CONTAINER, FIXTURE, PARTICLE, UTENSIL
 from executor.scene.model import Scene
@@ -199,117 +200,189 @@ def changes(unit: FunctionalUnit) -> tuple[list[tuple[str, str | None, str | Non
     return moved, gains
 
 
+@dataclass
+class _Ctx:
+    """What every family's role rule reads of one unit in one scene."""
+
+    unit: FunctionalUnit
+    scene: Scene
+    name: str  # the motion's base name
+    labels: list[str]  # input labels with a body, in the unit's order
+    kind: dict[str, str]
+    ins: dict[str, FoonObject]
+    moves: list[tuple[str, str | None, str | None]]
+    gains: dict[str, set[str]]
+    tool: str | None
+    appliance: str | None
+
+    @property
+    def objs(self) -> dict[str, Any]:
+        return self.scene.objects
+
+    def sym(self, why: str) -> Roles:
+        return Roles(SYMBOLIC, note=why, motion=self.name)
+
+
+_HOLDERS = (CONTAINER, FIXTURE, APPLIANCE)
+
+
 def resolve_roles(unit: FunctionalUnit, scene: Scene, family: str | None = None) -> Roles:
     """The roles of ``unit`` in ``scene`` (see the module docstring). Labels without a body are ignored."""
     fam = family or family_of(unit.motion.name)
     name = motion_base(unit.motion.name)
+    if fam == SYMBOLIC:
+        return Roles(SYMBOLIC, note=f"{name!r}: {SYMBOLIC_WHY}", motion=name)
+    ctx = _context(unit, scene, name)
+    rule = _ROLE_RULES.get(fam)
+    return rule(ctx, fam) if rule is not None else ctx.sym(f"{name!r}: {SYMBOLIC_WHY}")
+
+
+def _context(unit: FunctionalUnit, scene: Scene, name: str) -> _Ctx:
     objs = scene.objects
     labels = list(dict.fromkeys(o.label for o in unit.inputs if o.label in objs))
     kind = {lab: objs[lab].kind for lab in labels}
     ins = _by_label(unit.inputs)
     moved, gains = changes(unit)
+    moves = _relocations(moved, gains, objs, kind, ins)
+    moves += _ingredient_moves(gains, objs, ins, {m[0] for m in moves})
+    moving = {m[0] for m in moves}
+    tool = next((lab for lab in labels if kind[lab] == UTENSIL and lab not in moving), None)
+    appliance = next((lab for lab in labels if kind[lab] == APPLIANCE), None)
+    return _Ctx(unit, scene, name, labels, kind, ins, moves, gains, tool, appliance)
 
-    def sym(why: str) -> Roles:
-        return Roles(SYMBOLIC, note=why, motion=name)
 
-    if fam == SYMBOLIC:
-        return sym(f"{name!r}: {SYMBOLIC_WHY}")
-    holders_ok = (CONTAINER, FIXTURE, APPLIANCE)
-    # transfers: relocations, then ingredients gained by a vessel
-    moves: list[tuple[str, str | None, str | None]] = []
+def _relocations(
+    moved: list[tuple[str, str | None, str | None]],
+    gains: dict[str, set[str]],
+    objs: dict[str, Any],
+    kind: dict[str, str],
+    ins: dict[str, FoonObject],
+) -> list[tuple[str, str | None, str | None]]:
+    """The unit's relocations as scene moves ``(label, source, destination)``."""
     # who gains each label as an ingredient (``salt (in [ribs])`` with ``rib (contains {salt})``: the
     # output names no holder in the scene, the rib that gains it is where it goes)
     gainer = {
         lab: tgt
         for tgt, new in reversed(list(gains.items()))  # the first gainer wins
         for lab in new
-        if tgt in objs and objs[tgt].kind in (*holders_ok, "ingredient")
+        if tgt in objs and objs[tgt].kind in (*_HOLDERS, "ingredient")
     }
+    moves = []
     for lab, src, dst in moved:
         if lab not in objs or kind[lab] in (APPLIANCE, FIXTURE):
             continue
-        dst_ok = dst if dst in objs and objs[dst].kind in (*holders_ok, UTENSIL) and dst != lab else None
+        dst_ok = dst if dst in objs and objs[dst].kind in (*_HOLDERS, UTENSIL) and dst != lab else None
         # a holder the unit does not take (``in [pan]`` where its vessel is the cooking pan, ``in [muff]``,
         # ``on [meat]``), or none with a body: the input that gains the label is where it goes
         if (dst_ok is None or dst_ok not in ins) and gainer.get(lab, lab) != lab:
             dst_ok = gainer[lab]
         src_ok = src if src in objs and src != lab else None
         moves.append((lab, src_ok, dst_ok))
-    moving = {m[0] for m in moves}
+    return moves
+
+
+def _ingredient_moves(
+    gains: dict[str, set[str]], objs: dict[str, Any], ins: dict[str, FoonObject], moving: set[str]
+) -> list[tuple[str, str | None, str | None]]:
+    """Ingredients a holder gains that no relocation moves already: into the holder that gains them."""
+    moves = []
     for tgt, new in gains.items():
-        if tgt not in objs or objs[tgt].kind not in (*holders_ok, "ingredient"):
+        if tgt not in objs or objs[tgt].kind not in (*_HOLDERS, "ingredient"):
             continue
         for lab in sorted(new):
             if lab in objs and lab in ins and lab not in moving and lab != tgt:
                 src = place(ins[lab]) if place(ins[lab]) in objs else None
                 moves.append((lab, src if src != tgt else None, tgt))
                 moving.add(lab)
-    tool = next(
-        (lab for lab in labels if kind[lab] == UTENSIL and lab not in moving),
+    return moves
+
+
+def _transfer_roles(c: _Ctx, fam: str) -> Roles:
+    moves = [m for m in c.moves if m[0] != c.tool or fam == CARRY]
+    if not moves:
+        return c.sym(f"{c.name!r}: nothing in the scene changes place")
+    subj, src, dst = moves[0]
+    if fam == CARRY and all(c.objs[m[0]].kind == PARTICLE for m in moves):
+        fam = POUR  # you cannot pick up milk: it is poured
+    if fam == POUR and src is None and c.objs[subj].kind == CONTAINER:
+        # pouring a vessel's contents: the vessel is the source, its contents the matter
+        src = subj
+    if fam == CARRY and dst is not None and c.objs[dst].kind == APPLIANCE and c.name in ("detach", "remove"):
+        return c.sym(f"{c.name!r} would move {subj!r} into {dst!r}")
+    t = c.tool if (fam == POUR and c.name in _TOOLED_POURS) else None
+    return Roles(fam, subj, t, src, dst, tuple(moves), note=_note(fam, family_of(c.name)), motion=c.name)
+
+
+def _cut_roles(c: _Ctx, fam: str) -> Roles:
+    subj = next(
+        (lab for lab in c.labels if c.kind[lab] not in (CONTAINER, APPLIANCE, FIXTURE, UTENSIL)),
         None,
     )
-    appliance = next((lab for lab in labels if kind[lab] == APPLIANCE), None)
+    if subj is None:
+        return c.sym(f"{c.name!r}: nothing to cut")
+    board = c.ins[subj].container if c.ins[subj].container in c.objs else None
+    return Roles(CUT, subj, c.tool, board, board, motion=c.name)
 
-    if fam in (CARRY, POUR):
-        moves = [m for m in moves if m[0] != tool or fam == CARRY]
-        if not moves:
-            return sym(f"{name!r}: nothing in the scene changes place")
-        subj, src, dst = moves[0]
-        if fam == CARRY and all(objs[m[0]].kind == PARTICLE for m in moves):
-            fam = POUR  # you cannot pick up milk: it is poured
-        if fam == POUR and src is None and objs[subj].kind == CONTAINER:
-            # pouring a vessel's contents: the vessel is the source, its contents the matter
-            src = subj
-        if fam == CARRY and dst is not None and objs[dst].kind == APPLIANCE and name in ("detach", "remove"):
-            return sym(f"{name!r} would move {subj!r} into {dst!r}")
-        t = tool if (fam == POUR and name in _TOOLED_POURS) else None
-        return Roles(fam, subj, t, src, dst, tuple(moves), note=_note(fam, family_of(name)), motion=name)
-    if fam == CUT:
-        subj = next(
-            (lab for lab in labels if kind[lab] not in (CONTAINER, APPLIANCE, FIXTURE, UTENSIL)),
+
+def _mix_vessel(c: _Ctx) -> str | None:
+    """The vessel a mix stirs: one that gains ingredients, else where moved ones go, else one with
+    contents (the input vessel may be named otherwise)."""
+    vessel = next((lab for lab in c.gains if lab in c.objs and c.objs[lab].kind == CONTAINER), None)
+    if vessel is None:
+        vessel = next((m[2] for m in c.moves if m[2] in c.objs and c.objs[m[2]].kind == CONTAINER), None)
+    if vessel is None:
+        vessel = next(
+            (
+                lab
+                for lab in c.labels
+                if c.kind[lab] == CONTAINER and (c.ins[lab].ingredients or _holds(c.scene, lab))
+            ),
             None,
         )
-        if subj is None:
-            return sym(f"{name!r}: nothing to cut")
-        board = ins[subj].container if ins[subj].container in objs else None
-        return Roles(CUT, subj, tool, board, board, motion=name)
-    if fam == MIX:
-        vessel = next((lab for lab in gains if lab in objs and objs[lab].kind == CONTAINER), None)
-        if vessel is None:  # where the moved ingredients go (the input vessel may be named otherwise)
-            vessel = next((m[2] for m in moves if m[2] in objs and objs[m[2]].kind == CONTAINER), None)
-        if vessel is None:
-            vessel = next(
-                (
-                    lab
-                    for lab in labels
-                    if kind[lab] == CONTAINER and (ins[lab].ingredients or _holds(scene, lab))
-                ),
-                None,
-            )
-        if vessel is None:
-            return sym(f"{name!r}: no vessel with contents to mix")
-        pre = tuple(m for m in moves if m[2] == vessel and m[1] != vessel)
-        return Roles(MIX, vessel, tool, vessel, vessel, pre=pre, motion=name)
-    if fam == SWITCH:
-        if appliance is None:
-            return sym(f"{name!r}: no appliance with a knob")
-        out = _by_label(unit.outputs).get(appliance)
-        on = not (_OFF_WORDS & set(name.split()))
-        if out is not None and ("off" in out.plain_states or "on" in out.plain_states):
-            on = "on" in out.plain_states
-        return Roles(SWITCH, appliance, None, None, appliance, switch_on=on, motion=name)
-    if fam == HEAT:
-        subj = next((lab for lab in labels if kind[lab] == CONTAINER), None) or next(
-            (lab for lab in labels if kind[lab] not in (APPLIANCE, FIXTURE, UTENSIL, PARTICLE)), None
-        )
-        if appliance is None and subj is not None:
-            appliance = _standing_on(scene, subj)
-        if appliance is None:
-            return sym(f"{name!r}: no heat source (appliance) in the unit")
-        if subj is None:
-            return sym(f"{name!r}: nothing to heat")
-        return Roles(HEAT, subj, tool, None, appliance, motion=name)
-    return sym(f"{name!r}: {SYMBOLIC_WHY}")
+    return vessel
+
+
+def _mix_roles(c: _Ctx, fam: str) -> Roles:
+    vessel = _mix_vessel(c)
+    if vessel is None:
+        return c.sym(f"{c.name!r}: no vessel with contents to mix")
+    pre = tuple(m for m in c.moves if m[2] == vessel and m[1] != vessel)
+    return Roles(MIX, vessel, c.tool, vessel, vessel, pre=pre, motion=c.name)
+
+
+def _switch_roles(c: _Ctx, fam: str) -> Roles:
+    if c.appliance is None:
+        return c.sym(f"{c.name!r}: no appliance with a knob")
+    out = _by_label(c.unit.outputs).get(c.appliance)
+    on = not (_OFF_WORDS & set(c.name.split()))
+    if out is not None and ("off" in out.plain_states or "on" in out.plain_states):
+        on = "on" in out.plain_states
+    return Roles(SWITCH, c.appliance, None, None, c.appliance, switch_on=on, motion=c.name)
+
+
+def _heat_roles(c: _Ctx, fam: str) -> Roles:
+    subj = next((lab for lab in c.labels if c.kind[lab] == CONTAINER), None) or next(
+        (lab for lab in c.labels if c.kind[lab] not in (APPLIANCE, FIXTURE, UTENSIL, PARTICLE)), None
+    )
+    appliance = c.appliance
+    if appliance is None and subj is not None:
+        appliance = _standing_on(c.scene, subj)
+    if appliance is None:
+        return c.sym(f"{c.name!r}: no heat source (appliance) in the unit")
+    if subj is None:
+        return c.sym(f"{c.name!r}: nothing to heat")
+    return Roles(HEAT, subj, c.tool, None, appliance, motion=c.name)
+
+
+# the role rule of each family (symbolic units need none)
+_ROLE_RULES: dict[str, Callable[[_Ctx, str], Roles]] = {
+    CARRY: _transfer_roles,
+    POUR: _transfer_roles,
+    CUT: _cut_roles,
+    MIX: _mix_roles,
+    SWITCH: _switch_roles,
+    HEAT: _heat_roles,
+}
 
 
 def _standing_on(scene: Scene, label: str) -> str | None:

@@ -48,7 +48,11 @@ def _combine(checks: list[PrimitiveCheck]) -> PrimitiveCheck:
 
 
 def _transfer(
-    drv: Driver, move: tuple[str, str | None, str | None], aim: str | None, carry: bool
+    drv: Driver,
+    move: tuple[str, str | None, str | None],
+    aim: str | None,
+    carry: bool,
+    keep: frozenset[str] = frozenset(),
 ) -> PrimitiveCheck:
     subj, src, dst = (_obj(drv, lab) for lab in move)
     assert subj is not None
@@ -66,12 +70,13 @@ def _transfer(
     if carry and subj.in_pieces:
         return transfer.carry_pieces(drv, subj, dst, aimed)
     if carry and not liquid:
-        return transfer.carry_one(drv, subj, dst, aimed)
+        return transfer.carry_one(drv, subj, dst, aimed, keep)
     return transfer.pour(drv, subj, src, dst, aimed)
 
 
 def _carry(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
-    return _combine([_transfer(drv, m, aim, carry=True) for m in roles.moves])
+    keep = frozenset(lab for m in roles.moves for lab in m if lab is not None)
+    return _combine([_transfer(drv, m, aim, True, keep | {roles.tool or ""}) for m in roles.moves])
 
 
 def _pour(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:

@@ -4,6 +4,7 @@ a vessel's contents). Without a tool the gripper's finger is the tool: it collid
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import mujoco
 import numpy as np
@@ -59,20 +60,10 @@ def cut(
     """Stroke the blade (tool, else the finger) down through ``subj``, aimed at ``aim``. Each stroke
     counts when the blade touches the object and its edge passes within the object's footprint; with
     :data:`CUT_NEED` such strokes the object becomes pieces (when ``pieces``: not for a peel)."""
-    sc = drv.scene
-    if tool is not None and not drv.pick(tool):
-        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
-        return fail(
-            f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {tool.label}: no grasp",
-            "grasp",
-        )
-    if tool is not None:
-        low = drv.d.xpos[tool.body][2] - tool.spec.size[2]
-        drop = float(drv.d.site_xpos[sc.gripper_site][2] - low)
-        blade_geoms = tool.geoms
-    else:
-        drop = 0.03  # the finger's half length below the grip point
-        blade_geoms = (sc.finger_geom,)
+    missed = _pick_or_fail(drv, tool)
+    if missed is not None:
+        return missed
+    drop, blade_geoms = _blade(drv, tool)
     who = tool.label if tool is not None else "finger"
     hits = 0
     worst = 0.0
@@ -110,16 +101,39 @@ def cut(
         drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
     if tool is not None:
         drv.put_back(tool)
-    ok = hits >= CUT_NEED
-    if ok:
-        if pieces:
-            split(sc, subj.label)
-        why = f"{who} passed through {subj.label} in {hits}/{CUT_STROKES} strokes"
+    if hits >= CUT_NEED and pieces:
+        split(drv.scene, subj.label)
+    return _cut_verdict(who, subj.label, hits, worst)
+
+
+def _pick_or_fail(drv: Driver, tool: SceneObject | None) -> PrimitiveCheck | None:
+    """Grasp ``tool`` (none: the finger is the tool); the failed check when the grasp missed."""
+    if tool is None or drv.pick(tool):
+        return None
+    drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+    return fail(
+        f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {tool.label}: no grasp",
+        "grasp",
+    )
+
+
+def _blade(drv: Driver, tool: SceneObject | None) -> tuple[float, tuple[int, ...]]:
+    """How far the blade's edge hangs below the grip point, and the blade's geoms."""
+    sc = drv.scene
+    if tool is None:
+        return 0.03, (sc.finger_geom,)  # the finger's half length below the grip point
+    low = drv.d.xpos[tool.body][2] - tool.spec.size[2]
+    return float(drv.d.site_xpos[sc.gripper_site][2] - low), tool.geoms
+
+
+def _cut_verdict(who: str, label: str, hits: int, worst: float) -> PrimitiveCheck:
+    if hits >= CUT_NEED:
+        why = f"{who} passed through {label} in {hits}/{CUT_STROKES} strokes"
     elif worst > 0:
-        why = f"{who} passed {100 * worst:.1f} cm beside {subj.label} ({hits}/{CUT_STROKES} strokes cut)"
+        why = f"{who} passed {100 * worst:.1f} cm beside {label} ({hits}/{CUT_STROKES} strokes cut)"
     else:
-        why = f"{who} did not reach {subj.label} ({hits}/{CUT_STROKES} strokes cut)"
-    return PrimitiveCheck(ok, why, float(hits), float(CUT_NEED), "strokes through the object")
+        why = f"{who} did not reach {label} ({hits}/{CUT_STROKES} strokes cut)"
+    return PrimitiveCheck(hits >= CUT_NEED, why, float(hits), float(CUT_NEED), "strokes through the object")
 
 
 def _piece_top(drv: Driver, geom: int) -> float:
@@ -163,7 +177,6 @@ def _edge(drv: Driver, tool: SceneObject | None) -> np.ndarray:
 def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneObject) -> PrimitiveCheck:
     """Circle the tool (else the finger) through ``vessel``'s contents, aimed at ``aim``; succeeds when
     the tool touched the contents and they moved (mean displacement ≥ :data:`MIX_MOVE`)."""
-    sc = drv.scene
     solids = contents(drv, vessel)
     particles = contents_particles(drv, vessel)
     bodies = [so.body for so in solids] + particles
@@ -173,46 +186,53 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
     if not bodies:
         return fail(f"{vessel.label} holds nothing to mix", "mean displacement (m)")
     start_pos = drv.d.xpos[bodies].copy()
-    upright = quat_about((0, 1, 0), math.pi / 2)
-    if tool is not None:
-        if not drv.pick(tool):
-            drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
-            return fail(
-                f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {tool.label}: no grasp",
-                "grasp",
-            )
-        drv.move_to(drv.pos, upright)
-        r = drv.d.xmat[tool.body].reshape(3, 3)
-        hx = tool.spec.size[0]
-        ends = [np.array([hx, 0, 0]), np.array([-hx, 0, 0])]
-        tip_local = min(ends, key=lambda e: float((drv.d.xpos[tool.body] + r @ e)[2]))
-        tool_geoms = tool.geoms
-
-        def tip() -> np.ndarray:
-            rr = drv.d.xmat[tool.body].reshape(3, 3)
-            return drv.d.xpos[tool.body] + rr @ tip_local
-
-    else:
-        tool_geoms = (sc.finger_geom,)
-
-        def tip() -> np.ndarray:
-            p = drv.d.site_xpos[sc.gripper_site].copy()
-            p[2] -= 0.03
-            return p
-
-    offset = drv.d.site_xpos[sc.gripper_site] - tip()
+    missed = _pick_or_fail(drv, tool)
+    if missed is not None:
+        return missed
+    tool_geoms, offset = _stirring_tip(drv, tool)
     content_geoms = {int(g) for b in bodies for g in np.flatnonzero(drv.m.geom_bodyid == b)}
     touched = [0]
+    tool_mask, content_mask = drv.geom_mask(tool_geoms), drv.geom_mask(content_geoms)
 
     def watch() -> None:
-        d = drv.d
-        for i in range(d.ncon):
-            con = d.contact[i]
-            g1, g2 = int(con.geom1), int(con.geom2)
-            if (g1 in tool_geoms and g2 in content_geoms) or (g2 in tool_geoms and g1 in content_geoms):
-                touched[0] += 1
-                return
+        if drv.touching(tool_mask, content_mask):
+            touched[0] += 1
 
+    _stir(drv, aim, tool, tool_geoms, offset, watch)
+    moved = float(np.linalg.norm(drv.d.xpos[bodies] - start_pos, axis=1).mean())
+    still_in = sum(
+        1 for b, up in zip(bodies, margins, strict=True) if drv.inside(vessel, drv.d.xpos[b], above=up)
+    ) / len(bodies)
+    who = tool.label if tool is not None else "finger"
+    return _mix_verdict(who, vessel.label, touched[0], moved, still_in)
+
+
+def _stirring_tip(drv: Driver, tool: SceneObject | None) -> tuple[tuple[int, ...], np.ndarray]:
+    """Hold the grasped tool upright; its geoms, and the grip point's offset from its lower tip (the
+    finger's tip without a tool)."""
+    sc = drv.scene
+    if tool is None:
+        tip = drv.d.site_xpos[sc.gripper_site].copy()
+        tip[2] -= 0.03
+        return (sc.finger_geom,), drv.d.site_xpos[sc.gripper_site] - tip
+    drv.move_to(drv.pos, quat_about((0, 1, 0), math.pi / 2))
+    r = drv.d.xmat[tool.body].reshape(3, 3)
+    hx = tool.spec.size[0]
+    ends = [np.array([hx, 0, 0]), np.array([-hx, 0, 0])]
+    tip_local = min(ends, key=lambda e: float((drv.d.xpos[tool.body] + r @ e)[2]))
+    tip = drv.d.xpos[tool.body] + drv.d.xmat[tool.body].reshape(3, 3) @ tip_local
+    return tool.geoms, drv.d.site_xpos[sc.gripper_site] - tip
+
+
+def _stir(
+    drv: Driver,
+    aim: SceneObject,
+    tool: SceneObject | None,
+    tool_geoms: tuple[int, ...],
+    offset: np.ndarray,
+    watch: Callable[[], None],
+) -> None:
+    """Run the stirring path through ``aim`` with the tip skimming its floor, then put the tool back."""
     c = drv.aim(drv.site_pos(aim))
     floor = float(drv.d.xpos[aim.body][2] - aim.spec.size[2] + 2 * aim.spec.floor)
     rim = float(drv.d.xpos[aim.body][2] + aim.spec.size[2])
@@ -229,22 +249,18 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
     if tool is not None:
         drv.move_to(drv.pos, (1, 0, 0, 0))
         drv.put_back(tool)
-    moved = float(np.linalg.norm(drv.d.xpos[bodies] - start_pos, axis=1).mean())
-    still_in = sum(
-        1 for b, up in zip(bodies, margins, strict=True) if drv.inside(vessel, drv.d.xpos[b], above=up)
-    ) / len(bodies)
-    who = tool.label if tool is not None else "finger"
-    ok = touched[0] > 0 and moved >= MIX_MOVE and still_in >= MIX_KEPT
-    if touched[0] == 0:
-        why = f"{who} never touched the contents of {vessel.label}"
+
+
+def _mix_verdict(who: str, label: str, touched: int, moved: float, still_in: float) -> PrimitiveCheck:
+    ok = touched > 0 and moved >= MIX_MOVE and still_in >= MIX_KEPT
+    if touched == 0:
+        why = f"{who} never touched the contents of {label}"
     elif moved < MIX_MOVE:
-        why = (
-            f"contents of {vessel.label} moved {100 * moved:.1f} cm on average (need {100 * MIX_MOVE:.0f} cm)"
-        )
+        why = f"contents of {label} moved {100 * moved:.1f} cm on average (need {100 * MIX_MOVE:.0f} cm)"
     elif still_in < MIX_KEPT:
-        why = f"{1 - still_in:.0%} of the contents were knocked out of {vessel.label}"
+        why = f"{1 - still_in:.0%} of the contents were knocked out of {label}"
     else:
-        why = f"{who} stirred {vessel.label}: contents moved {100 * moved:.1f} cm on average"
+        why = f"{who} stirred {label}: contents moved {100 * moved:.1f} cm on average"
     return PrimitiveCheck(ok, why, moved, MIX_MOVE, "mean displacement (m)")
 
 
@@ -317,14 +333,11 @@ def dip(drv: Driver, tool: SceneObject, matter: SceneObject, source: SceneObject
     offset = drv.d.site_xpos[drv.scene.gripper_site] - tip
     geoms = {int(g) for b in bodies for g in np.flatnonzero(drv.m.geom_bodyid == b)}
     touched = [0]
+    tool_mask, matter_mask = drv.geom_mask(tool.geoms), drv.geom_mask(geoms)
 
     def watch() -> None:
-        d = drv.d
-        for i in range(d.ncon):
-            g1, g2 = int(d.contact[i].geom1), int(d.contact[i].geom2)
-            if (g1 in tool.geoms and g2 in geoms) or (g2 in tool.geoms and g1 in geoms):
-                touched[0] += 1
-                return
+        if drv.touching(tool_mask, matter_mask):
+            touched[0] += 1
 
     c = drv.aim(matter_point(drv, matter, vessel))
     floor = float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor)

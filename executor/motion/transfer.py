@@ -24,14 +24,21 @@ from executor.motion.checks import (
     fail,
 )
 from executor.motion.driver import SPEED, TRAVEL_Z, Driver, qmul, quat_about
-from executor.motion.room import RELEASE_GAP, bottom_z, free_spot
+from executor.motion.room import RELEASE_GAP, bottom_z, free_spot, support_z
 from executor.scene.bodies import PARTICLE_RADIUS
 from executor.scene.kinds import APPLIANCE, CONTAINER, PARTICLE
 from executor.scene.model import SceneObject
 
+WEDGED_DEPTH = 0.005  # m: an overlap deeper than the solver's contact give (a few mm)
+UNWEDGE_S = 0.2  # s: a body wedged into another is pushed out within 60 steps (measured: carrot salad)
 SETTLE_STEP = 0.05  # s: how often a body put down is looked at while it settles
 POUR_TILT = 2.2
 POUR_LEAD = 0.3  # pivot offset per metre of vessel height (measured: compensates the stream's drift)
+#: onto a surface (a piece, a slice, a sheet) the stream stops at its top instead of falling on to a
+#: vessel's floor, and drifts less: olive oil from a 14 cm bottle onto a 5.6 cm shrimp on a plate
+#: landed 3.2 cm beyond its centre with POUR_LEAD (2/4 on it; course shrimp mango salad FU 83: 1/4),
+#: centred with 0.1 (4/4), 1.5 cm short with none (3/4)
+POUR_LEAD_SURFACE = 0.1
 LIP_FREE = 0.03  # m: inner half width up to which the lead alone aims the stream (measured on bottles)
 POUR_ANG_SPEED = 1.0  # rad/s: a slow tilt so the particles flow out instead of being flung
 SHAKES = 3  # shakes of the tilted vessel: granular contents that jam in a narrow vessel are shaken loose
@@ -45,12 +52,22 @@ CORNER_LEAD = 0.028  # m: a corner's stream lands this far ahead of its lip, wha
 
 
 def carry_one(
-    drv: Driver, subj: SceneObject, target: SceneObject | None, aim: SceneObject | None
+    drv: Driver,
+    subj: SceneObject,
+    target: SceneObject | None,
+    aim: SceneObject | None,
+    keep: frozenset[str] = frozenset(),
 ) -> PrimitiveCheck:
-    """Carry ``subj`` into ``target`` (aimed at ``aim``, normally the target; None: its table spot)."""
+    """Carry ``subj`` into ``target`` (aimed at ``aim``, normally the target; None: its table spot).
+    Into an appliance with no room left, what an earlier step left on it (not in ``keep``: the unit's
+    own objects) is taken off first (:func:`make_room`)."""
     sc = drv.scene
     if not subj.free:
         return fail(f"{subj.label} cannot be picked up", "grasp")
+    if target is not None and target.kind == APPLIANCE and target.body >= 0:
+        make_room(drv, target, subj, keep)
+    if wedged(drv, subj):
+        drv.dwell(UNWEDGE_S)  # it is pushed out of what it overlaps first: then the grasp aims at it
     # what already lies in the target: the subject may come to rest on it
     heap = 0.0
     if target is not None and target.body >= 0:
@@ -94,6 +111,44 @@ def carry_one(
         miss = drv.outside_by(target, p)
         why = f"{subj.label} landed {100 * miss:.1f} cm outside {target.label}"
     return PrimitiveCheck(ok, why, float(ins), 1.0, "inside the target")
+
+
+def wedged(drv: Driver, subj: SceneObject) -> bool:
+    """``subj`` overlaps another body by more than :data:`WEDGED_DEPTH` (a body a unit made among
+    what its vessel holds: the first steps push it out, 2-4 cm away from where a grasp was aimed)."""
+    m, d = drv.m, drv.d
+    near = [
+        int(g)
+        for g in range(m.ngeom)
+        if m.geom_bodyid[g] not in (subj.body, 0)
+        and m.geom_contype[g] | m.geom_conaffinity[g]
+        and np.linalg.norm(d.geom_xpos[g] - d.xpos[subj.body]) < 0.3
+    ]
+    return any(
+        mujoco.mj_geomDistance(m, d, g1, g2, 0.01, None) < -WEDGED_DEPTH for g1 in subj.geoms for g2 in near
+    )
+
+
+def make_room(drv: Driver, app: SceneObject, subj: SceneObject, keep: frozenset[str]) -> None:
+    """When ``subj`` would find no free spot on ``app`` (a microwave, a grill: a bowl put into a
+    microwave that still held the last one stood on it and was not inside), carry what stands
+    directly on ``app`` to its table spot, as a cook takes out what is done; ``keep`` and what
+    ``subj`` holds stay."""
+    _, _, rest = free_spot(drv, app, subj)
+    if rest <= support_z(drv, app) + 1e-3:
+        return
+    sc = drv.scene
+    held = {subj.label, *keep, *(so.label for so in contents(drv, subj))}
+    top = drv.top_z(app)
+    for so in list(sc.objects.values()):
+        if so.label in held or so.label not in sc.present or so.body < 0 or not so.free:
+            continue
+        if so.kind == APPLIANCE or not drv.inside(
+            app, drv.d.xpos[so.body], above=2 * so.spec.size[2] + REST_ABOVE
+        ):
+            continue
+        if abs(bottom_z(drv, so) - top) <= TABLE_ABOVE:  # stands on it, not in what stands on it
+            carry_one(drv, so, None, None)
 
 
 def settle(drv: Driver, so: SceneObject) -> float:
@@ -196,30 +251,16 @@ def pour(
 ) -> PrimitiveCheck:
     """Pour ``matter`` (a liquid's particles, a solid body, or — when it is the source itself — a
     vessel's contents) from ``source`` into ``target``, aiming at ``aim``."""
-    if matter.body < 0 or matter.kind == PARTICLE:
-        bodies = list(matter.particles)
-        what = f"pieces of {matter.label}" if matter.in_pieces else f"{matter.label} particles"
-    elif matter is source or (source is None and matter.kind == CONTAINER):
-        source = matter
-        bodies = contents_particles(drv, matter) + [so.body for so in contents(drv, matter)]
-        what = f"contents of {matter.label}"
-    else:
-        bodies = [matter.body]
-        what = matter.label
+    bodies, what, source = _poured(drv, matter, source)
     if matter.body >= 0 and matter.free and matter is not source:
         return carry_one(drv, matter, target, aim)  # a solid: taken out and put in
     if matter.in_pieces:
         return carry_pieces(drv, matter, target, aim)  # pieces are picked out one by one
-    held = holder_of(drv, bodies, exclude=target.label)
-    if source is None or source.kind != CONTAINER or not source.free or source is target:
-        source = held
-    elif held is not None and not any(_in_source(drv, source, b) for b in bodies):
-        source = held  # the matter is not where the unit says: pour it from where it is
+    source = _pour_source(drv, bodies, source, target)
     if source is not None and matter.in_pieces and source.spec.flat:
         return carry_pieces(drv, matter, target, aim)  # pieces on a board are carried, not poured
     if source is None:
-        landed = sum(1 for b in bodies if drv.inside(target, drv.d.xpos[b], above=PARTICLE_IN_TARGET))
-        if bodies and landed >= POUR_SHARE * len(bodies):
+        if _already_in(drv, bodies, target):
             return PrimitiveCheck(
                 True, f"{matter.label} already in {target.label}", 1.0, POUR_SHARE, "landed share"
             )
@@ -228,8 +269,7 @@ def pour(
         return fail(f"no vessel holds {matter.label} and it is not in {target.label}", "landed share")
     tracked = [b for b in bodies if _in_source(drv, source, b)]
     if not tracked:
-        landed = sum(1 for b in bodies if drv.inside(target, drv.d.xpos[b], above=PARTICLE_IN_TARGET))
-        if bodies and landed >= POUR_SHARE * len(bodies):  # e.g. a retry after a pour that succeeded
+        if _already_in(drv, bodies, target):  # e.g. a retry after a pour that succeeded
             return PrimitiveCheck(
                 True, f"{matter.label} already in {target.label}", 1.0, POUR_SHARE, "landed share"
             )
@@ -239,6 +279,46 @@ def pour(
             f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {source.label}: no grasp",
             "grasp",
         )
+    return _landed(drv, tracked, what, source, target)
+
+
+def _poured(
+    drv: Driver, matter: SceneObject, source: SceneObject | None
+) -> tuple[list[int], str, SceneObject | None]:
+    """The bodies a pour of ``matter`` moves, how they are named, and the source (the matter itself
+    when it is a vessel whose contents are poured)."""
+    if matter.body < 0 or matter.kind == PARTICLE:
+        what = f"pieces of {matter.label}" if matter.in_pieces else f"{matter.label} particles"
+        return list(matter.particles), what, source
+    if matter is source or (source is None and matter.kind == CONTAINER):
+        bodies = contents_particles(drv, matter) + [so.body for so in contents(drv, matter)]
+        return bodies, f"contents of {matter.label}", matter
+    return [matter.body], matter.label, source
+
+
+def _pour_source(
+    drv: Driver, bodies: list[int], source: SceneObject | None, target: SceneObject
+) -> SceneObject | None:
+    """The vessel poured from: the unit's source, else (no free vessel, or the matter is not in it)
+    the free vessel holding most of the matter, where it is."""
+    held = holder_of(drv, bodies, exclude=target.label)
+    if source is None or source.kind != CONTAINER or not source.free or source is target:
+        return held
+    if held is not None and not any(_in_source(drv, source, b) for b in bodies):
+        return held  # the matter is not where the unit says: pour it from where it is
+    return source
+
+
+def _already_in(drv: Driver, bodies: list[int], target: SceneObject) -> bool:
+    landed = sum(1 for b in bodies if drv.inside(target, drv.d.xpos[b], above=PARTICLE_IN_TARGET))
+    return bool(bodies) and landed >= POUR_SHARE * len(bodies)
+
+
+def _landed(
+    drv: Driver, tracked: list[int], what: str, source: SceneObject, target: SceneObject
+) -> PrimitiveCheck:
+    """The landed share of a pour: of the ``tracked`` bodies (those that were in ``source``), how many
+    lie in ``target`` now, and how many were spilled."""
     # into a vessel: below its rim (+1 cm); onto a piece or a sheet: resting on its top
     above = POUR_ABOVE_VESSEL if target.vessel and not target.spec.flat else POUR_ABOVE_SURFACE
     # what else lies in the target now (what it held, solids that came along with the pour) may heap
@@ -288,7 +368,10 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
     high = top + h + lip
     # tilting about +x points the mouth to -y: the particles leave the mouth moving towards -y, so the
     # pivot is moved towards +y (over a straight lip by a share of the vessel's height)
-    y = c[1] + ((CORNER_LEAD if corner else POUR_LEAD * h) if lead else 0.0)
+    surface = not dest.vessel or dest.spec.flat
+    y = c[1] + (
+        (CORNER_LEAD if corner else (POUR_LEAD_SURFACE if surface else POUR_LEAD) * h) if lead else 0.0
+    )
     # a wide vessel's low lip swings out towards +y as it tilts (by |cos tilt| of its reach):
     # beyond a bottle's width, move the pivot back so the lip, where the stream leaves, is over the target
     y -= abs(math.cos(tilt)) * max(0.0, reach - LIP_FREE)

@@ -41,8 +41,11 @@ def _place(scene: Scene, body: int, pos: Sequence[float], collide: bool) -> None
 
 
 def spot_in(scene: Scene, holder: SceneObject | None, size: Sequence[float], label: str) -> np.ndarray:
-    """Where a body of half sizes ``size`` is put down: on ``holder``'s floor (or top), beside what
-    already lies there; on the table at ``label``'s staging spot when there is no holder."""
+    """Where a body of half sizes ``size`` is put down: on ``holder``'s floor (or top) where its
+    footprint overlaps no solid body or piece that lies there (:func:`_boxes`; a grid of spots, nearest
+    the middle first), else in its middle; on the table at ``label``'s staging spot when there is no
+    holder. A body put into a body it overlaps is pushed out at the first step (a salad made among
+    its raisins jumped 2.3 cm sideways, out of the gripper's reach)."""
     d = scene.data
     hx, hy, hz = size
     if holder is None or holder.body < 0:
@@ -52,21 +55,43 @@ def spot_in(scene: Scene, holder: SceneObject | None, size: Sequence[float], lab
     hs = holder.spec
     base = c[2] - hs.size[2] + (2 * hs.size[2] if hs.kind == APPLIANCE or hs.flat else 2 * hs.floor)
     ix, iy = holder.inner
-    k = sum(1 for b in _present_bodies(scene) if b != holder.body and _over(scene, holder, b))
+    boxes = _boxes(scene, holder)
     sx, sy = max(0.0, ix - hx), max(0.0, iy - hy)
-    offs = [
-        (0.0, 0.0),
-        (sx, 0.0),
-        (-sx, 0.0),
-        (0.0, sy),
-        (0.0, -sy),
-        (sx, sy),
-        (-sx, -sy),
-        (sx, -sy),
-        (-sx, sy),
-    ]
-    ox, oy = offs[k % len(offs)]
-    return np.array([c[0] + ox / 2, c[1] + oy / 2, base + hz + 0.002 + (k // len(offs)) * 2 * hz])
+    spots = sorted(
+        ((float(x), float(y)) for x in np.linspace(-sx, sx, SPOTS) for y in np.linspace(-sy, sy, SPOTS)),
+        key=lambda p: (round(p[0] ** 2 + p[1] ** 2, 9), p),
+    )
+    for x, y in spots:
+        if not any(abs(bx - x) < ex + hx and abs(by - y) < ey + hy for bx, by, ex, ey, _ in boxes):
+            return np.array([c[0] + x, c[1] + y, base + hz + 0.002])
+    # no free spot: in the middle, on the floor; the pieces there give way to a body made of them (on
+    # top of them it rests tilted on the heap, and what is put on it slides off)
+    return np.array([c[0], c[1], base + hz + 0.002])
+
+
+SPOTS = 5  # spots per axis of the holder's inside where a made body may appear
+
+
+def _boxes(scene: Scene, holder: SceneObject) -> list[tuple[float, float, float, float, float]]:
+    """The solid bodies and pieces over ``holder`` now, per geom: centre offset (x, y) from the holder,
+    half widths, top. Not the particles of a liquid or powder: they give way to a body made among them
+    (a salad set on top of its dressing's particles rested tilted, and what was put on it slid off)."""
+    m, d = scene.model, scene.data
+    out = []
+    for b in _present_bodies(scene):
+        if b == holder.body or not _over(scene, holder, b):
+            continue
+        for g in np.flatnonzero(m.geom_bodyid == b):
+            size = m.geom_size[g]
+            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE:
+                half = np.full(3, float(size[0]))
+            else:
+                half = np.abs(d.geom_xmat[g].reshape(3, 3)) @ size
+            p = d.geom_xpos[g] - d.xpos[holder.body]
+            out.append(
+                (float(p[0]), float(p[1]), float(half[0]), float(half[1]), float(d.geom_xpos[g][2] + half[2]))
+            )
+    return out
 
 
 def _present_bodies(scene: Scene) -> list[int]:
@@ -83,10 +108,11 @@ def _present_bodies(scene: Scene) -> list[int]:
 
 
 def _over(scene: Scene, holder: SceneObject, body: int) -> bool:
+    """``body``'s centre lies over ``holder``'s inside, from its floor up to 30 cm above its centre."""
     d = scene.data
     p = d.xpos[body] - d.xpos[holder.body]
     ix, iy = holder.inner
-    return abs(p[0]) <= ix and abs(p[1]) <= iy and -0.01 <= p[2] <= 0.3
+    return abs(p[0]) <= ix and abs(p[1]) <= iy and -holder.spec.size[2] <= p[2] <= 0.3
 
 
 def appear(scene: Scene, label: str, holder: str | None = None) -> bool:

@@ -101,16 +101,7 @@ def build_scene(
     objects = index_objects(model, plan.names, plan.specs, plan.made, plan.cut, names, homes)
     _initial_knobs(data, objects, plan.starts)
     mujoco.mj_forward(model, data)
-    staging = {lab: (so.home[0] + SPACING / 2, so.home[1] + SPACING / 2) for lab, so in objects.items()}
-    for lab, (x, y) in slots.items():
-        staging[lab] = (x + SPACING / 2, y + SPACING / 2)
-    for lab in plan.made:
-        if lab not in slots:  # made inside a made holder: the table spot of its outermost holder
-            h = lab
-            while h in plan.holder:
-                h = plan.holder[h]
-            x, y = slots.get(h, (0.0, 0.0))
-            staging[lab] = (x + SPACING / 2, y + SPACING / 2)
+    staging = _staging(plan, objects, slots)
     unknown = tuple(lab for lab in plan.names if plan.specs[lab].kind == GENERIC)
     pose_ids = np.array([model.body(b.name).id for b in infos], dtype=np.int64)
     return Scene(
@@ -133,6 +124,25 @@ def build_scene(
         slots=dict(slots),
         park={model.body(n).id: p for n, p in parking.at.items()},
     )
+
+
+def _staging(
+    plan: _Plan, objects: Mapping[str, SceneObject], slots: Mapping[str, tuple[float, float]]
+) -> dict[str, tuple[float, float]]:
+    """The free table spot of every label (where it is set down when nothing holds it): half a slot
+    from its grid slot, from its home when it has none, or, made inside a made holder, from the slot
+    of its outermost holder."""
+    staging = {lab: (so.home[0] + SPACING / 2, so.home[1] + SPACING / 2) for lab, so in objects.items()}
+    for lab, (x, y) in slots.items():
+        staging[lab] = (x + SPACING / 2, y + SPACING / 2)
+    for lab in plan.made:
+        if lab not in slots:  # made inside a made holder: the table spot of its outermost holder
+            h = lab
+            while h in plan.holder:
+                h = plan.holder[h]
+            x, y = slots.get(h, (0.0, 0.0))
+            staging[lab] = (x + SPACING / 2, y + SPACING / 2)
+    return staging
 
 
 def _plan(

@@ -1,0 +1,164 @@
+"""Mechanisms the unperturbed course and official sweeps failed on (issue 19), each from the data: a
+body a unit makes appears where nothing lies (it is not pushed out of what it overlaps, away from the
+gripper)."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from units import obj, unit
+
+from executor.motion import families as P
+from executor.motion.driver import Driver
+from executor.motion.primitives import run_primitive
+from executor.scene import build_scene
+from executor.scene.appear import appear
+from foon.model import FoonObject, FunctionalUnit
+
+
+def _mix_then_scoop(bowl: FoonObject, contents: list[FoonObject]) -> tuple[FunctionalUnit, FunctionalUnit]:
+    """Carrot salad mixed in ``bowl`` from ``contents`` with a spoon, then scooped into an empty bowl."""
+    mix = unit(
+        [bowl, *contents, obj("spoon")],
+        "mix",
+        [obj("salad bowl", ingredients=("carrot salad",)), obj("carrot salad", container="salad bowl")],
+    )
+    made = obj("carrot salad", container="salad bowl")
+    scoop = unit(
+        [obj("salad bowl", ingredients=("carrot salad",)), made, obj("bowl", "empty"), obj("spoon")],
+        "scoop and pour",
+        [obj("bowl", ingredients=("carrot salad",)), obj("carrot salad", container="bowl")],
+    )
+    return mix, scoop
+
+
+def test_a_made_body_appears_beside_what_lies_in_its_vessel() -> None:
+    """Course carrot salad (ids, h1, h2; seed 0, always): the mix made ``carrot salad`` in the salad
+    bowl on top of the raisin and the pineapple; the first steps pushed it 2.3-4.0 cm out of them and
+    the scoop's gripper came down where it had been ("gripper 2.3 cm from the grasp point of carrot
+    salad: no grasp"). It now appears where its footprint overlaps nothing, and stays there."""
+    bowl = obj("salad bowl", ingredients=("raisin", "pineapple"))
+    raisin, pineapple = obj("raisin", container="salad bowl"), obj("pineapple", container="salad bowl")
+    mix, scoop = _mix_then_scoop(bowl, [raisin, pineapple])
+    kitchen = [bowl, raisin, pineapple, obj("spoon"), obj("bowl", "empty")]
+    scene = build_scene([mix, scoop], kitchen, frozenset({"spoon", "bowl"}))
+    m, d = scene.model, scene.data
+    # the raisin lies where the salad bowl's third body used to be put: 3.75 cm left of its middle
+    vessel, r = scene.objects["salad bowl"], scene.objects["raisin"]
+    j = int(m.body_jntadr[r.body])
+    c = d.xpos[vessel.body]
+    floor = c[2] - vessel.spec.size[2] + 2 * vessel.spec.floor
+    d.qpos[m.jnt_qposadr[j] : m.jnt_qposadr[j] + 3] = (c[0] - 0.0375, c[1], floor + r.spec.size[2] + 0.001)
+    mujoco.mj_forward(m, d)
+    for _ in range(300):  # what the kitchen holds settles first
+        mujoco.mj_step(m, d)
+    assert appear(scene, "carrot salad", "salad bowl")
+    salad = scene.objects["carrot salad"]
+    start = d.xpos[salad.body].copy()
+    for _ in range(300):
+        mujoco.mj_step(m, d)
+    moved = float(np.linalg.norm(d.xpos[salad.body][:2] - start[:2]))
+    assert moved < 0.005, f"carrot salad moved {100 * moved:.1f} cm after it appeared"
+    check = run_primitive(Driver(scene), P.resolve_roles(scoop, scene))
+    assert check.ok, check.why
+
+
+def test_a_second_pot_is_heated_on_the_burner_the_first_one_stood_on() -> None:
+    """Official 0008 (buckeye candy, its sub-plan repeated) FU 36 boil: double boiler #2 was set down
+    on the stove beside double boiler #1, which still stood on the burner ("reached only 20 °C: 0% of
+    it stood on the heated zone"). A cook takes the first pot off the burner: what stands on the
+    heated zone and is not heated now is moved to its table spot first."""
+    boil = [
+        unit(
+            [obj(pot, ingredients=("water",)), obj("stove", "on")],
+            "boil",
+            [obj(pot, "hot", ingredients=("water",)), obj("stove", "on")],
+        )
+        for pot in ("pot", "pot #2")
+    ]
+    kitchen = [obj("pot", ingredients=("water",)), obj("pot #2", ingredients=("water",)), obj("stove", "on")]
+    scene = build_scene(boil, kitchen, kinds_of={"pot #2": "pot"})
+    drv = Driver(scene)
+    first = run_primitive(drv, P.resolve_roles(boil[0], scene))
+    assert first.ok, first.why
+    second = run_primitive(drv, P.resolve_roles(boil[1], scene))
+    assert second.ok, second.why
+    # and not by heating both: the first pot stands on the table again
+    stove, pot = scene.objects["stove"], scene.objects["pot"]
+    assert not drv.inside(stove, drv.d.xpos[pot.body], above=0.3)
+
+
+def test_a_second_bowl_put_in_the_microwave_finds_it_emptied() -> None:
+    """Course salmon (h2; seed 0, always) FU 74 ``put inside``: the microwave still held bowl #11 (with
+    its salmon) that an earlier step had put in; bowl #12 came to rest on it, not inside ("bowl #12
+    landed 0.0 cm outside microwave"). What an earlier step left on an appliance with no room left is
+    taken out first; what the unit itself moves stays. (In this two-bowl scene the second bowl stacked
+    on the first still passes the carry check: what fails without the fix is that the first bowl is
+    still in the microwave.)"""
+    put = []
+    kitchen = [obj("microwave")]
+    for b, fish in (("bowl", "salmon"), ("bowl #2", "salmon #2")):
+        full, fish_in = obj(b, ingredients=(fish,)), obj(fish, "raw", container=b)
+        kitchen += [full, fish_in]
+        put.append(
+            unit(
+                [full, fish_in, obj("microwave")],
+                "put inside",
+                [obj(b, ingredients=(fish,), container="microwave")],
+            )
+        )
+    scene = build_scene(put, kitchen, kinds_of={"bowl #2": "bowl", "salmon #2": "salmon"})
+    drv = Driver(scene)
+    for u in put:
+        check = run_primitive(drv, P.resolve_roles(u, scene))
+        assert check.ok, check.why
+    micro = scene.objects["microwave"]
+    assert not drv.inside(micro, drv.d.xpos[scene.objects["bowl"].body], above=0.3)
+
+
+def test_oil_poured_onto_a_shrimp_lands_on_it() -> None:
+    """Course shrimp mango salad (ids; seed 0, always) FU 83: olive oil poured from a bottle onto a
+    shrimp on a plate landed beyond it (1/4 on it): the stream's lead was the one measured for pours
+    into a vessel, where it falls on to the floor. Onto a surface it drifts less (POUR_LEAD_SURFACE):
+    3 or 4 of the 4 particles land on the shrimp (2 before)."""
+    shrimp = obj("shrimp", "cooked", container="plate")
+    oil = obj("olive oil", "liquid", container="bottle")
+    kitchen = [obj("plate", ingredients=("shrimp",)), shrimp, obj("bottle", ingredients=("olive oil",)), oil]
+    pour = unit(
+        kitchen,
+        "pour",
+        [
+            obj("shrimp", "cooked", ingredients=("olive oil",), container="plate"),
+            obj("olive oil", container="shrimp"),
+        ],
+    )
+    scene = build_scene([pour], kitchen)
+    roles = P.resolve_roles(pour, scene)
+    assert roles.target == "shrimp"
+    check = run_primitive(Driver(scene), roles)
+    assert check.ok and check.value >= 0.75, check.why
+
+
+def test_a_body_wedged_into_another_is_grasped_where_it_is_pushed_to() -> None:
+    """Course carrot salad (h2; seed 0, always) FU 78: with no free spot in the salad bowl the made
+    salad appeared in its middle, overlapping a piece; the first steps pushed it 3.3 cm aside while
+    the gripper came down where it had been ("gripper 3.3 cm from the grasp point of carrot salad").
+    A carry first lets a wedged body be pushed out (:func:`executor.motion.transfer.wedged`). Here
+    the salad is wedged 2.5 cm into the bowl's wall."""
+    bowl = obj("salad bowl", ingredients=("raisin",))
+    raisin = obj("raisin", container="salad bowl")
+    mix, scoop = _mix_then_scoop(bowl, [raisin])
+    scene = build_scene(
+        [mix, scoop], [bowl, raisin, obj("spoon"), obj("bowl", "empty")], frozenset({"spoon", "bowl"})
+    )
+    m, d = scene.model, scene.data
+    assert appear(scene, "carrot salad", "salad bowl")
+    salad, vessel = scene.objects["carrot salad"], scene.objects["salad bowl"]
+    j = int(m.body_jntadr[salad.body])
+    p = d.xpos[salad.body].copy()
+    p[:2] = d.xpos[vessel.body][:2]
+    p[1] += vessel.inner[1] - salad.spec.size[1] + 0.025  # 2.5 cm into the bowl's wall
+    d.qpos[m.jnt_qposadr[j] : m.jnt_qposadr[j] + 3] = p
+    mujoco.mj_forward(m, d)
+    check = run_primitive(Driver(scene), P.resolve_roles(scoop, scene))
+    assert check.ok, check.why
