@@ -20,7 +20,7 @@ whole run (``execute_with`` plus the session's ``finish``) is timed in main-thre
 CPU; process minus main thread is the CPU of other threads (Rerun's writer), counted as a sink cost
 (``bg``). ``mj%`` is MuJoCo's share of the process CPU; the remainder, less the sinks, is split over
 the run loop's parts in proportion to one more run, recording off, under :mod:`cProfile`: each
-function's self time goes to its module's part (``loop``: the runner and the driver's ``advance``;
+function's self time goes to its module's part (``loop``: the run loop and the driver's ``advance``;
 ``ctrl``: the driver's moves (``move_to``: the per-step minimum-jerk set-point, and its own
 stepping loop), the primitives and motion families; ``chk``: checks, the per-step monitors
 (``watch``, ``integrate``), success model and world state; ``evt``: events and pose sampling;
@@ -70,8 +70,8 @@ Mode = Literal["off", "on"]
 PARTS = ("loop", "ctrl", "chk", "evt", "scn", "mjo", "oth")
 #: module path prefixes (relative to the repository, "/"-separated) -> part; first match wins
 MODULE_PARTS: tuple[tuple[str, str], ...] = (
-    ("executor/runner.py", "loop"),
-    ("executor/runs.py", "loop"),
+    ("executor/run_loop.py", "loop"),
+    ("executor/run_api.py", "loop"),
     ("executor/motion/checks.py", "chk"),
     ("executor/motion/calibration", "chk"),
     ("executor/success.py", "chk"),
@@ -254,7 +254,7 @@ def config() -> Any:
 def measure(case: Case, mode: Mode, tmp: Path) -> dict[str, Any]:
     """One run with the shims: CPU (process, main thread), MuJoCo's and each sink's CPU, steps."""
     from executor.record.session import RecordingSession
-    from executor.runs import execute_with
+    from executor.run_api import execute_with
 
     cfg = config()
     session = RecordingSession(tmp / f"{case.part}-{mode}", run_id="bench") if mode == "on" else None
@@ -356,7 +356,7 @@ def _short(key: FuncKey) -> str:
 
 
 def profile(case: Case) -> dict[FuncKey, Any]:
-    from executor.runs import execute_with
+    from executor.run_api import execute_with
 
     prof = cProfile.Profile()
     prof.enable()

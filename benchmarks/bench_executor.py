@@ -25,7 +25,7 @@ from rich.progress import Progress
 from executor.camera import open_camera
 from executor.events import CameraFrame, ListSink
 from executor.result import RunConfig, RunResult
-from executor.runner import execute
+from executor.run_loop import execute
 from executor.scene import build_scene, scene_labels
 from foon import examples as ex
 from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils

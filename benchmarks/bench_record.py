@@ -45,7 +45,7 @@ def load(goal_label: str):
 
 
 def run(problem, tree, config, sinks):
-    from executor.runs import execute_with
+    from executor.run_api import execute_with
 
     return execute_with(tree, problem, config, sinks, "bench")
 

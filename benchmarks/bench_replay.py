@@ -38,7 +38,7 @@ from mcap.reader import make_reader
 from executor.offline.audit import audit_mcap
 from executor.offline.replay import timeline
 from executor.read import read_mcap
-from executor.read.verify import package_validator
+from executor.record.schemas import package_validator
 
 REPO = Path(__file__).resolve().parents[1]
 

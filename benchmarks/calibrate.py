@@ -78,7 +78,7 @@ from executor.motion.driver import Driver
 from executor.motion.families import PHYSICAL, cut_labels, resolve_roles
 from executor.motion.perturb import draw_noise, rng_for, unit_key
 from executor.motion.primitives import run_primitive
-from executor.runner import RunConfig, execute
+from executor.run_loop import RunConfig, execute
 from executor.scene import build_scene
 from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
 from foon.loading import load_foon

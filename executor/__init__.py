@@ -28,7 +28,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 # public name -> (module, attribute)
 _API: dict[str, tuple[str, str]] = {
-    "run": ("executor.runs", "run"),
+    "run": ("executor.run_api", "run"),
     "RunConfig": ("executor.result", "RunConfig"),
     "RunResult": ("executor.result", "RunResult"),
     "FUResult": ("executor.result", "FUResult"),
@@ -69,7 +69,7 @@ if TYPE_CHECKING:  # for type checkers, which do not run __getattr__ (names as i
     from executor.offline.resim import ResimResult, resim  # noqa: F401
     from executor.read import Recording, read_recording  # noqa: F401
     from executor.result import FUResult, RunConfig, RunResult  # noqa: F401
-    from executor.runs import run  # noqa: F401
+    from executor.run_api import run  # noqa: F401
     from executor.sweep import (  # noqa: F401
         SweepDiff,
         SweepResult,

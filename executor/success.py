@@ -16,7 +16,7 @@ the same draw in two plans at the same seed (paired comparisons), whatever its p
 
 A symbolic unit (no physical effect modelled) succeeds in every mode without a draw. Rates are looked up
 by ``motion_base`` (trailing ``*`` dropped, lower case); a motion absent from the table gets
-``default_rate`` (see ``executor.runner.RunConfig``).
+``default_rate`` (see ``executor.run_loop.RunConfig``).
 """
 
 from __future__ import annotations

@@ -27,7 +27,7 @@ from rich.table import Table
 import executor
 import foon
 from executor.result import RunConfig, RunResult
-from executor.runs import make_run_id
+from executor.run_api import make_run_id
 from executor.success import MODES
 from foon.errors import FoonError
 from foon.recipe import RULE_TEXT

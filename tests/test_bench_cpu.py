@@ -23,7 +23,7 @@ def _bench() -> ModuleType:
 
 B = _bench()
 
-RUNNER = ("/r/executor/runner.py", 176, "_execute")
+RUNNER = ("/r/executor/run_loop.py", 176, "_execute")
 ADVANCE = ("/r/executor/motion/driver.py", 55, "advance")
 MOVE = ("/r/executor/motion/driver.py", 70, "move_to")
 SAMPLE = ("/r/executor/sampling.py", 25, "__call__")
@@ -57,7 +57,7 @@ def test_attribute_gives_library_time_to_the_callers_parts() -> None:
     parts = B.attribute(_stats())
     assert parts["mj"] == pytest.approx(5.0)
     assert parts["mjo"] == pytest.approx(0.4)  # compiling the scene is MuJoCo, but not its step
-    assert parts["loop"] == pytest.approx(1.5)  # the runner and the driver's advance
+    assert parts["loop"] == pytest.approx(1.5)  # the run loop and the driver's advance
     assert parts["ctrl"] == pytest.approx(2.0 + 0.75)  # move_to and its share of norm
     assert parts["evt"] == pytest.approx(0.5 + 0.25)
     assert parts["chk"] == pytest.approx(0.3)
@@ -69,7 +69,7 @@ def test_top_functions_leave_mujoco_out() -> None:
     top = B.top_functions(_stats(), 3)
     assert [name for name, _ in top] == [
         "executor/motion/driver.py:70(move_to)",
-        "executor/runner.py:176(_execute)",
+        "executor/run_loop.py:176(_execute)",
         "site-packages/numpy/linalg/_linalg.py:2599(norm)",
     ]
 

@@ -103,6 +103,7 @@ def test_1_a_permissive_embedded_schema_does_not_let_invalid_messages_pass(tmp_p
 
 
 # -- 2: a failed or killed second run keeps the first --
+@pytest.mark.slow
 def test_2_a_failing_second_run_keeps_the_previous_recording(fresh_run: Path, tmp_path: Path) -> None:
     d = tmp_path / "run"
     shutil.copytree(fresh_run, d)
@@ -156,6 +157,7 @@ def test_2_killed_at_random_points_the_previous_complete_recording_survives(
 
 
 # -- 3: no temporary name is predictable or followed --
+@pytest.mark.slow
 def test_3_symlinks_at_the_old_partial_names_are_not_followed(tmp_path: Path) -> None:
     victim = tmp_path / "victim"
     victim.write_bytes(b"precious")
@@ -191,6 +193,7 @@ def _limit_file_size() -> None:
     resource.setrlimit(resource.RLIMIT_FSIZE, (100_000, 100_000))
 
 
+@pytest.mark.slow
 def test_5_a_full_disk_is_one_line_and_commits_nothing(fresh_run: Path, tmp_path: Path) -> None:
     d = tmp_path / "run"
     shutil.copytree(fresh_run, d)
@@ -204,6 +207,7 @@ def test_5_a_full_disk_is_one_line_and_commits_nothing(fresh_run: Path, tmp_path
     assert [p.name for p in tmp_path.iterdir()] == ["run"]  # no temporary directory left
 
 
+@pytest.mark.slow
 def test_5_audit_fails_a_run_directory_without_its_summary(mcap_run: Path, tmp_path: Path) -> None:
     d = tmp_path / "run"
     shutil.copytree(mcap_run, d)
@@ -213,6 +217,7 @@ def test_5_audit_fails_a_run_directory_without_its_summary(mcap_run: Path, tmp_p
 
 
 # -- 6: denial of service --
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["fifo", "/dev/zero", "/dev/urandom"])
 def test_6_special_files_as_inputs_are_refused_at_once(tmp_path: Path, kind: str) -> None:
     if kind == "fifo":
@@ -268,6 +273,7 @@ def _limit_memory() -> None:
     resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))
 
 
+@pytest.mark.slow
 def test_6_a_decompression_bomb_is_refused_within_bounded_memory(tmp_path: Path) -> None:
     bomb = _zstd_bomb(tmp_path / "bomb.mcap", 2100 << 20)
     assert bomb.stat().st_size < 200_000
@@ -276,6 +282,7 @@ def test_6_a_decompression_bomb_is_refused_within_bounded_memory(tmp_path: Path)
         assert res.returncode in (1, 2) and "Traceback" not in res.stderr, res.stderr[-500:]
 
 
+@pytest.mark.slow
 def test_6_resim_refuses_a_recorded_timestep_that_would_never_end(fresh_run: Path, tmp_path: Path) -> None:
     def tiny_step(ms: list) -> list:
         out = []
@@ -347,6 +354,7 @@ def test_7_a_crc_valid_mcap_with_a_bare_run_header_is_one_line(
     assert main(["audit", str(bad)]) == 1
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fus", [[{}], "a string", [{"index": float("nan")}], [{"index": 1e300}]])
 def test_7_a_broken_summary_json_fails_the_audit_naming_the_field(
     mcap_run: Path, tmp_path: Path, fus
@@ -361,6 +369,7 @@ def test_7_a_broken_summary_json_fails_the_audit_naming_the_field(
     assert [c.name for c in bad] == ["agreement"] and "summary" in bad[0].detail
 
 
+@pytest.mark.slow
 def test_7_a_footer_pointing_past_the_end_is_reported(fresh_run: Path, tmp_path: Path) -> None:
     data = bytearray((fresh_run / L.RUN_MCAP).read_bytes())
     foot = len(data) - len(MAGIC) - 29
@@ -374,13 +383,15 @@ def test_7_a_footer_pointing_past_the_end_is_reported(fresh_run: Path, tmp_path:
 
 
 # -- 8: replay, diff and --to-rrd check CRCs; the data-section CRC is written --
+@pytest.mark.slow
 def test_8_the_data_section_crc_is_written(fresh_run: Path) -> None:
-    from executor.read.verify import data_section_crc
+    from executor.read.mcap_checks import data_section_crc
 
     with (fresh_run / L.RUN_MCAP).open("rb") as f:
         assert data_section_crc(f) not in (0, None)
 
 
+@pytest.mark.slow
 def test_8_no_flipped_byte_reads_back_as_complete_altered_data(fresh_run: Path, tmp_path: Path) -> None:
     """What replay, diff and --to-rrd read (``read_recording``): a flipped byte is an error, or
     reported damage, or the messages come back exactly as written (poses included)."""
@@ -499,6 +510,7 @@ def test_9_an_unknown_compression_is_an_error_not_raw_data(tmp_path: Path) -> No
     assert "unknown compression 'brotli'" in {c.name: c.detail for c in audit([p]).checks}["integrity"]
 
 
+@pytest.mark.slow
 def test_9_a_non_foon_rrd_is_not_a_foon_recording(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     import rerun as rr
 
@@ -514,6 +526,7 @@ def test_9_a_non_foon_rrd_is_not_a_foon_recording(tmp_path: Path, capsys: pytest
 
 
 # -- 10: .rrd --
+@pytest.mark.slow
 def test_10_a_damaged_rrd_never_takes_the_process_down(tmp_path: Path) -> None:
     """rerun-sdk panics (exit 134) on some damaged files; replay and audit must stay in 0/1/2."""
     src = (GOLDEN / L.RUN_RRD).read_bytes()
@@ -536,6 +549,7 @@ def test_10_a_damaged_rrd_never_takes_the_process_down(tmp_path: Path) -> None:
 PANIC_COMMIT, PANIC_POS, PANIC_MASK = "1070f2e", 166395, 0x10
 
 
+@pytest.mark.slow
 def test_10_an_rrd_that_aborts_the_rerun_reader_is_one_line(tmp_path: Path) -> None:
     got = subprocess.run(
         ["git", "-C", str(REPO), "show", f"{PANIC_COMMIT}:recordings/golden/run.rrd"],
@@ -562,6 +576,7 @@ def test_10_an_rrd_that_aborts_the_rerun_reader_is_one_line(tmp_path: Path) -> N
     assert "cannot be decoded" in fails["integrity"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("damage", ["append", "overwrite"])
 def test_10_garbage_appended_or_overwritten_does_not_audit_clean(tmp_path: Path, damage: str) -> None:
     d = bytearray((GOLDEN / L.RUN_RRD).read_bytes())
@@ -575,6 +590,7 @@ def test_10_garbage_appended_or_overwritten_does_not_audit_clean(tmp_path: Path,
 
 
 # -- 11: paths from file contents --
+@pytest.mark.slow
 def test_11_resim_opens_no_path_the_recording_names(fresh_run: Path, tmp_path: Path) -> None:
     from executor.offline.resim import resim
 
@@ -626,12 +642,12 @@ def test_12_markup_and_escape_sequences_from_files_are_shown_not_obeyed(
 def test_13_a_directory_named_run_mcap_is_found_before_the_run(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import executor.runs
+    import executor.run_api
 
     def no_simulation(*a: object, **k: object) -> None:
         raise AssertionError("the run started before its directory was checked")
 
-    monkeypatch.setattr(executor.runs, "execute_with", no_simulation)
+    monkeypatch.setattr(executor.run_api, "execute_with", no_simulation)
     d = tmp_path / "run"
     (d / L.RUN_MCAP).mkdir(parents=True)
     rc, _, err = run_cli(capsys, "run", "--goal", "salad", "--out", str(d))
@@ -646,6 +662,15 @@ def test_13_to_rrd_never_replaces_a_special_file(tmp_path: Path, capsys: pytest.
     assert fifo.is_fifo()
 
 
+# the CLI with Ctrl-C as at a terminal: a test run started in the background of a non-interactive
+# shell (nohup, `&`, some CI runners) inherits SIGINT ignored, and Python keeps it ignored
+INTERRUPTIBLE_CLI = (
+    "import runpy, signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+    "sys.argv[0] = 'foon'; runpy.run_module('foon_cli', run_name='__main__', alter_sys=True)"
+)
+
+
+@pytest.mark.slow
 def test_13_sigint_exits_130_with_an_audit_failing_partial(fresh_run: Path, tmp_path: Path) -> None:
     d = tmp_path / "run"
     shutil.copytree(fresh_run, d)
@@ -653,8 +678,8 @@ def test_13_sigint_exits_130_with_an_audit_failing_partial(fresh_run: Path, tmp_
     proc = subprocess.Popen(
         [
             sys.executable,
-            "-m",
-            "foon_cli",
+            "-c",
+            INTERRUPTIBLE_CLI,
             "run",
             "--goal",
             "salad",
@@ -688,6 +713,7 @@ def test_13_sigint_exits_130_with_an_audit_failing_partial(fresh_run: Path, tmp_
 
 
 # -- issue 25: nothing written outside the inputs and outputs; sweep directories; bounds --
+@pytest.mark.slow
 def test_25_reading_recordings_writes_nothing_in_home(tmp_path: Path) -> None:
     """rerun-sdk's analytics wrote ~/.config/rerun and ~/.local/share/rerun/analytics/<uuid>.json
     from the `rerun rrd verify` child of every audit of a .rrd."""
@@ -717,6 +743,7 @@ def tiny_sweep(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["journal.jsonl", "runs.parquet", "sweep.json", ".lock"])
 @pytest.mark.parametrize("cmd", ["report", "diff", "resume"])
 def test_25_a_fifo_in_a_sweep_directory_is_refused_at_once(
@@ -739,6 +766,7 @@ def test_25_a_fifo_in_a_sweep_directory_is_refused_at_once(
     assert (d / name).is_fifo()
 
 
+@pytest.mark.slow
 def test_25_a_resumed_sweep_never_records_a_case_twice(tiny_sweep: Path, tmp_path: Path) -> None:
     import pyarrow.parquet as pq
 
@@ -784,6 +812,7 @@ def test_25_diff_refuses_a_whole_foon_before_parsing_it(
     assert f"at most {MAX_UNITS:,} FUs" in err
 
 
+@pytest.mark.slow
 def test_25_pairing_changed_fus_is_linear_in_the_block(monkeypatch: pytest.MonkeyPatch) -> None:
     """Step 2 of the diff compared every A-FU of a replaced block with every B-FU (160,000 units:
     2.6e10 comparisons); now with at most 2 * PAIR_WINDOW + 1 of them."""

@@ -58,12 +58,12 @@ def commands(t: str) -> dict[str, list[str]]:
 def test_out_onto_a_special_file_is_refused_and_it_stays(
     tmp_path: Path, kind: str, command: str, capsys: pytest.CaptureFixture[str], monkeypatch
 ) -> None:
-    import executor.runs
+    import executor.run_api
 
     def no_simulation(*a, **k):
         raise AssertionError("simulated before the output was checked")
 
-    monkeypatch.setattr(executor.runs, "execute_with", no_simulation)
+    monkeypatch.setattr(executor.run_api, "execute_with", no_simulation)
     target = special(tmp_path / f"out.{kind}", kind)
     rc = main(commands(str(target))[command])
     err = capsys.readouterr().err

@@ -316,7 +316,7 @@ def test_every_geom_of_a_course_scene_is_drawn_with_the_models_size_pose_and_col
 
     from executor.events import PoseBatch, SceneBuilt
     from executor.read import read_rrd
-    from executor.runner import cut_labels
+    from executor.run_loop import cut_labels
     from executor.scene import build_scene
     from executor.scene.model import park_height, scene_geoms
 

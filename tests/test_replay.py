@@ -24,7 +24,7 @@ def fresh_run(out: Path, seed: int = SEED) -> tuple[Path, list[Event]]:
     """Execute the bundled example in-process into a ListSink and the MCAP sink."""
     import foon
     from executor.record.mcap_sink import McapSink
-    from executor.runner import RunConfig, execute
+    from executor.run_loop import RunConfig, execute
 
     problem = foon.load_problem(goal=GOAL)
     tree = foon.retrieve(problem, METHOD, "strict")
@@ -113,6 +113,7 @@ def test_resim_names_the_divergence_when_the_model_changes(
     assert L.TOPIC_SCENE in res.first_divergence or L.TOPIC_TF in res.first_divergence
 
 
+@pytest.mark.slow
 def test_cli_json_follow_and_truncated(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["replay", str(GOLDEN), "--json"]) == 0
     data = json.loads(capsys.readouterr().out)

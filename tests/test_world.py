@@ -3,10 +3,11 @@ repeat runs step for step."""
 
 from __future__ import annotations
 
+import pytest
 from retrieval_helpers import fu, kitchen, obj
 from test_tasktree import REPEATS, _repeated_tree
 
-from executor.runner import RunConfig, execute
+from executor.run_loop import RunConfig, execute
 from executor.world import World
 from foon.universal import Foon
 
@@ -51,6 +52,7 @@ def test_a_plan_with_a_repeated_step_runs_to_the_goal() -> None:
     assert obj("g") in res.final_state and obj("bowl{flour}") not in res.final_state
 
 
+@pytest.mark.slow
 def test_a_recorded_plan_with_a_repeated_step_passes_the_audit(tmp_path) -> None:  # type: ignore[no-untyped-def]
     """Stock objects used twice and an object made twice: the recorded transitions still chain."""
     import executor

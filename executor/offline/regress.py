@@ -40,7 +40,7 @@ from executor.offline.diff import (
 )
 from executor.read import read_mcap
 from executor.record import layout as L
-from executor.runs import run
+from executor.run_api import run
 from foon.companions import load_json
 from foon.errors import FoonError
 from foon.fs import atomic_write_text, slug

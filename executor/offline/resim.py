@@ -21,7 +21,7 @@ import orjson
 from executor.read import RawMessage, Recording, read_mcap, read_recording
 from executor.record import layout as L
 from executor.result import RunConfig
-from executor.runs import run
+from executor.run_api import run
 from foon.errors import FoonError
 from foon.problem import load_problem, retrieve
 

@@ -14,7 +14,7 @@ in a motion primitive (``executor.motion``):
 * ``ingredient`` — a small free body (a piece of food);
 * ``particle`` — a liquid or powder: a few small spheres inside their container (or a piece when it
   has no container in the scene);
-* ``generic`` — a label none of the rules knows: a grey box, reported once by the runner.
+* ``generic`` — a label none of the rules knows: a grey box, reported once by the run loop.
 
 Resolution order (first match wins): the exact table :data:`TABLE`; the last word of the label in
 :data:`TABLE` (``"red onion"`` → ``onion``); keyword rules :data:`KEYWORDS` on any word;

@@ -13,7 +13,7 @@
   and lift the packet with it), and a holder chain
   that would loop (``plate in [napkin]``, ``napkin in [plate]``) is cut where it would close.
 
-A "label" here is a scene label: the runner builds the scene from the plan with every object written as
+A "label" here is a scene label: the run loop builds the scene from the plan with every object written as
 its instance (``bowl #2``, :mod:`foon.binding`), so every instance gets bodies of its own.
 """
 

@@ -72,14 +72,14 @@ def _run_config(settings: Settings, seed: int) -> Any:
 
 
 def _run_id(tree: Any, problem: Any, config: Any) -> str:
-    from executor.runs import make_run_id  # the simulator: imported by workers, not by report/diff
+    from executor.run_api import make_run_id  # the simulator: imported by workers, not by report/diff
 
     return make_run_id(tree, problem, config)
 
 
 def _execute(problem: Any, tree: Any, config: Any, sinks: Sequence[Any], run_id: str) -> Any:
     """``executor.run`` into our own sinks as well (the per-attempt rows come from the event stream)."""
-    from executor.runs import execute_with  # the simulator: imported by workers, not by report/diff
+    from executor.run_api import execute_with  # the simulator: imported by workers, not by report/diff
 
     return execute_with(tree, problem, config, sinks, run_id)
 

@@ -23,7 +23,7 @@ from executor.record.base import Recorder
 from executor.record.session import RecordingSession
 from executor.record.summary_sink import SummarySink
 from executor.result import RunConfig, RunResult, derive_run_id
-from executor.runner import execute
+from executor.run_loop import execute
 from foon.errors import FoonError
 from foon.fs import slug
 from foon.problem import Problem

@@ -45,7 +45,7 @@ from executor.events import (
     TaskTreeReady,
 )
 from executor.motion.driver import Driver
-from executor.motion.families import cut_labels, family_of, resolve_roles
+from executor.motion.families import Roles, cut_labels, family_of, resolve_roles
 from executor.motion.perturb import Noise, unit_key
 from executor.motion.primitives import run_primitive
 from executor.result import FUResult, RunConfig, RunResult, derive_run_id, versions
@@ -55,6 +55,7 @@ from executor.scene.aliases import InstanceMap, scene_plan, single_labels
 from executor.scene.model import park_height, scene_geoms
 from executor.success import SuccessModel
 from executor.world import World
+from foon.binding import StepBinding
 from foon.errors import FoonError
 from foon.model import FoonObject, FunctionalUnit
 from foon.retrieval import SEARCH_METHODS, retrieve
@@ -171,87 +172,94 @@ class _Run:
                 f = camera.render(drv.d)
                 self.emit(CameraFrame(drv.sim_ns, drv.step, f.width, f.height, f.jpeg))
 
+        observe.every = every  # type: ignore[attr-defined]  # the driver calls it only at its steps
         return observe
 
     def _execute(self) -> RunResult:
-        cfg = self.config
+        """Run the plan, replanning after a failed FU, until a status is reached; then finish."""
         world = World(self.kitchen, self.counts)
-        plan = self.tree
-        trees = [plan]
-        self.emit(TaskTreeReady(0, plan.to_json(), plan.to_foon_text()))
-        excluded: list[FunctionalUnit] = []
-        replans = 0
+        loop = _Loop([self.tree])
+        self.emit(TaskTreeReady(0, self.tree.to_json(), self.tree.to_foon_text()))
         status = reason = ""
-        run_index = 0
         while not status:
-            restart = False
-            for plan_index, unit in enumerate(plan.units):
-                miss = world.missing(unit)
-                if miss is not None:
-                    status = "aborted"
-                    reason = (
-                        f"FU {run_index} (plan {len(trees) - 1} step {plan_index}, {unit.motion.name}) "
-                        f"cannot run: input {miss.describe()} is not present"
-                    )
-                    self.log("error", reason)
-                    break
-                ok = self._fu(unit, run_index, len(trees) - 1, plan_index, world)
-                run_index += 1
-                if ok:
-                    continue
-                if replans >= cfg.max_replans:
-                    status = "failed"
-                    reason = (
-                        f"FU {run_index - 1} ({unit.motion.name}) failed after "
-                        f"{self.records[-1].attempts} attempts and {replans} replans{self._defect_note()}"
-                    )
-                    break
-                replans += 1
-                excluded.append(unit)
-                new = self._replan(plan.goal, world, excluded)
-                found = new.check.ok and (bool(new.units) or plan.goal in world)
-                why = (
-                    f"new plan of {len(new.units)} FUs"
-                    if found
-                    else f"no plan: {new.check.message}"
-                    + (f"; missing {', '.join(o.describe() for o in new.missing)}" if new.missing else "")
+            status, reason = self._run_plan(loop, world)
+        return self._finish(status, reason, loop, world)
+
+    def _run_plan(self, loop: _Loop, world: World) -> tuple[str, str]:
+        """Run the current plan's FUs in order: (status, reason) when the run ends, ("", "") when a
+        replan replaced the plan (the loop runs the new one)."""
+        plan = loop.plan
+        for plan_index, unit in enumerate(plan.units):
+            miss = world.missing(unit)
+            if miss is not None:
+                reason = (
+                    f"FU {loop.run_index} (plan {loop.revision} step {plan_index}, {unit.motion.name}) "
+                    f"cannot run: input {miss.describe()} is not present"
                 )
-                self.emit(
-                    Replanned(
-                        number=replans,
-                        failed_index=run_index - 1,
-                        failed_motion=unit.motion.name,
-                        excluded=tuple(u.describe() for u in excluded),
-                        succeeded=found,
-                        reason=why,
-                        sim_ns=self.drv.sim_ns,
-                        new_length=len(new.units) if found else 0,
-                    )
-                )
-                if not found:
-                    status = "failed"
-                    reason = (
-                        f"FU {run_index - 1} ({unit.motion.name}) failed{self._defect_note()}; "
-                        f"replan {replans} found {why}"
-                    )
-                    break
-                plan = new
-                trees.append(plan)
-                self.emit(TaskTreeReady(len(trees) - 1, plan.to_json(), plan.to_foon_text()))
-                labels = scene_labels(self.instances.probe(plan.units))
-                absent = [lab for lab in labels if lab not in self.scene.objects]
-                if absent:
-                    self.log(
-                        "warning",
-                        f"replanned tree uses labels without a body in the scene: {', '.join(absent)}",
-                    )
-                restart = True
-                break
-            if status or restart:
-                continue
-            made = plan.goal in world
-            status = "succeeded" if made else "failed"
-            reason = "goal made" if made else f"plan finished without making {plan.goal.describe()}"
+                self.log("error", reason)
+                return "aborted", reason
+            ok = self._fu(unit, loop.run_index, loop.revision, plan_index, world)
+            loop.run_index += 1
+            if not ok:
+                return self._after_failure(unit, loop, world)
+        if plan.goal in world:
+            return "succeeded", "goal made"
+        return "failed", f"plan finished without making {plan.goal.describe()}"
+
+    def _after_failure(self, unit: FunctionalUnit, loop: _Loop, world: World) -> tuple[str, str]:
+        """``unit`` failed: replan with it excluded. ("", "") when a new plan continues the run, else
+        the status and reason that end it (no replan left, or none found)."""
+        failed = loop.run_index - 1
+        if loop.replans >= self.config.max_replans:
+            return "failed", (
+                f"FU {failed} ({unit.motion.name}) failed after "
+                f"{self.records[-1].attempts} attempts and {loop.replans} replans{self._defect_note()}"
+            )
+        loop.replans += 1
+        loop.excluded.append(unit)
+        goal = loop.plan.goal
+        new = self._replan(goal, world, loop.excluded)
+        found = new.check.ok and (bool(new.units) or goal in world)
+        why = (
+            f"new plan of {len(new.units)} FUs"
+            if found
+            else f"no plan: {new.check.message}"
+            + (f"; missing {', '.join(o.describe() for o in new.missing)}" if new.missing else "")
+        )
+        self.emit(
+            Replanned(
+                number=loop.replans,
+                failed_index=failed,
+                failed_motion=unit.motion.name,
+                excluded=tuple(u.describe() for u in loop.excluded),
+                succeeded=found,
+                reason=why,
+                sim_ns=self.drv.sim_ns,
+                new_length=len(new.units) if found else 0,
+            )
+        )
+        if not found:
+            return "failed", (
+                f"FU {failed} ({unit.motion.name}) failed{self._defect_note()}; "
+                f"replan {loop.replans} found {why}"
+            )
+        self._adopt(new, loop)
+        return "", ""
+
+    def _adopt(self, plan: TaskTree, loop: _Loop) -> None:
+        """Make ``plan`` the current one: announce it, and warn of its labels without a body."""
+        loop.trees.append(plan)
+        self.emit(TaskTreeReady(loop.revision, plan.to_json(), plan.to_foon_text()))
+        labels = scene_labels(self.instances.probe(plan.units))
+        absent = [lab for lab in labels if lab not in self.scene.objects]
+        if absent:
+            self.log(
+                "warning",
+                f"replanned tree uses labels without a body in the scene: {', '.join(absent)}",
+            )
+
+    def _finish(self, status: str, reason: str, loop: _Loop, world: World) -> RunResult:
+        """Emit ``RunFinished`` and return the run's result."""
         goal_made = self.tree.goal in world
         wall_s = self.wall()
         succ = sum(1 for r in self.records if r.outcome == "succeeded")
@@ -262,7 +270,7 @@ class _Run:
                 fus_executed=len(self.records),
                 fus_succeeded=succ,
                 attempts=self.attempts,
-                replans=replans,
+                replans=loop.replans,
                 sim_ns=self.drv.sim_ns,
                 steps=self.drv.step,
                 final_state=tuple(o.to_dict() for o in world.objects),
@@ -279,13 +287,13 @@ class _Run:
             fus_executed=len(self.records),
             fus_succeeded=succ,
             attempts=self.attempts,
-            replans=replans,
+            replans=loop.replans,
             final_state=world.objects,
             goal_made=goal_made,
             sim_ns=self.drv.sim_ns,
             steps=self.drv.step,
             wall_s=wall_s,
-            trees=tuple(trees),
+            trees=tuple(loop.trees),
             defect=self._ending_defect(status),
         )
 
@@ -314,11 +322,24 @@ class _Run:
         )
 
     def _fu(self, unit: FunctionalUnit, index: int, revision: int, plan_index: int, world: World) -> bool:
-        cfg, drv = self.config, self.drv
+        """Run one FU: announce it, try it up to ``max_retries + 1`` times, apply it to the world
+        when an attempt succeeds, and record it. True when it succeeded."""
+        drv = self.drv
         bound = self.instances.unit(unit)  # the unit on the instances it takes (events keep ``unit``)
-        in_scene = bound.unit
-        roles = resolve_roles(in_scene, self.scene, family_of(unit.motion.name))
-        ns0, step0, w0 = drv.sim_ns, drv.step, self.wall()
+        roles = resolve_roles(bound.unit, self.scene, family_of(unit.motion.name))
+        start = (drv.sim_ns, drv.step, self.wall())
+        self._start_fu(unit, index, plan_index, bound, roles)
+        tries = self._attempts(unit, index, bound.unit, roles)
+        if tries.ok:
+            self._apply(unit, index, bound, world)
+        self._finish_fu(unit, index, revision, plan_index, roles.family, tries, start)
+        return tries.ok
+
+    def _start_fu(
+        self, unit: FunctionalUnit, index: int, plan_index: int, bound: StepBinding, roles: Roles
+    ) -> None:
+        """Emit ``FUStarted``, the notes about the unit, and bring the scene in line with the world."""
+        drv = self.drv
         self.emit(
             FUStarted(
                 index=index,
@@ -327,8 +348,8 @@ class _Run:
                 family=roles.family,
                 inputs=tuple(o.to_dict() for o in unit.inputs),
                 outputs=tuple(o.to_dict() for o in unit.outputs),
-                sim_ns=ns0,
-                step=step0,
+                sim_ns=drv.sim_ns,
+                step=drv.step,
                 wall_time=time.time(),
                 input_instances=bound.inputs,
                 output_instances=bound.outputs,
@@ -338,108 +359,146 @@ class _Run:
         if not self.success.known(base) and base not in self.unknown_motions:
             self.unknown_motions.add(base)
             self.log(
-                "warning", f"motion {base!r} is not in the motion table: default rate {cfg.default_rate}"
+                "warning",
+                f"motion {base!r} is not in the motion table: default rate {self.config.default_rate}",
             )
         if roles.note:
             self.log("info", f"FU {index} ({unit.motion.name}): {roles.note}")
-        note = reconcile(in_scene, roles, drv)  # the scene follows what the world grants (executor.defects)
+        note = reconcile(bound.unit, roles, drv)  # the scene follows what the world grants (executor.defects)
         if note:
             self.log("info", f"FU {index} ({unit.motion.name}): {note}")
-        ok = False
-        why = ""
-        defect: Defect | None = None
-        attempt = 0
+
+    def _attempts(self, unit: FunctionalUnit, index: int, in_scene: FunctionalUnit, roles: Roles) -> _Tries:
+        """The attempts at ``unit`` until one succeeds, the retries run out, or a plan defect (which
+        another attempt cannot change) is found."""
         key = unit_key(unit)
         occurrence = self.occurrences.get(key, 0)
         self.occurrences[key] = occurrence + 1
-        for attempt in range(cfg.max_retries + 1):
-            a_ns, a_step, a_w = drv.sim_ns, drv.step, self.wall()
-            noise = self.success.noise(unit.motion.name, roles.family, key, occurrence, attempt)
-            drv.noise = noise
-            check = run_primitive(drv, roles)
-            drv.noise = Noise()
-            batch = self.sampler.flush()
-            if batch is not None:
-                self.emit(batch)
-            why_physical = check.why
-            defect = None if check.ok else plan_defect(in_scene, roles, drv, self.done)
-            if defect is not None:
-                why_physical = f"{defect.why} ({check.why})"
-                self.defect_why = defect.why
-            elif noise.sigma > 0 and not check.ok:
-                why_physical += f" ({noise.describe()})"  # the perturbation that led there
-            dec = self.success.decide(
-                unit.motion.name, key, occurrence, attempt, check.ok, why_physical, check.symbolic
+        tries = _Tries()
+        for attempt in range(self.config.max_retries + 1):
+            tries.attempt = attempt
+            tries.ok, tries.why, tries.defect = self._attempt(
+                unit, index, in_scene, roles, key, occurrence, attempt
             )
-            self.attempts += 1
-            why = dec.why
-            self.emit(
-                FUAttempt(
-                    index=index,
-                    attempt=attempt,
-                    motion=unit.motion.name,
-                    rate=dec.rate,
-                    draw=dec.draw,
-                    sampled_ok=dec.sampled_ok,
-                    physical_ok=check.ok,
-                    outcome="succeeded" if dec.ok else "failed",
-                    why=why,
-                    sim_ns_start=a_ns,
-                    sim_ns_end=drv.sim_ns,
-                    steps=drv.step - a_step,
-                    wall_s=self.wall() - a_w,
-                    measure=check.measure,
-                    value=None if check.symbolic else check.value,
-                    threshold=None if check.symbolic else check.threshold,
-                    symbolic=check.symbolic,
-                    perturbation=(
-                        {
-                            "aim": list(noise.aim),
-                            "grasp": list(noise.grasp),
-                            "tilt": noise.tilt,
-                            "power": noise.power,
-                            "sigma": noise.sigma,
-                        }
-                        if cfg.success == "physical" and not check.symbolic
-                        else None
-                    ),
-                    defect=defect.code if defect is not None else "",
-                )
-            )
-            if dec.ok:
-                ok = True
+            if tries.ok or tries.defect is not None:
                 break
-            if defect is not None:
-                break  # the plan's defect: another attempt cannot change it
-        if ok:
-            named = _instance_names(unit, bound.inputs, bound.outputs)
-            for ch in world.apply(unit):
-                self.seq += 1
-                self.emit(
-                    StateTransition(
-                        index=index,
-                        seq=self.seq,
-                        label=ch.label,
-                        before=ch.before.to_dict() if ch.before is not None else None,
-                        after=ch.after.to_dict() if ch.after is not None else None,
-                        sim_ns=drv.sim_ns,
-                        step=drv.step,
-                        instance=named.get(ch.after if ch.after is not None else ch.before, ""),
-                    )
+        return tries
+
+    def _attempt(
+        self,
+        unit: FunctionalUnit,
+        index: int,
+        in_scene: FunctionalUnit,
+        roles: Roles,
+        key: int,
+        occurrence: int,
+        attempt: int,
+    ) -> tuple[bool, str, Defect | None]:
+        """One attempt: run the primitive under its noise, emit its poses and ``FUAttempt``, and
+        return (succeeded, why, the plan defect found or None)."""
+        drv = self.drv
+        a_ns, a_step, a_w = drv.sim_ns, drv.step, self.wall()
+        noise = self.success.noise(unit.motion.name, roles.family, key, occurrence, attempt)
+        drv.noise = noise
+        check = run_primitive(drv, roles)
+        drv.noise = Noise()
+        batch = self.sampler.flush()
+        if batch is not None:
+            self.emit(batch)
+        why_physical = check.why
+        defect = None if check.ok else plan_defect(in_scene, roles, drv, self.done)
+        if defect is not None:
+            why_physical = f"{defect.why} ({check.why})"
+            self.defect_why = defect.why
+        elif noise.sigma > 0 and not check.ok:
+            why_physical += f" ({noise.describe()})"  # the perturbation that led there
+        dec = self.success.decide(
+            unit.motion.name, key, occurrence, attempt, check.ok, why_physical, check.symbolic
+        )
+        self.attempts += 1
+        self.emit(
+            FUAttempt(
+                index=index,
+                attempt=attempt,
+                motion=unit.motion.name,
+                rate=dec.rate,
+                draw=dec.draw,
+                sampled_ok=dec.sampled_ok,
+                physical_ok=check.ok,
+                outcome="succeeded" if dec.ok else "failed",
+                why=dec.why,
+                sim_ns_start=a_ns,
+                sim_ns_end=drv.sim_ns,
+                steps=drv.step - a_step,
+                wall_s=self.wall() - a_w,
+                measure=check.measure,
+                value=None if check.symbolic else check.value,
+                threshold=None if check.symbolic else check.threshold,
+                symbolic=check.symbolic,
+                perturbation=self._perturbation(noise, check.symbolic),
+                defect=defect.code if defect is not None else "",
+            )
+        )
+        return dec.ok, dec.why, defect
+
+    def _perturbation(self, noise: Noise, symbolic: bool) -> dict[str, Any] | None:
+        """The noise an attempt ran under, as ``FUAttempt`` records it (physical, non-symbolic only)."""
+        if self.config.success != "physical" or symbolic:
+            return None
+        return {
+            "aim": list(noise.aim),
+            "grasp": list(noise.grasp),
+            "tilt": noise.tilt,
+            "power": noise.power,
+            "sigma": noise.sigma,
+        }
+
+    def _apply(self, unit: FunctionalUnit, index: int, bound: StepBinding, world: World) -> None:
+        """A succeeded FU: apply it to the world (one ``StateTransition`` per change) and make the
+        objects it makes appear in the scene."""
+        drv = self.drv
+        named = _instance_names(unit, bound.inputs, bound.outputs)
+        for ch in world.apply(unit):
+            self.seq += 1
+            self.emit(
+                StateTransition(
+                    index=index,
+                    seq=self.seq,
+                    label=ch.label,
+                    before=ch.before.to_dict() if ch.before is not None else None,
+                    after=ch.after.to_dict() if ch.after is not None else None,
+                    sim_ns=drv.sim_ns,
+                    step=drv.step,
+                    instance=named.get(ch.after if ch.after is not None else ch.before, ""),
                 )
-            self.instances.advance()
-            self.done.append(unit)
-            for o in in_scene.outputs:  # objects the unit makes appear now
-                appear(self.scene, o.label, o.container)
-        outcome = "succeeded" if ok else "failed"
-        fu_defect = defect.code if not ok and defect is not None else ""
+            )
+        self.instances.advance()
+        self.done.append(unit)
+        for o in bound.unit.outputs:  # objects the unit makes appear now
+            appear(self.scene, o.label, o.container)
+
+    def _finish_fu(
+        self,
+        unit: FunctionalUnit,
+        index: int,
+        revision: int,
+        plan_index: int,
+        family: str,
+        tries: _Tries,
+        start: tuple[int, int, float],
+    ) -> None:
+        """Emit ``FUFinished`` and record the FU's result."""
+        drv = self.drv
+        ns0, step0, w0 = start
+        outcome = "succeeded" if tries.ok else "failed"
+        fu_defect = tries.defect.code if not tries.ok and tries.defect is not None else ""
         self.emit(
             FUFinished(
                 index=index,
                 motion=unit.motion.name,
                 outcome=outcome,
-                attempts=attempt + 1,
-                why=why,
+                attempts=tries.attempt + 1,
+                why=tries.why,
                 sim_ns=drv.sim_ns,
                 sim_duration_ns=drv.sim_ns - ns0,
                 steps=drv.step - step0,
@@ -453,17 +512,51 @@ class _Run:
                 revision,
                 plan_index,
                 unit.motion.name,
-                roles.family,
+                family,
                 outcome,
-                attempt + 1,
-                why,
+                tries.attempt + 1,
+                tries.why,
                 ns0,
                 drv.sim_ns,
                 drv.step - step0,
                 fu_defect,
             )
         )
-        return ok
+
+
+class _Loop:
+    """Where the run loop is: the trees so far (the last is the current plan), the FUs excluded by
+    replans, how many replans ran, and the index of the next FU run."""
+
+    __slots__ = ("excluded", "replans", "run_index", "trees")
+
+    def __init__(self, trees: list[TaskTree]) -> None:
+        self.trees = trees
+        self.excluded: list[FunctionalUnit] = []
+        self.replans = 0
+        self.run_index = 0
+
+    @property
+    def plan(self) -> TaskTree:
+        return self.trees[-1]
+
+    @property
+    def revision(self) -> int:
+        """The current plan's number (0: the first tree, k: the k-th replan's)."""
+        return len(self.trees) - 1
+
+
+class _Tries:
+    """The attempts at one FU so far: the last attempt's number, whether it succeeded, why, and the
+    plan defect it found (None: none)."""
+
+    __slots__ = ("attempt", "defect", "ok", "why")
+
+    def __init__(self) -> None:
+        self.attempt = 0
+        self.ok = False
+        self.why = ""
+        self.defect: Defect | None = None
 
 
 def _instance_names(

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from executor import camera as camera_mod
-from executor import runner as runner_mod
+from executor import run_loop as run_loop_mod
 from executor.events import (
     CameraFrame,
     FUAttempt,
@@ -28,7 +28,7 @@ from executor.events import (
     deterministic_dict,
 )
 from executor.result import STATUSES
-from executor.runner import RunConfig, execute
+from executor.run_loop import RunConfig, execute
 from executor.scene import build_scene
 from executor.success import SuccessModel, draw
 from foon import examples as ex
@@ -51,7 +51,7 @@ def tree_for(goal: str, method: str = "h1") -> TaskTree:
     return t
 
 
-def run(tree: TaskTree, motions=MOTIONS, **cfg) -> tuple[runner_mod.RunResult, list]:
+def run(tree: TaskTree, motions=MOTIONS, **cfg) -> tuple[run_loop_mod.RunResult, list]:
     sink = ListSink()
     res = execute(
         tree,
@@ -65,6 +65,7 @@ def run(tree: TaskTree, motions=MOTIONS, **cfg) -> tuple[runner_mod.RunResult, l
     return res, sink.events
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["ids", "h1", "h2", "optimal"])
 @pytest.mark.parametrize("goal", sorted(GOALS))
 def test_bundled_trees_succeed_with_physics_only(goal: str, method: str) -> None:
@@ -184,6 +185,7 @@ def _digest(events: list) -> tuple[str, list]:
     return h.hexdigest(), dicts
 
 
+@pytest.mark.slow
 def test_determinism_two_runs() -> None:
     tree = tree_for("smoothie", "h2")
     r1, e1 = run(tree, seed=7)
@@ -215,6 +217,7 @@ def test_success_draws_are_seeded() -> None:
     assert not phys.decide("pour", 4, 0, 0, False, "spilled").ok
 
 
+@pytest.mark.slow
 def test_the_same_fu_gets_the_same_draw_in_two_plans() -> None:
     """Paired comparisons: an FU's draws depend on the unit's identity and occurrence, not its position."""
     from executor.motion.perturb import unit_key
@@ -287,6 +290,7 @@ def test_camera_without_gl_warns_and_continues(monkeypatch: pytest.MonkeyPatch) 
     assert len(warn) == 1 and "no EGL here" in warn[0].message
 
 
+@pytest.mark.slow
 def test_camera_frames_when_gl_is_available() -> None:
     scene = build_scene(tree_for("whipped cream", "optimal").units, KITCHEN, UTENSILS)
     cam, why = camera_mod.open_camera(scene, 160, 120)
@@ -359,7 +363,7 @@ def test_bad_settings_are_foon_errors() -> None:
 _HASH_SCRIPT = """
 import hashlib, sys
 from executor.events import ListSink, PoseBatch
-from executor.runner import RunConfig, execute
+from executor.run_loop import RunConfig, execute
 from foon import examples as ex
 from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
 from foon.loading import load_foon
