@@ -113,6 +113,7 @@ def _print_tables(data: dict[str, Any]) -> None:
             err_console.print(
                 f"  {d['severity']}: {where}: {d['message']}" + (f": {shown!r}" if shown else ""),
                 markup=False,
+                soft_wrap=True,  # one line per diagnostic, as editors and grep read file:line
             )
         if len(diags) > MAX_LISTED:
             err_console.print(f"  … and {len(diags) - MAX_LISTED} more (--json lists every one)")
