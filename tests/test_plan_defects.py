@@ -84,11 +84,6 @@ def test_matter_poured_into_a_label_no_object_is_a_plan_defect() -> None:
 
 @pytest.mark.dataset
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="0008 now fails before its boil, at FU 8 blend* ('finger never touched the contents of "
-    "bowl #2'): the blend is bound to another bowl than the one its inputs were put in (issue 19)",
-)
 def test_official_0008s_stove_is_on(official_dir: Path) -> None:
     p = foon.load_problem(official_dir / "0008-buckeye_candy-allrecipes.txt")
     r = executor.run(foon.retrieve(p, "h1"), p, config=ALWAYS)
@@ -96,6 +91,7 @@ def test_official_0008s_stove_is_on(official_dir: Path) -> None:
     assert boil.outcome == "succeeded", boil.why
 
 
+@pytest.mark.slow
 def test_official_0030s_microwave_is_never_switched_on(official_dir: Path) -> None:
     p = foon.load_problem(official_dir / "0030-5_easy_microwave_desserts-chocolate_chip_cookie.txt")
     r = executor.run(foon.retrieve(p, "h1"), p, config=ALWAYS)
@@ -103,6 +99,7 @@ def test_official_0030s_microwave_is_never_switched_on(official_dir: Path) -> No
     assert "microwave" in r.reason
 
 
+@pytest.mark.slow
 def test_a_sweep_counts_plan_defects_apart_from_physics(tmp_path: Path) -> None:
     """One recipe file, no kitchen (its own), two goals: one run a plan defect, one a success."""
     from executor.sweep import Inputs, Settings, run_sweep
