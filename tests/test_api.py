@@ -20,6 +20,7 @@ def readme_script() -> str:
     return text.split("```python\n", 1)[1].split("```", 1)[0]
 
 
+@pytest.mark.slow
 def test_the_readme_script_runs_in_a_fresh_directory(tmp_path: Path) -> None:
     script = readme_script()
     for step in ('foon.load_problem(goal="salad")', 'foon.retrieve(p, method="h2")', "executor.run(t, p,"):

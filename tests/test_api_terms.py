@@ -23,6 +23,7 @@ def no_flag(e: FoonError) -> None:
     assert "--" not in str(e), str(e)
 
 
+@pytest.mark.slow
 def test_resim_of_an_rrd_and_a_missing_inputs_dir_speak_api_terms(tmp_path: Path) -> None:
     with pytest.raises(FoonError, match="re-simulation needs the MCAP recording") as e:
         executor.resim(GOLDEN / "run.rrd")
@@ -43,6 +44,7 @@ def test_an_input_not_found_names_the_inputs_parameter(tmp_path: Path) -> None:
     assert e.value.field == "inputs"
 
 
+@pytest.mark.slow
 def test_to_rrd_of_an_rrd_speaks_api_terms(tmp_path: Path) -> None:
     with pytest.raises(FoonError, match=r"conversion to \.rrd reads an MCAP") as e:
         executor.to_rrd(GOLDEN / "run.rrd", tmp_path / "out.rrd")

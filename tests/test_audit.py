@@ -73,6 +73,7 @@ def golden() -> Path:
     return GOLDEN
 
 
+@pytest.mark.slow
 def test_golden_passes_every_check(golden: Path) -> None:
     rep = audit([golden])
     assert rep.ok, rep.failed()
@@ -148,6 +149,7 @@ def test_message_violating_its_schema_fails_schema(golden: Path, tmp_path: Path)
     assert "1 of" in fails["schema"] and L.TOPIC_FU in fails["schema"]
 
 
+@pytest.mark.slow
 def test_rrd_without_footer_is_truncated_with_the_count(golden: Path, tmp_path: Path) -> None:
     src = golden / L.RUN_RRD
     frames = rrd_frames(src)
@@ -159,6 +161,7 @@ def test_rrd_without_footer_is_truncated_with_the_count(golden: Path, tmp_path: 
     assert "recovered" in fails["truncation"]
 
 
+@pytest.mark.slow
 def test_mcap_and_rrd_disagreeing_fail_agreement(golden: Path, tmp_path: Path) -> None:
     run = tmp_path / "run"
     run.mkdir()
@@ -179,6 +182,7 @@ def test_mcap_and_rrd_disagreeing_fail_agreement(golden: Path, tmp_path: Path) -
     assert "agreement" in fails and "FU 0" in fails["agreement"]
 
 
+@pytest.mark.slow
 def test_cli_exit_codes_and_json(golden: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["audit", str(golden)]) == 0
     out = capsys.readouterr().out

@@ -39,6 +39,7 @@ def edit_fu(index: int, **changes: object):  # type: ignore[no-untyped-def]
     return go
 
 
+@pytest.mark.slow
 def test_two_runs_with_the_same_seed_are_the_same(tmp_path: Path) -> None:
     a = tmp_path / "a"
     b = tmp_path / "b"
@@ -50,6 +51,7 @@ def test_two_runs_with_the_same_seed_are_the_same(tmp_path: Path) -> None:
     assert pa.read_bytes() == pb.read_bytes()
 
 
+@pytest.mark.slow
 def test_golden_mcap_rrd_and_its_tree_json_agree() -> None:
     assert diff(GOLDEN / L.RUN_MCAP, GOLDEN / L.RUN_RRD).same
     assert diff(GOLDEN, GOLDEN / L.RUN_MCAP).same
@@ -105,6 +107,7 @@ def test_summary_change(tmp_path: Path) -> None:
     assert [(c.kind, c.fields) for c in res.changes] == [("summary", ("status",))]
 
 
+@pytest.mark.slow
 def test_cli_on_recordings(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["diff", str(GOLDEN / L.RUN_MCAP), str(GOLDEN / L.RUN_RRD)]) == 0
     capsys.readouterr()

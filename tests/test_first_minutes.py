@@ -113,6 +113,7 @@ def test_ticker_prints_at_once_then_at_most_every_interval_and_the_last_state() 
     assert out.getvalue().splitlines() == ["step 0", "step 10", "step 20", "step 29"]
 
 
+@pytest.mark.slow
 def test_a_sweep_in_a_pipe_prints_plain_lines_resumes_and_reports(tmp_path: Path, course_dir: Path) -> None:
     """whipped cream is unreachable under strict h2 on the course: its cases run no simulation."""
     out = tmp_path / "sweep"
@@ -135,6 +136,7 @@ def test_a_sweep_in_a_pipe_prints_plain_lines_resumes_and_reports(tmp_path: Path
         assert im.width < 1200 and im.height < 1200
 
 
+@pytest.mark.slow
 def test_a_sweep_on_a_terminal_draws_a_bar_not_lines(tmp_path: Path, course_dir: Path) -> None:
     args = ["sweep", *course_args(course_dir), "-g", "whipped cream", "--methods", "h2", "--seeds", "0"]
     master, slave = pty.openpty()
@@ -162,6 +164,7 @@ def test_a_sweep_on_a_terminal_draws_a_bar_not_lines(tmp_path: Path, course_dir:
 # -- the demo and listings ------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_the_demo_says_what_happened_why_and_how_to_look(tmp_path: Path) -> None:
     done = cli("demo", "--out", str(tmp_path / "demo"))
     assert done.returncode == 0, done.stderr
@@ -174,6 +177,7 @@ def test_the_demo_says_what_happened_why_and_how_to_look(tmp_path: Path) -> None
     assert not re.search(r"\w+\.py:\d+", out + done.stderr)  # no source location in a log line
 
 
+@pytest.mark.slow
 def test_retrieve_over_many_goals_ends_with_a_summary_line(course_dir: Path) -> None:
     done = cli("retrieve", *course_args(course_dir), "-m", "h2", "-s", "classic")
     assert done.returncode == 1
@@ -196,6 +200,7 @@ def test_a_kitchen_file_given_as_foon_is_one_line_exit_2(course_dir: Path) -> No
     assert done.stderr.count("\n") == 1 and "not a FOON file" in done.stderr
 
 
+@pytest.mark.slow
 def test_a_wrong_path_is_reported_before_a_missing_kitchen(tmp_path: Path) -> None:
     wrong = str(tmp_path / "shared" / "FOON.txt")
     for command in ("run", "retrieve"):
@@ -322,6 +327,7 @@ def test_view_serves_the_web_viewer_and_prints_its_url() -> None:
     assert done.returncode == 2 and "--to-rrd" in done.stderr
 
 
+@pytest.mark.slow
 def test_report_plots_keep_the_legend_off_the_axes_with_many_goals() -> None:
     from executor.sweep import report
 

@@ -138,6 +138,7 @@ def test_damaged_mcap_every_command(tmp_path: Path, capsys, data: bytes, cmd: st
     run_foon(args, work, capsys)
 
 
+@pytest.mark.slow
 @FUZZ
 @given(summary=st.one_of(JSON, st.builds(lambda fus: {"fus": fus}, JSON)), raw=st.booleans())
 def test_hostile_summary_json_audit(tmp_path: Path, capsys, summary, raw: bool) -> None:
@@ -151,6 +152,7 @@ def test_hostile_summary_json_audit(tmp_path: Path, capsys, summary, raw: bool) 
 
 
 # -- .rrd --
+@pytest.mark.slow
 @FEW
 @given(data=damaged(RRD_SRC), cmd=st.sampled_from(["replay", "audit", "diff"]))
 def test_damaged_rrd_every_command(tmp_path: Path, capsys, data: bytes, cmd: str) -> None:
@@ -184,6 +186,7 @@ def test_damaged_foon_text(tmp_path: Path, capsys, data: bytes, cmd: str) -> Non
     run_foon(args, work, capsys)
 
 
+@pytest.mark.slow
 @FUZZ
 @given(doc=JSON_DOC, role=st.sampled_from(["kitchen", "goals", "tree", "goal-flag", "diff"]))
 def test_hostile_json_inputs(tmp_path: Path, capsys, doc, role: str) -> None:
@@ -332,6 +335,7 @@ def damage_sweep(d: Path, kind: str, line: int, what: object) -> int:
     return len(lines)
 
 
+@pytest.mark.slow
 @SWEEP_FUZZ
 @given(data=st.data(), cmd=st.sampled_from(["report", "report-json", "diff", "resume"]))
 def test_damaged_sweep_directory(tmp_path: Path, capsys, sweep_dir: Path, data, cmd: str) -> None:

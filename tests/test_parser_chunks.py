@@ -67,6 +67,7 @@ def test_crlf_and_separator_as_last_line_with_small_chunks() -> None:
         same(r, parse_text_slow(text, "t.txt"))
 
 
+@pytest.mark.slow
 @pytest.mark.dataset
 def test_chunk_size_does_not_change_the_course_foon(course_dir: Path) -> None:
     text = (course_dir / "FOON.txt").read_text()

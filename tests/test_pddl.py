@@ -38,6 +38,7 @@ BOWLS = make_foon(
 )
 
 
+@pytest.mark.slow
 def test_pddl_has_one_ground_action_per_fu_and_parses_back(tmp_path: Path) -> None:
     pytest.importorskip("unified_planning", reason=WHY)
     from unified_planning.io import PDDLReader
@@ -175,6 +176,7 @@ def test_plan_method_on_course_goals(course_dir: Path) -> None:
     assert not t.check.ok and "cannot be made" in t.check.message
 
 
+@pytest.mark.slow
 @needs_planner
 def test_the_planner_writes_nothing_into_the_working_directory(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch

@@ -31,6 +31,7 @@ def test_load_problem_progress_true_writes_lines_and_a_callable_is_told(
     assert capsys.readouterr().err == ""
 
 
+@pytest.mark.slow
 def test_run_progress_callable_is_told_the_milestones(capsys: pytest.CaptureFixture[str]) -> None:
     p = foon.load_problem(goal="whipped cream")
     tree = foon.retrieve(p, method="h1")
@@ -43,6 +44,7 @@ def test_run_progress_callable_is_told_the_milestones(capsys: pytest.CaptureFixt
     executor.run(tree, p, seed=1, progress=Console(file=io.StringIO()))  # the old kind
 
 
+@pytest.mark.slow
 def test_run_sweep_progress_true_writes_lines(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     res = run_sweep(
         Inputs(only=("whipped cream",)), tmp_path / "s", methods=("h1",), seeds=(0,), workers=1, progress=True

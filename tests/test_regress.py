@@ -76,6 +76,7 @@ def test_selected_methods_and_bad_input(
     assert main(["regress", "--baseline", str(bad)]) == 2
 
 
+@pytest.mark.slow
 def test_runs_are_recorded_and_diffed(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     goals = tmp_path / "goals.json"
     goals.write_text(
@@ -115,6 +116,7 @@ def test_default_baselines_come_from_the_checkout_not_the_cwd(
     assert code == 0 and rep["counts"] == {"same": 24} and Path(rep["baseline_dir"]) == BASELINES
 
 
+@pytest.mark.slow
 @pytest.mark.dataset
 def test_course_baselines_compare_canonically(
     course_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]

@@ -114,6 +114,7 @@ def test_bad_input_writes_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[
     assert code == 2 and not target.exists()
 
 
+@pytest.mark.slow
 def test_the_quick_exit_keeps_output_and_exit_codes(course_dir: Path) -> None:
     """``foon retrieve`` ends its process without the interpreter's teardown (foon_cli.cli.QUICK_EXIT):
     what it printed still arrives whole through a pipe, the exit code is the command's, and a reader

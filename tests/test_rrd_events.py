@@ -10,6 +10,7 @@ import dataclasses
 from pathlib import Path
 from typing import ClassVar
 
+import pytest
 from record_events import make_events
 from recording_helpers import feed
 
@@ -84,6 +85,7 @@ def test_rrd_events_are_the_mcap_events(tmp_path: Path) -> None:
     assert all('"tilted"\n(then: ' in w for w in whys)
 
 
+@pytest.mark.slow
 def test_a_label_with_colon_quotes_and_newline_makes_a_difference(tmp_path: Path) -> None:
     base = make_events(seed=5, fail_index=2)
     a, _ = write(tmp_path / "a", awkward(base, new='banana: "x"'))

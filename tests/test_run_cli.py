@@ -39,6 +39,7 @@ def runs(tmp_path_factory) -> dict[str, Path]:
     return out
 
 
+@pytest.mark.slow
 def test_run_directory_has_every_file_and_nothing_partial(runs) -> None:
     d = runs["a"]
     names = {p.name for p in d.iterdir()}
@@ -52,6 +53,7 @@ def test_run_directory_has_every_file_and_nothing_partial(runs) -> None:
     assert (d / L.RUN_TREE_FOON).read_text().startswith("//")
 
 
+@pytest.mark.slow
 def test_fu_sequence_is_the_same_in_rrd_mcap_and_summary(runs) -> None:
     d = runs["a"]
     summary = json.loads((d / L.RUN_SUMMARY).read_text())
@@ -61,6 +63,7 @@ def test_fu_sequence_is_the_same_in_rrd_mcap_and_summary(runs) -> None:
     assert rrd_fu_sequence(d / L.RUN_RRD) == seq
 
 
+@pytest.mark.slow
 def test_every_mcap_message_of_a_real_run_validates(runs) -> None:
     """Every message against the schema registered in the file: a compiled draft 2020-12 validator
     (jsonschema_rs) for all, and jsonschema's draft 2020-12 validator (~8 ms a pose message) for all but the
@@ -85,6 +88,7 @@ def test_every_mcap_message_of_a_real_run_validates(runs) -> None:
     assert counts[L.TOPIC_TF] > 100
 
 
+@pytest.mark.slow
 def test_rerun_tools_accept_the_files(runs) -> None:
     for name in ("a", "cam"):
         d = runs[name]
@@ -100,6 +104,7 @@ def test_rerun_tools_accept_the_files(runs) -> None:
         assert rows and all(row[0] == "ok" for row in rows), r.stdout
 
 
+@pytest.mark.slow
 def test_two_runs_with_the_same_seed_are_identical(runs) -> None:
     a, b = runs["a"], runs["b"]
     assert (a / L.RUN_MCAP).read_bytes() == (b / L.RUN_MCAP).read_bytes()
@@ -117,6 +122,7 @@ def test_two_runs_with_the_same_seed_are_identical(runs) -> None:
     assert sa == sb
 
 
+@pytest.mark.slow
 def test_camera_frames_reach_both_files(runs) -> None:
     d = runs["cam"]
     summary = json.loads((d / L.RUN_SUMMARY).read_text())
@@ -162,6 +168,7 @@ def test_exit_codes(tmp_path: Path, capsys) -> None:
         cli_main("run", "--no-rrd", "--no-mcap")
 
 
+@pytest.mark.slow
 def test_demo_runs_the_bundled_example_with_no_arguments(tmp_path: Path, monkeypatch, capsys) -> None:
     monkeypatch.chdir(tmp_path)
     assert cli_main("demo") == 0
@@ -176,6 +183,7 @@ def test_demo_runs_the_bundled_example_with_no_arguments(tmp_path: Path, monkeyp
     assert not (tmp_path / "recordings").exists()  # the fixtures' directory is no output
 
 
+@pytest.mark.slow
 def test_sigkill_mid_run_leaves_recordings_with_the_finished_fus(tmp_path: Path) -> None:
     """Kill ``foon run`` once its partial MCAP holds two finished FUs: the MCAP and the .rrd (no
     footer) still give every FU finished before the kill.

@@ -49,6 +49,7 @@ def sweep(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_one_row_per_case_and_one_per_attempt(sweep: Path) -> None:
     runs = rows(sweep)
     assert len(runs) == len(GOALS) * len(METHODS) * len(SEEDS)
@@ -66,6 +67,7 @@ def test_one_row_per_case_and_one_per_attempt(sweep: Path) -> None:
     assert {i["role"] for i in manifest["inputs"]} == {"foon", "kitchen", "motions", "utensils", "goals"}
 
 
+@pytest.mark.slow
 def test_the_same_command_skips_finished_cases(sweep: Path, tmp_path: Path) -> None:
     copy = tmp_path / "copy"
     shutil.copytree(sweep, copy)
@@ -74,6 +76,7 @@ def test_the_same_command_skips_finished_cases(sweep: Path, tmp_path: Path) -> N
     assert rows(copy) == rows(sweep)
 
 
+@pytest.mark.slow
 def test_one_worker_gives_the_same_rows(sweep: Path, tmp_path: Path) -> None:
     out = tmp_path / "j1"
     run_sweep(small(GOALS[:1]), out, methods=METHODS, seeds=SEEDS[:3], workers=1)
@@ -127,6 +130,7 @@ def test_resume_after_sigkill_loses_nothing_finished_and_duplicates_nothing(
     assert journal.read_bytes().count(b"\n") == 12  # the torn line was cut, nothing written twice
 
 
+@pytest.mark.slow
 def test_report_intervals_are_wilson(sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     report_dir = tmp_path / "report"
     assert cli(["sweep", "report", str(sweep), "--json", "--out", str(report_dir)]) == 0
@@ -161,6 +165,7 @@ def _modified_copy(src: Path, dst: Path, change: Any) -> Path:
     return dst
 
 
+@pytest.mark.slow
 def test_diff_exit_codes(sweep: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert cli(["sweep", "diff", str(sweep), str(sweep), "--plans-fixed"]) == 0
 
@@ -226,6 +231,7 @@ def test_an_unknown_success_mode_is_refused_before_running(tmp_path: Path) -> No
     assert Settings().success == "physical"  # the run loop's default
 
 
+@pytest.mark.slow
 def test_a_dir_of_another_sweep_is_refused(sweep: Path, tmp_path: Path) -> None:
     from foon.errors import FoonError
 
@@ -271,6 +277,7 @@ def test_course_sweep(course_dir: Path, tmp_path: Path) -> None:
         assert r["status"] != "unreachable" or r["reason"]
 
 
+@pytest.mark.slow
 def test_recorded_cases_have_their_run_directory(sweep: Path, tmp_path: Path) -> None:
     out = tmp_path / "rec"
     run_sweep(small(GOALS[:1]), out, methods=("h1",), seeds=(1,), workers=1, settings=Settings(record="mcap"))
@@ -283,6 +290,7 @@ def test_recorded_cases_have_their_run_directory(sweep: Path, tmp_path: Path) ->
     assert [{k: row[k] for k in SAME}] == want  # recording changes nothing in the outcome
 
 
+@pytest.mark.slow
 def test_one_sweep_at_a_time_per_directory(sweep: Path, tmp_path: Path) -> None:
     from executor.sweep.engine import lock_directory
     from foon.errors import FoonError

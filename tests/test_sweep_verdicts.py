@@ -48,6 +48,7 @@ def coupled(rng: np.random.Generator, n: int, rate_a: float, rate_b: float, shar
     return u < rate_a, ub < rate_b
 
 
+@pytest.mark.slow
 @settings(max_examples=8, deadline=None)
 @given(st.floats(0.4, 0.9), st.floats(0.12, 0.2), st.integers(30, 60))
 def test_the_paired_test_has_more_power_than_the_unpaired_one(rate: float, drop: float, n: int) -> None:
@@ -84,6 +85,7 @@ def false_alarms(correction: str, reps: int, cells: int = 80, n: int = 50) -> fl
     return alarms / reps
 
 
+@pytest.mark.slow
 def test_the_corrected_false_alarm_rate_over_80_cells_stays_below_alpha() -> None:
     assert false_alarms("holm", reps=150) <= 0.05
     assert false_alarms("bh", reps=150) <= 0.05  # with no change at all, BH also bounds the family
@@ -177,6 +179,7 @@ def smoothie_of(pair: tuple[Path, Path], **kw: Any) -> dict[str, Any]:
     return next(c for c in diff_sweeps(*pair, **kw).cells if c["goal"] == "smoothie")
 
 
+@pytest.mark.slow
 def test_unpaired_needs_more_seeds_for_the_same_drop(pair: tuple[Path, Path]) -> None:
     unpaired = smoothie_of(pair, paired=False)
     assert unpaired["design"] == "unpaired" and unpaired["design_note"] == "unpaired: asked for (--unpaired)"
