@@ -26,6 +26,9 @@ from PIL import Image
 from executor.read import read_mcap
 from executor.record.foxglove_layout import LAYOUT_NAME
 
+# one Chromium at a time: both browser files run on the same xdist worker (--dist loadgroup)
+pytestmark = pytest.mark.xdist_group("browser")
+
 REPO = Path(__file__).resolve().parents[1]
 VIEWER = REPO / "tests" / "foxglove"
 GOLDEN = REPO / "recordings" / "golden"

@@ -1,7 +1,8 @@
 """The Rerun web viewer (headless Chromium, software WebGL) on the golden recording and on a course run
-of 67 FUs: it starts at t = 0 (not at the end), the run unfolds (the task-tree window and the plan
+of 67 FUs: it opens at the start (not at the end), the run unfolds (the task-tree window and the plan
 change between start, middle and end), and the golden run's failed FU is marked in red in the graph,
-and the timing chart at the end and nowhere at the start.
+and the timing chart at the end and nowhere at the start. Each picture is taken paused at its time,
+set and checked through the viewer's Viewer Control API (``tests/rerun_control_helpers.py``).
 
 Screenshots at start, middle and end are kept in ``build/artifacts/rerun-<name>-<k>.png`` (CI keeps
 them as artifacts; ``FOON_SHOTS_DIR`` puts them elsewhere). Slow (the viewer takes 40-170 s to load
@@ -18,17 +19,19 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from web_viewer import chromium, shots_over_time
+from rerun_web_helpers import Opening, Phase, chromium, shots_over_time
 
 from executor.read import read_rrd
 from executor.record import tree_view as TV
+
+# one Chromium at a time: both browser files run on the same xdist worker (--dist loadgroup)
+pytestmark = pytest.mark.xdist_group("browser")
 
 REPO = Path(__file__).resolve().parents[1]
 GOLDEN_RRD = REPO / "recordings" / "golden" / "run.rrd"
 SHOTS = Path(os.environ.get("FOON_SHOTS_DIR", REPO / "build" / "artifacts"))
 TABLE_RGB = (140, 107, 77)  # the table's colour (0.55, 0.42, 0.30), lit
 RED = TV.STATUS_COLOR["failed"][:3]
-GREEN = TV.STATUS_COLOR["succeeded"][:3]
 
 # panels of the default blueprint, as shares of the page (columns 4:4:6, the time panel below)
 SCENE = (0.0, 0.28, 0.05, 0.75)  # x0, x1, y0, y1
@@ -54,25 +57,30 @@ def share(px: np.ndarray, rgb: tuple[int, ...], tol: int = 40) -> float:
     return float((np.abs(px - np.array(rgb)).max(axis=2) <= tol).mean())
 
 
+def coloured(px: np.ndarray) -> float:
+    """The share of saturated pixels (bars, coloured text): not white, grey or black."""
+    return float(((px.max(axis=2) - px.min(axis=2)) > 60).mean())
+
+
 def end_s(rrd: Path) -> float:
     return read_rrd(rrd).event_times[-1] / 1e9
 
 
-def unfold(rrd: Path, name: str):  # type: ignore[no-untyped-def]
+def unfold(rrd: Path, name: str) -> tuple[Opening, list[Phase]]:
     t_end = end_s(rrd)
-    return shots_over_time(rrd, SHOTS, f"rerun-{name}", [0.0, t_end / 2, t_end])
+    opening, phases = shots_over_time(rrd, SHOTS, f"rerun-{name}", [0.0, t_end / 2, t_end])
+    # it opens at the start and plays (Rerun 0.47 cannot open paused): by the time the page first
+    # reports a time cursor it may have played a few seconds, never from the end
+    assert opening.time_ns < t_end * 1e9 / 2, opening
+    return opening, phases
 
 
 @pytest.mark.slow
 def test_golden_run_unfolds_from_t0_and_marks_its_failed_fu() -> None:
     need_chromium()
-    first, (start, middle, end) = unfold(GOLDEN_RRD, "golden")
+    _, (start, middle, end) = unfold(GOLDEN_RRD, "golden")
     for p in (start, middle, end):
         assert p.path.is_file()
-    # the viewer opens at t = 0 but playing (Rerun 0.47 cannot open paused): on a loaded host its
-    # first picture can already be past the failed attempt at 6.7 s, so "nothing failed yet" is
-    # checked on the picture seeked to t = 0 below, not on the first one
-    assert first.width > 0
     assert share(region(start.image, SCENE), TABLE_RGB, tol=16) > 0.02  # the table fills the Scene view
     assert share(region(start.image, GRAPH), RED) == 0.0
     # at the end the failed FU is red in the graph and the timing chart (the plan's mark: test_record_rerun)
@@ -95,13 +103,6 @@ def course_run(course_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Pa
 
 @pytest.mark.slow
 @pytest.mark.dataset
-@pytest.mark.xfail(
-    strict=False,
-    reason="after the instance binding, greek salad h1 seed 1 fails at FU 23 (a crowded bowl), so the "
-    "end window holds the failed FU and FUs to come, not done ones; and on a loaded host the seek to "
-    "the end can miss (fresh-clone run at load 4: the green share did not grow). Issue 20: pick a run "
-    "of 40+ FUs that succeeds and check the seek by the time field",
-)
 def test_a_67_fu_course_run_unfolds_in_the_web_viewer(course_run: Path) -> None:
     need_chromium()
     rec = read_rrd(course_run)
@@ -109,5 +110,7 @@ def test_a_67_fu_course_run_unfolds_in_the_web_viewer(course_run: Path) -> None:
     _, (start, middle, end) = unfold(course_run, "course")
     graphs = [region(p.image, GRAPH) for p in (start, middle, end)]
     assert not np.array_equal(graphs[0], graphs[1]) and not np.array_equal(graphs[1], graphs[2])
-    assert share(graphs[0], GREEN) < share(graphs[2], GREEN)  # done FUs turn green
+    # the timing chart fills with a bar per finished FU: empty at the start, not later
+    bars = [coloured(region(p.image, CHART)) for p in (start, middle, end)]
+    assert bars[0] < 0.01 < min(bars[1:]), bars
     assert share(region(start.image, SCENE), TABLE_RGB, tol=16) > 0.02

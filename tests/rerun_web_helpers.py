@@ -1,12 +1,13 @@
-"""Open a ``.rrd`` in Rerun's web viewer, in headless Chromium driven over the DevTools protocol,
-and take a screenshot (used by ``test_viewer_browser.py``; also runnable by hand:
-``python tests/web_viewer.py FILE.rrd OUT.png``).
+"""Test helpers: open a ``.rrd`` in Rerun's web viewer, in headless Chromium driven over the DevTools
+protocol, and take screenshots at given times (``test_viewer_browser.py``; by hand:
+``python scripts/rerun_shots.py FILE.rrd OUTDIR``).
 
 ``rerun FILE --web-viewer`` serves the viewer over HTTP and the recording over gRPC, both bound to
 127.0.0.1 on free ports; Chromium runs with software WebGL (SwiftShader) and talks DevTools over a
 pipe (``--remote-debugging-pipe``: NUL-terminated JSON on fds 3 and 4, no websocket client needed).
 The ``rerun`` script starts a child ``rerun_cli/rerun`` that outlives it, so both run in a session
-of their own and the whole process group is stopped at the end.
+of their own and the whole process group is stopped at the end. The time cursor is moved and read
+through the viewer's own Viewer Control API (``rerun_control_helpers.py``), not by typing into the page.
 """
 
 from __future__ import annotations
@@ -24,26 +25,19 @@ import tempfile
 import time
 import urllib.parse
 import urllib.request
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager, suppress
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import rerun_control_helpers as VC
 from PIL import Image, ImageStat
 
 RERUN = Path(sys.executable).parent / "rerun"
 CHROMIUM_NAMES = ("chromium", "chromium-browser", "google-chrome")
 WINDOW = (1600, 1000)
 ATTACH_TRIES = 3
-KEYS = {  # DOM key -> (code, Windows virtual key code)
-    " ": ("Space", 32),
-    "Home": ("Home", 36),
-    "End": ("End", 35),
-    "Enter": ("Enter", 13),
-    "ArrowRight": ("ArrowRight", 39),
-    "a": ("KeyA", 65),
-}
 
 
 def chromium() -> str | None:
@@ -183,32 +177,18 @@ class DevTools:
                 self.attach()
         raise AssertionError("unreachable")
 
+    def viewport(self, size: tuple[int, int] | None) -> None:
+        """Render the page at ``size`` (CSS pixels), or at the window's own size again with None."""
+        if size is None:
+            self.page_call("Emulation.clearDeviceMetricsOverride")
+            return
+        w, h = size
+        metrics = {"width": w, "height": h, "deviceScaleFactor": 1, "mobile": False}
+        self.page_call("Emulation.setDeviceMetricsOverride", **metrics)
+
     def navigate(self, url: str) -> None:
         self.url = url
         self.page_call("Page.navigate", url=url)
-
-    def key(self, key: str, *, shift: bool = False, ctrl: bool = False) -> None:
-        """Press and release one key (DOM ``key`` name) on the page."""
-        code, vk = KEYS[key]
-        mods = (8 if shift else 0) | (2 if ctrl else 0)
-        for kind in ("rawKeyDown", "keyUp"):
-            params: dict[str, Any] = {
-                "type": kind,
-                "key": key,
-                "code": code,
-                "windowsVirtualKeyCode": vk,
-                "modifiers": mods,
-            }
-            self.page_call("Input.dispatchKeyEvent", **params)
-        if key == " ":
-            self.page_call("Input.dispatchKeyEvent", type="char", text=" ", modifiers=mods)
-
-    def click(self, x: float, y: float) -> None:
-        for kind in ("mousePressed", "mouseReleased"):
-            self.page_call("Input.dispatchMouseEvent", type=kind, x=x, y=y, button="left", clickCount=1)
-
-    def type_text(self, text: str) -> None:
-        self.page_call("Input.insertText", text=text)
 
     def _read(self) -> dict[str, Any]:
         while b"\0" not in self._buf:
@@ -251,86 +231,15 @@ class DevTools:
         _stop_group(self.proc)
 
 
-@dataclass(frozen=True)
-class Shot:
-    image: Image.Image
-    seconds: float  # from navigation to the screenshot
-    colours: int  # distinct colours of the screenshot
-    spread: float  # mean standard deviation of the channels
-    page_text: str  # the page's DOM text (the viewer draws into a canvas; errors show as text)
-    canvas: bool  # the page has a canvas of at least half the window
-
-
 def detail(img: Image.Image) -> tuple[int, float]:
     small = img.resize((img.width // 2, img.height // 2))
     colours = len(small.getcolors(maxcolors=1 << 20) or ())
     return colours, sum(ImageStat.Stat(img).stddev) / 3
 
 
-def open_in_viewer(rrd: Path, out: Path, *, wait_s: float = 150.0, settle_s: float = 8.0) -> Shot:
-    """Open ``rrd`` in the web viewer and save a screenshot to ``out`` once the picture has stopped
-    changing (``settle_s`` without change after it shows detail), or after ``wait_s``."""
-    browser = chromium()
-    if browser is None:
-        raise FileNotFoundError("no chromium on PATH")
-    with serve(rrd) as url, tempfile.TemporaryDirectory() as profile:
-        dt = DevTools(browser, Path(profile))
-        try:
-            t0 = time.monotonic()
-            dt.call("Page.navigate", session=True, url=url)
-            last: Image.Image | None = None
-            stable_since: float | None = None
-            while True:
-                time.sleep(2.0)
-                img = dt.screenshot()
-                colours, _ = detail(img)
-                now = time.monotonic()
-                same = last is not None and _close(img, last)
-                if colours > 200 and same:
-                    stable_since = stable_since or now
-                    if now - stable_since >= settle_s:
-                        break
-                else:
-                    stable_since = None
-                last = img
-                if now - t0 > wait_s:
-                    break
-            text = dt.evaluate("document.body ? document.body.innerText : ''") or ""
-            canvas = bool(
-                dt.evaluate(
-                    "Array.from(document.querySelectorAll('canvas')).some("
-                    "c => c.clientWidth * 2 >= window.innerWidth && c.clientHeight * 2 >= window.innerHeight)"
-                )
-            )
-            out.parent.mkdir(parents=True, exist_ok=True)
-            img.save(out)
-            colours, spread = detail(img)
-            return Shot(img, now - t0, colours, spread, text, canvas)
-        finally:
-            dt.close()
-
-
-TIME_PANEL = (0.0, 0.76, 1.0, 1.0)  # the time panel: x0, y0, x1, y1 as shares of the page
-SEEK_TRIES = 3
-STILL = 1e-4  # share of the time panel's pixels that may differ between two pictures of a still panel
-
-
-def _part(img: Image.Image, box: tuple[float, float, float, float]) -> Image.Image:
-    w, h = img.size
-    return img.crop((int(box[0] * w), int(box[1] * h), int(box[2] * w), int(box[3] * h)))
-
-
-def settle(
-    dt: DevTools,
-    *,
-    wait_s: float,
-    settle_s: float,
-    min_colours: int = 200,
-    part: tuple[float, float, float, float] = (0.0, 0.0, 1.0, 1.0),
-    frac: float = 0.005,
-) -> Image.Image:
-    """Screenshots every second until the picture shows detail and ``part`` of it stops changing for
-    ``settle_s`` (the page's state, not a fixed sleep), or ``wait_s`` has passed."""
+def settle(dt: DevTools, *, wait_s: float, settle_s: float, min_colours: int = 200) -> Image.Image:
+    """Screenshots every second until the picture shows detail and stops changing for ``settle_s``
+    (the page's state, not a fixed sleep), or ``wait_s`` has passed."""
     t0 = time.monotonic()
     last: Image.Image | None = None
     stable_since: float | None = None
@@ -338,11 +247,7 @@ def settle(
         time.sleep(1.0)
         img = dt.screenshot()
         now = time.monotonic()
-        if (
-            detail(img)[0] > min_colours
-            and last is not None
-            and _close(_part(img, part), _part(last, part), frac)
-        ):
+        if detail(img)[0] > min_colours and last is not None and _close(img, last):
             stable_since = stable_since or now
             if now - stable_since >= settle_s:
                 return img
@@ -353,50 +258,37 @@ def settle(
             return img
 
 
-LATENCY_NOTE = (0.125, 6.0, 0.30, 28.0)  # where the top bar says "… s latency" while data streams in
+def viewer_state(dt: DevTools) -> VC.ViewerState | None:
+    """The viewer's state through its Viewer Control API (None before the viewer has started)."""
+    raw = dt.evaluate(VC.STATE_JS)
+    return None if raw is None else VC.parse_state(bytes(raw))
 
 
-def streaming(img: Image.Image) -> bool:
-    """The top bar shows its latency note (the recording is still arriving): not a blank strip."""
-    x0, y0, x1, y1 = LATENCY_NOTE
-    strip = img.convert("L").crop((int(x0 * img.width), int(y0), int(x1 * img.width), int(y1)))
-    return ImageStat.Stat(strip).stddev[0] > 2.0
-
-
-def wait_loaded(dt: DevTools, *, wait_s: float) -> Image.Image:
-    """Screenshots until the latency note has been gone for a few in a row (or ``wait_s``)."""
-    t0, quiet = time.monotonic(), 0
+def wait_until(
+    dt: DevTools, ready: Callable[[VC.RecordingState], bool], *, wait_s: float, what: str
+) -> VC.RecordingState:
+    """Poll the viewer's state every half second until its recording satisfies ``ready``."""
+    deadline = time.monotonic() + wait_s
     while True:
-        img = dt.screenshot()
-        quiet = 0 if streaming(img) else quiet + 1
-        if quiet >= 5 or time.monotonic() - t0 > wait_s:
-            return img
-        time.sleep(1.0)
-
-
-def first_picture(dt: DevTools, *, wait_s: float, min_colours: int = 1000) -> Image.Image:
-    """The first screenshot in which the viewer shows the recording (detail in the picture)."""
-    t0 = time.monotonic()
-    while True:
-        img = dt.screenshot()
-        if detail(img)[0] > min_colours or time.monotonic() - t0 > wait_s:
-            return img
+        state = viewer_state(dt)
+        rec = VC.recording(state) if state else None
+        if rec is not None and ready(rec):
+            return rec
+        if time.monotonic() > deadline:
+            raise TimeoutError(f"the web viewer did not get to {what} within {wait_s:.0f} s (last: {rec})")
         time.sleep(0.5)
 
 
-QUIET_SPOT = (0.27, 16.0)  # the top bar between the latency note and the arrows (x share, y px)
-TIME_FIELD = (0.25, -0.148)  # the time panel's time field: x as a share of the width, y from the bottom
-
-
-def seek(dt: DevTools, img: Image.Image, seconds: float) -> None:
-    """Pause (if playing) and move the time cursor to ``seconds`` by typing into the time field."""
-    x = TIME_FIELD[0] * img.width
-    y = img.height + TIME_FIELD[1] * img.height
-    dt.click(x, y)
-    dt.key("a", ctrl=True)
-    dt.type_text(f"{seconds:.3f}s")
-    dt.key("Enter")
-    dt.page_call("Input.dispatchMouseEvent", type="mouseMoved", x=QUIET_SPOT[0] * img.width, y=QUIET_SPOT[1])
+def seek(dt: DevTools, timeline: str, nanos: int, *, wait_s: float) -> VC.RecordingState:
+    """Pause at ``nanos`` on ``timeline`` and wait until the viewer's own state says it is there."""
+    request = VC.set_time_request(timeline, nanos, paused=True)
+    dt.page_call("Runtime.evaluate", expression=VC.control_js(request), returnByValue=True, awaitPromise=True)
+    return wait_until(
+        dt,
+        lambda r: r.time_ns == nanos and r.play_state == "paused",
+        wait_s=wait_s,
+        what=f"{nanos / 1e9:.3f} s, paused",
+    )
 
 
 @dataclass(frozen=True)
@@ -406,44 +298,61 @@ class Phase:
     path: Path
 
 
+# the page's size while the recording streams in: every arriving chunk repaints the viewer, which
+# SwiftShader does on the CPU in time proportional to the pixels (a 9 MB course run took over 7 min
+# to arrive at 1600 x 1000 on 2 busy cores)
+LOADING_VIEWPORT = (320, 200)
+
+
+@dataclass(frozen=True)
+class Opening:
+    """How the viewer opened the recording: its time cursor and play state when it first had one."""
+
+    time_ns: int
+    play_state: str
+
+
 def shots_over_time(
     rrd: Path,
     out_dir: Path,
     stem: str,
     times_s: Sequence[float],
     *,
+    timeline: str = "sim_time",
     wait_s: float = 240.0,
-    settle_s: float = 6.0,
-) -> tuple[Image.Image, list[Phase]]:
-    """Open ``rrd`` once; the first picture the viewer shows, then one screenshot per time in
-    ``times_s`` (paused there with the time field), saved as ``<stem>-<k>.png`` in ``out_dir``."""
+    settle_s: float = 4.0,
+) -> tuple[Opening, list[Phase]]:
+    """Open ``rrd`` once; how it opened, then one screenshot per time in ``times_s``, each paused
+    there through the Viewer Control API (checked in the viewer's state, not in the picture) once
+    every event up to the last of ``times_s`` has arrived; saved as ``<stem>-<k>.png``."""
     browser = chromium()
     if browser is None:
         raise FileNotFoundError("no chromium on PATH")
     out_dir.mkdir(parents=True, exist_ok=True)
+    last_ns = round(max(times_s) * 1e9)
     with serve(rrd) as url, tempfile.TemporaryDirectory() as profile:
         dt = DevTools(browser, Path(profile))
         try:
+            dt.viewport(LOADING_VIEWPORT)  # software GL repaints the page as data arrives: keep it small
             dt.navigate(url)
-            first = first_picture(dt, wait_s=wait_s)
-            dt.click(QUIET_SPOT[0] * first.width, QUIET_SPOT[1])  # keyboard focus, on nothing
-            dt.key(" ")  # pause where it is (it opens playing from t = 0)
-            # a long recording is still streaming in: wait until the top bar's latency note is gone
-            # and the time panel has stopped changing
-            img = wait_loaded(dt, wait_s=4 * wait_s)
-            img = settle(dt, wait_s=wait_s, settle_s=3 * settle_s, part=TIME_PANEL, frac=STILL)
+            opened = wait_until(dt, lambda r: r.time_ns is not None, wait_s=wait_s, what="a time cursor")
+            opening = Opening(opened.time_ns or 0, opened.play_state)
+            seek(dt, timeline, 0, wait_s=wait_s)
+            wait_until(
+                dt,
+                lambda r: r.ranges.get(timeline, (0, -1))[1] >= last_ns,
+                wait_s=4 * wait_s,
+                what=f"data up to {max(times_s):.3f} s",
+            )
+            dt.viewport(None)
             phases = []
             for k, t in enumerate(times_s):
-                before = img
-                for _ in range(SEEK_TRIES):  # a click that did not reach the time field: again
-                    seek(dt, img, t)
-                    img = settle(dt, wait_s=wait_s, settle_s=settle_s)
-                    if not _close(_part(img, TIME_PANEL), _part(before, TIME_PANEL), STILL):
-                        break
+                seek(dt, timeline, round(t * 1e9), wait_s=wait_s)
+                img = settle(dt, wait_s=wait_s, settle_s=settle_s)
                 path = out_dir / f"{stem}-{k}.png"
                 img.save(path)
                 phases.append(Phase(f"{t:.1f} s", img, path))
-            return first, phases
+            return opening, phases
         finally:
             dt.close()
 
@@ -455,9 +364,3 @@ def _close(a: Image.Image, b: Image.Image, frac: float = 0.005) -> bool:
     diff = ImageChops.difference(a, b).convert("L").point(lambda v: 255 if v > 16 else 0)
     changed = sum(diff.histogram()[255:])
     return changed < frac * a.width * a.height
-
-
-if __name__ == "__main__":
-    shot = open_in_viewer(Path(sys.argv[1]), Path(sys.argv[2]))
-    print(f"{shot.seconds:.0f} s, {shot.colours} colours, spread {shot.spread:.1f}, canvas {shot.canvas}")
-    print(repr(shot.page_text[:500]))
