@@ -9,19 +9,23 @@ steps), walking the steps in order:
 * An **input** is bound to an instance present with its identity, the one that got it last (the output
   of the nearest earlier step that made it, or a tool a step handed back); when none is present, to a
   fresh instance of the kitchen item (stock: a stock item used twice is two instances), except a filled
-  vessel whose contents, inputs of the same step, all lie in one present instance of its label: it is
-  that instance (``bowl (contains {peanut butter}) in [mixer]`` where no step put the bowl in a mixer is
-  the bowl the peanut butter was scooped into). An input that is
-  neither (a plan the check rejects) gets a fresh instance too, so that every step has a binding.
+  vessel most of whose contents, inputs of the same step, lie in one present instance of its label: it
+  is that instance (``bowl (contains {peanut butter}) in [mixer]`` where no step put the bowl in a mixer is
+  the bowl the peanut butter was scooped into), and an input that is a present instance but for a
+  misspelt label (:func:`misspelling`). An input that is neither (a plan the check rejects) gets a
+  fresh instance too, so that every step has a binding.
 * An **output** handed back identically (a knife) is its input's instance. Any other output continues a
-  consumed input of the same label (the onion that is chopped, the bowl that gains the salt): of several
+  consumed input of the same label (the onion that is chopped, the bowl that gains the salt; an input
+  bound to an instance of the output's label counts as of that label): of several
   (two bowls in one step), the one whose gained ingredients the step's other inputs explain, then the
   one sharing most ingredients, the same container, most states (ties: the first listed). An output
   that continues no input continues an instance of its label that one of the step's instances holds
   (the water in the pot that boils, which the step does not list as an input), else it is a new
   instance, made by the step. A consumed input no output continues
-  ends there, except a tool: a utensil taken from the kitchen empty and left as it was (a spatula the
-  step does not list again) stays, and is the same spatula next time.
+  ends there, except a vessel that still holds what the step took it as containing (the plate the
+  shrimp was oiled on, which the step does not list again: it is the plate the next step takes) and a
+  tool: a utensil taken from the kitchen empty and left as it was (a spatula the step does not list
+  again) stays, and is the same spatula next time.
 * A **holder** ``in [X]`` is resolved to an instance of ``X``: for an input, the holder it was last
   put in, else one of the step's own instances of ``X`` that contains it, one present that contains it,
   a kitchen ``X`` that contains it, the step's own ``X``, one present, a kitchen ``X``, a new bare ``X``;
@@ -176,6 +180,16 @@ class Binder:
                 return i
         return None
 
+    def _misspelt(self, obj: FoonObject, taken: set[int]) -> int | None:
+        """The latest present instance that is ``obj`` but for a misspelt label (:func:`misspelling`:
+        every state, ingredient and container the same): cocktail's ``highball glas (contains {…})``
+        is the ``highball glass`` the previous step filled, not a second glass from the kitchen."""
+        for i in reversed(self._now):
+            o = self._now[i]
+            if i not in taken and o.key[1:] == obj.key[1:] and misspelling(o.label, obj.label):
+                return i
+        return None
+
     def _holders_of(self, label: str) -> set[int]:
         """Instances that hold an instance of ``label`` now, or held one when it first appeared."""
         out = {h for j, h in self._start_at.items() if self._insts[j].label == label}
@@ -190,17 +204,22 @@ class Binder:
         return None if k is None else self._new(k, KITCHEN, pooled=holding is not None)
 
     def _holding(self, obj: FoonObject, ins: Sequence[FoonObject], taken: set[int]) -> int | None:
-        """The present instance of ``obj.label`` that holds the step's inputs ``obj`` contains (the
-        bowl the peanut butter is in, which the step names ``in [mixer]`` where no step put it), when
-        every such input that is present lies in that one instance; else None."""
-        found: set[int | None] = set()
+        """The present instance of ``obj.label`` that holds most of the step's inputs ``obj`` contains
+        (the bowl the peanut butter is in, which the step names ``in [mixer]`` where no step put it),
+        when it holds more than half of those that are present; else None. (Breakfast muffin FU 22
+        mixes the muffin pan that FU 21 sprinkled bacon, potato and cheddar into; the plan's egg lies
+        in the first muffin pan.)"""
+        count: dict[int | None, int] = {}
         for c in ins:
             if c.container != obj.label or c.label not in obj.ingredients or not self._pool.get(c):
                 continue
-            found.add(self._at.get(self._pool[c][-1]))
-        if len(found) != 1:
+            h = self._at.get(self._pool[c][-1])
+            count[h] = count.get(h, 0) + 1
+        if not count:
             return None
-        h = found.pop()
+        h = max(count, key=count.__getitem__)  # a strict majority is unique
+        if 2 * count[h] <= sum(count.values()):
+            return None
         if h is None or h in taken or h not in self._now or self._insts[h].label != obj.label:
             return None
         return h
@@ -249,7 +268,10 @@ class Binder:
             elif pool:
                 bound[o] = pool[-1]
             else:
-                h = self._holding(o, ins, set(bound.values()))
+                taken = set(bound.values())
+                h = self._holding(o, ins, taken)
+                if h is None:
+                    h = self._misspelt(o, taken)
                 bound[o] = h if h is not None else self._new(o, KITCHEN)
         local = [(bound[o], o) for o in ins]
         held: dict[FoonObject, int] = {}  # the holder of every input and output with ``in [X]``
@@ -297,7 +319,7 @@ class Binder:
             if p in back:
                 made[p] = bound[p]
                 continue
-            cands = [o for o in free if o.label == p.label]
+            cands = [o for o in free if p.label in (o.label, self._insts[bound[o]].label)]
             if not cands:
                 inside = self._inside(p.label, set(bound.values()) | set(made.values()))
                 if inside is not None:
@@ -377,11 +399,22 @@ class Binder:
                 self._at[i] = h
             elif p not in back:
                 self._at.pop(i, None)
-        holding = set(self._at.values())
+        holding = {h for j, h in self._at.items() if j in self._now}
         for o, i in tools:  # a tool the step left as it was, holding nothing: the same tool next time
             if i not in holding:
                 self._pool.setdefault(o, []).append(i)
                 self._now[i] = o
+        for o in ins:  # a vessel no output continues, still holding what it contains, stays as taken
+            i = bound[o]
+            if i not in self._now and i in holding and i not in continued and self._holds_as(o, i):
+                self._pool.setdefault(o, []).append(i)
+                self._now[i] = o
+
+    def _holds_as(self, o: FoonObject, i: int) -> bool:
+        """What instance ``i`` holds now is what ``o`` says it contains (a plate taken as ``contains
+        {shrimp}`` that holds the shrimp; not an ``empty`` board an onion was put on)."""
+        held = {self._insts[j].label for j, h in self._at.items() if h == i and j in self._now}
+        return bool(held) and held <= set(o.ingredients)
 
     def _tool(self, o: FoonObject) -> bool:
         return o.label in self._utensils and o in self._kset and not o.ingredients
@@ -400,6 +433,31 @@ class Binder:
             h = self._start_at.get(k)
             kitchen.append(_renamed(inst.start, inst.name, name[h] if h is not None else None, {}))
         return Binding(tuple(insts), tuple(self._steps), tuple(kitchen))
+
+
+MISSPELT_TAIL = 2  # ``glas``/``glass``: at most this many letters dropped from the end
+MISSPELT_MIN = 5  # shorter labels are too close by chance (``pan``/``pot`` are one edit apart)
+
+
+def misspelling(a: str, b: str) -> bool:
+    """``a`` and ``b`` are one label, one of them misspelt: they differ, both have at least
+    :data:`MISSPELT_MIN` letters, and one is the other with at most :data:`MISSPELT_TAIL` letters
+    dropped from the end or one letter changed, dropped or added (``highball glas``, ``shot glas``)."""
+    if a == b or min(len(a), len(b)) < MISSPELT_MIN:
+        return False
+    short, long_ = sorted((a, b), key=len)
+    if long_.startswith(short) and len(long_) - len(short) <= MISSPELT_TAIL:
+        return True
+    return _one_edit(short, long_)
+
+
+def _one_edit(short: str, long_: str) -> bool:
+    """``long_`` is ``short`` with one letter changed (same length) or added (one longer)."""
+    if len(long_) - len(short) > 1:
+        return False
+    i = next((k for k, (x, y) in enumerate(zip(short, long_, strict=False)) if x != y), len(short))
+    tail = short[i + 1 :] if len(short) == len(long_) else short[i:]
+    return long_[i + 1 :] == tail
 
 
 def _holds(o: FoonObject, holding: str | None) -> bool:

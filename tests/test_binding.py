@@ -24,7 +24,7 @@ from executor.read import read_recording
 from executor.run_api import execute_with
 from executor.run_loop import RunConfig, execute
 from executor.scene import build_scene
-from foon.binding import KITCHEN, bind
+from foon.binding import KITCHEN, bind, misspelling
 from foon.loading import load_foon
 from foon.tasktree import TaskTree
 
@@ -290,3 +290,104 @@ def test_diff_names_a_step_bound_to_other_instances() -> None:
     assert [c.kind for c in d.changes] == ["instances"]
     assert "bowl #2" in d.changes[0].detail
     assert diff_sides(a, a).same
+
+
+def test_an_input_with_a_misspelt_label_is_the_present_instance_it_names() -> None:
+    """Course cocktail (all four methods) FU 7 ``sprinkle``: the glass the earlier steps filled is
+    ``highball glass``; the sprinkle takes ``highball glas (contains {…})`` (the data's misspelling) and
+    makes ``highball glass``. That was a second, empty glass from the kitchen, and the celery salt
+    was aimed at it (1/4 landed). A present instance that is the input but for a misspelt label is
+    it, and the output continues it."""
+    glass = obj("highball glass", ingredients=("vodka",))
+    fill = unit(
+        [
+            obj("highball glass", "empty"),
+            obj("jigger", ingredients=("vodka",)),
+            obj("vodka", container="jigger"),
+        ],
+        "pour",
+        [glass, obj("vodka", container="highball glass")],
+    )
+    salted = obj("highball glass", ingredients=("celery salt", "vodka"))
+    sprinkle = unit(
+        [obj("highball glas", ingredients=("vodka",)), obj("celery salt", container="shaker")],
+        "sprinkle",
+        [salted, obj("celery salt", container="highball glass")],
+    )
+    kitchen = [
+        obj("highball glass", "empty"),
+        obj("jigger", ingredients=("vodka",)),
+        obj("vodka", container="jigger"),
+    ]
+    b = bind([fill, sprinkle], [*kitchen, obj("highball glas", ingredients=("vodka",)), sprinkle.inputs[1]])
+    assert b.steps[1].inputs[0] == "highball glass" and b.steps[1].outputs[0] == "highball glass"
+    assert [i.name for i in b.instances if "glas" in i.label] == ["highball glass"]
+    # a label that is not a misspelling of the present one stays a kitchen item of its own
+    other = unit([obj("shot glass", ingredients=("vodka",))], "pour", [obj("shot glass", "empty")])
+    assert bind([fill, other], [*kitchen, other.inputs[0]]).steps[1].inputs == ("shot glass",)
+
+
+def test_misspelling_is_a_short_tail_or_one_letter_of_a_long_label() -> None:
+    assert misspelling("highball glas", "highball glass") and misspelling("shot glas", "shot glass")
+    assert misspelling("cutting board", "cuttng board")
+    assert not misspelling("pan", "pot") and not misspelling("tomato", "potato")
+    assert not misspelling("salad", "salsa") and not misspelling("lemon", "melon")
+    assert not misspelling("onion", "onion") and not misspelling("bowl", "bowls")
+
+
+def test_a_filled_vessel_is_the_one_holding_most_of_its_contents() -> None:
+    """Course breakfast muffin (all four methods) FU 22 ``mix``: ``muffin pan (contains {egg, bacon,
+    potato, cheddar})`` with bacon, potato and cheddar in the muffin pan FU 21 sprinkled them into and
+    the egg in the first muffin pan (FU 21 used up the second pan's egg). No one pan holds all four,
+    so the mix took a third, empty pan ("muffin pan #3 holds nothing to mix"). It is the pan that
+    holds most of them (3 of 4); with no pan holding more than half, a stock pan of its own."""
+    egg = obj("egg", container="muffin pan")
+    pour = unit(
+        [obj("muffin pan", "empty"), obj("bowl", ingredients=("egg",)), obj("egg", container="bowl")],
+        "pour",
+        [obj("muffin pan", ingredients=("egg",)), egg],
+    )
+    on_board = [obj(x, container="board") for x in ("bacon", "potato", "cheddar")]
+    board = obj("board", ingredients=("bacon", "cheddar", "potato"))
+    sprinkle = unit(
+        [obj("muffin pan", ingredients=("egg",)), egg, board, *on_board],
+        "sprinkle",
+        [
+            obj("muffin pan", ingredients=("bacon", "cheddar", "egg", "oil", "potato")),
+            *[obj(x, container="muffin pan") for x in ("bacon", "potato", "cheddar")],
+        ],
+    )
+    made = [obj("muffin pan", ingredients=("egg mixture",)), obj("egg mixture", container="muffin pan")]
+    stock = obj("muffin pan", ingredients=("bacon", "cheddar", "egg", "potato"))
+    inside = [egg, *[obj(x, container="muffin pan") for x in ("bacon", "potato", "cheddar")]]
+    mix = unit([stock, *inside, obj("fork")], "mix", made)
+    kitchen = [*pour.inputs, board, *on_board, stock, obj("fork")]
+    b = bind([pour, pour, sprinkle, mix], kitchen)
+    assert b.steps[2].outputs[0] == "muffin pan #2"
+    assert b.steps[3].inputs[:2] == ("muffin pan #2", "egg")  # the egg in the first pan, bacon… in #2
+    half = unit([stock, inside[0], inside[1], obj("fork")], "mix", made)
+    b = bind([pour, pour, sprinkle, half], kitchen)
+    assert b.steps[3].inputs[0] == "muffin pan #3"
+
+
+def test_a_vessel_no_output_lists_stays_while_it_holds_what_it_contains() -> None:
+    """Course shrimp mango salad (all four methods) FU 83-86: oil is poured on the shrimp on a plate, and
+    the pour lists the plate as an input only; the next steps each take ``plate (contains {shrimp})``.
+    The plate ended with the pour, so each step took a new stock plate and moved the shrimp onto it.
+    A vessel still holding what the step took it as containing stays, and is the next step's plate."""
+    plate = obj("plate", ingredients=("shrimp",))
+    shrimp = obj("shrimp", container="plate")
+    oiled = obj("shrimp", ingredients=("olive oil",), container="plate")
+    oil = unit(
+        [obj("bottle", ingredients=("olive oil",)), obj("olive oil", container="bottle"), plate, shrimp],
+        "pour",
+        [oiled, obj("olive oil", container="shrimp")],
+    )
+    salt = unit(
+        [plate, oiled, obj("salt", container="grinder")],
+        "grind and sprinkle",
+        [obj("shrimp", ingredients=("olive oil", "salt"), container="plate")],
+    )
+    b = bind([oil, salt], [*oil.inputs, obj("salt", container="grinder")])
+    assert b.steps[1].inputs[:2] == ("plate", "shrimp")
+    assert [i.name for i in b.instances if i.label == "plate"] == ["plate"]
