@@ -25,9 +25,9 @@ from executor.motion.checks import (
 )
 from executor.motion.driver import SPEED, TRAVEL_Z, Driver, qmul, quat_about
 from executor.motion.room import RELEASE_GAP, bottom_z, free_spot, support_z
-from executor.scene.bodies import PARTICLE_RADIUS
+from executor.scene.bodies import FILM, PARTICLE_RADIUS
 from executor.scene.kinds import APPLIANCE, CONTAINER, PARTICLE
-from executor.scene.model import SceneObject
+from executor.scene.model import SceneObject, set_collision
 
 WEDGED_DEPTH = 0.005  # m: an overlap deeper than the solver's contact give (a few mm)
 UNWEDGE_S = 0.2  # s: a body wedged into another is pushed out within 60 steps (measured: carrot salad)
@@ -49,6 +49,14 @@ SHAKE_TILT = 0.35  # rad: each shake tips the vessel this much further and back
 #: 0.48 -> 0.93, none below 0.5)
 CORNER_TILT = 2.6  # rad: steeper, so the particles run down the groove of the corner instead of stalling
 CORNER_LEAD = 0.028  # m: a corner's stream lands this far ahead of its lip, whatever the vessel's height
+#: a shallow source (a board, plate or tray: walls lower than :data:`SHALLOW` of its inner half width)
+#: holds nothing once it is turned level at travel height: celery salt tipped from a cutting board
+#: left it 30 cm above the table and landed 15 cm beyond a highball glass (course cocktail FU 7, 0/4).
+#: It is tipped where it stands over the target instead, its lower edge just above the rim.
+SHALLOW = 0.5
+SHALLOW_TILT = 1.2  # rad: the matter slides over the low wall of the lower edge, not flung off it
+SHALLOW_CLEAR = 0.015  # m: the lower edge this far above the target's top
+SHALLOW_LEAD = 0.01  # m: the edge this far short of the target's middle (the matter leaves it moving on)
 
 
 def carry_one(
@@ -274,7 +282,13 @@ def pour(
                 True, f"{matter.label} already in {target.label}", 1.0, POUR_SHARE, "landed share"
             )
         return fail(f"{source.label} holds none of the {what}", "landed share")
-    if not pour_from(drv, source, aim, lead=matter.kind == PARTICLE or matter.body < 0):
+    if surface(target):  # what already lies on it is a film too (oil poured on it while in a bowl)
+        wet(drv, contents_particles(drv, target))
+    if shallow(source):
+        poured = pour_from_shallow(drv, source, aim, tracked)
+    else:
+        poured = pour_from(drv, source, aim, lead=matter.kind == PARTICLE or matter.body < 0)
+    if not poured:
         return fail(
             f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {source.label}: no grasp",
             "grasp",
@@ -330,10 +344,14 @@ def _landed(
         tops = [drv.top_z(so) for so in contents(drv, target) if so.body not in mine]
         tops += [float(drv.d.xpos[b][2]) for b in contents_particles(drv, target) if b not in mine]
         heap = max(tops, default=-math.inf) - rim
-    landed = sum(
-        drv.inside(target, drv.d.xpos[b], above=max(above, heap + half_height(drv, b) + REST_ABOVE))
+    on = [
+        b
         for b in tracked
-    )
+        if drv.inside(target, drv.d.xpos[b], above=max(above, heap + half_height(drv, b) + REST_ABOVE))
+    ]
+    if surface(target):
+        wet(drv, on)
+    landed = len(on)
     share = landed / len(tracked)
     spilled = sum(1 for b in tracked if not _in_source(drv, source, b)) - landed
     why = (
@@ -344,8 +362,60 @@ def _landed(
     return PrimitiveCheck(share >= POUR_SHARE, why, share, POUR_SHARE, "landed share")
 
 
+def surface(target: SceneObject) -> bool:
+    """A target that matter lands on rather than in: a piece, a slab, a sheet."""
+    return not target.vessel or target.spec.flat
+
+
+def wet(drv: Driver, bodies: list[int]) -> None:
+    """The particles ``bodies``, landed on a surface, become a film on it (:data:`FILM`)."""
+    for b in bodies:
+        for g in np.flatnonzero(drv.m.geom_bodyid == b):
+            if drv.m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE:
+                set_collision(drv.m, int(g), *FILM)
+
+
 def _in_source(drv: Driver, source: SceneObject, body: int) -> bool:
     return drv.inside(source, drv.d.xpos[body], above=PARTICLE_IN_SOURCE)
+
+
+def shallow(src: SceneObject) -> bool:
+    """A board, plate, tray or sheet: its walls are lower than :data:`SHALLOW` of its inner half width."""
+    return src.spec.flat or 2 * src.spec.size[2] < SHALLOW * min(src.inner)
+
+
+def pour_from_shallow(drv: Driver, src: SceneObject, dest: SceneObject, bodies: list[int]) -> bool:
+    """Pick the shallow ``src`` and tip it about +x over ``dest`` (module constants :data:`SHALLOW`…):
+    its lower (-y) edge ends :data:`SHALLOW_CLEAR` above ``dest``'s top and :data:`SHALLOW_LEAD` short of
+    its middle, with the matter's centroid across the edge over it; then put it back."""
+    if not drv.pick(src):
+        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+        return False
+    c = drv.aim(drv.site_pos(dest))
+    site = drv.site_pos(src)
+    off_x = float(drv.d.xpos[bodies][:, 0].mean() - site[0]) if bodies else 0.0
+    below = float(site[2] - (drv.d.xpos[src.body][2] - src.spec.size[2]))  # the grasp above the bottom
+    phi = SHALLOW_TILT + drv.noise.tilt
+    # the lower edge's bottom, from the grasp point, once tipped by phi about +x
+    edge_y = -src.spec.size[1] * math.cos(phi) + below * math.sin(phi)
+    edge_z = -src.spec.size[1] * math.sin(phi) - below * math.cos(phi)
+    p = (c[0] - off_x, c[1] - edge_y + SHALLOW_LEAD, drv.top_z(dest) + SHALLOW_CLEAR - edge_z)
+    upright = drv.quat
+    drv.goto_above(np.array(p), upright)
+    drv.move_to(p)
+    tipped = qmul(quat_about((1, 0, 0), phi), upright)
+    drv.move_to(p, tipped, ang_speed=POUR_ANG_SPEED)
+    drv.dwell(0.3)
+    steeper = qmul(quat_about((1, 0, 0), SHAKE_TILT), tipped)
+    for _ in range(SHAKES):
+        drv.move_to(p, steeper, ang_speed=6.0)
+        drv.move_to(p, tipped, ang_speed=6.0)
+    drv.dwell(0.3)
+    drv.move_to(p, upright, ang_speed=POUR_ANG_SPEED)
+    drv.move_to((p[0], p[1], TRAVEL_Z))
+    drv.put_back(src)
+    drv.dwell(0.2)
+    return True
 
 
 def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> bool:
@@ -368,9 +438,8 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
     high = top + h + lip
     # tilting about +x points the mouth to -y: the particles leave the mouth moving towards -y, so the
     # pivot is moved towards +y (over a straight lip by a share of the vessel's height)
-    surface = not dest.vessel or dest.spec.flat
     y = c[1] + (
-        (CORNER_LEAD if corner else (POUR_LEAD_SURFACE if surface else POUR_LEAD) * h) if lead else 0.0
+        (CORNER_LEAD if corner else (POUR_LEAD_SURFACE if surface(dest) else POUR_LEAD) * h) if lead else 0.0
     )
     # a wide vessel's low lip swings out towards +y as it tilts (by |cos tilt| of its reach):
     # beyond a bottle's width, move the pivot back so the lip, where the stream leaves, is over the target

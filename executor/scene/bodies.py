@@ -44,6 +44,13 @@ WALL = (2, 2)
 SOLID = (3, 3)
 GHOST = (0, 0)
 PARKED = (8, 8)  # parked bodies and their shelf
+#: a particle touches what SOLID touches, and other particles (bit 16): the same pairs as SOLID
+PARTICLE_GROUP = (16, 19)
+#: a particle that has landed on a surface (a slice, a shrimp, a sheet) is a film on it: it rests on
+#: solids and the table and no other particle touches it, so that the salt ground onto an oiled
+#: shrimp lands on the shrimp, not on the drops of oil, which it rolled off (course shrimp mango salad
+#: FU 84: 1/4 of the salt on the shrimp, the rest 6 cm beside it)
+FILM = (32, 3)
 
 
 def box(
@@ -177,8 +184,8 @@ def add_particle(
         type=mujoco.mjtGeom.mjGEOM_SPHERE,
         size=[r, 0, 0],
         rgba=list(rgba),
-        contype=SOLID[0],
-        conaffinity=SOLID[1],
+        contype=PARTICLE_GROUP[0],
+        conaffinity=PARTICLE_GROUP[1],
         density=PARTICLE_DENSITY,
         condim=6,
         friction=[0.3, 0.005 * r / PARTICLE_RADIUS, PARTICLE_ROLL * r / PARTICLE_RADIUS],
