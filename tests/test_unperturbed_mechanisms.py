@@ -162,3 +162,98 @@ def test_a_body_wedged_into_another_is_grasped_where_it_is_pushed_to() -> None:
     mujoco.mj_forward(m, d)
     check = run_primitive(Driver(scene), P.resolve_roles(scoop, scene))
     assert check.ok, check.why
+
+
+def _oiled_shrimp_then(motion: str, matter: str, mill: str) -> tuple[list[FoonObject], list[FunctionalUnit]]:
+    """Olive oil poured onto a shrimp on a plate, then ``matter`` from ``mill`` onto it by ``motion``
+    (course shrimp mango salad FU 83-85)."""
+    plate, shrimp = obj("plate", ingredients=("shrimp",)), obj("shrimp", "raw", container="plate")
+    oiled = obj("shrimp", "raw", ingredients=("olive oil",), container="plate")
+    kitchen = [
+        plate,
+        shrimp,
+        obj("bottle", ingredients=("olive oil",)),
+        obj("olive oil", "liquid", container="bottle"),
+        obj(mill, ingredients=(matter,)),
+        obj(matter, "granulated", container=mill),
+    ]
+    pour = unit(kitchen[:4], "pour", [oiled, obj("olive oil", container="shrimp")])
+    season = unit(
+        [plate, oiled, kitchen[4], kitchen[5]],
+        motion,
+        [
+            obj("shrimp", "raw", ingredients=("olive oil", matter), container="plate"),
+            obj(matter, "granulated", container="shrimp"),
+        ],
+    )
+    return kitchen, [pour, season]
+
+
+def test_salt_ground_onto_an_oiled_shrimp_lands_on_the_shrimp() -> None:
+    """Course shrimp mango salad (all four methods) FU 84 ``grind and sprinkle``: the salt fell on the
+    drops of oil lying on the shrimp and rolled off them (1/4 on the shrimp, the rest 6 cm beside it).
+    Oil that has landed on a surface is a film on it (bodies.FILM): it rests on the shrimp and no
+    other particle touches it, so the salt lands on the shrimp (4/4; 1/4 without films)."""
+    kitchen, units = _oiled_shrimp_then("grind and sprinkle", "salt", "grinder")
+    scene = build_scene(units, kitchen)
+    drv = Driver(scene)
+    oiled = run_primitive(drv, P.resolve_roles(units[0], scene))
+    assert oiled.ok, oiled.why
+    salted = run_primitive(drv, P.resolve_roles(units[1], scene))
+    assert salted.ok and salted.value >= 0.75, salted.why
+
+
+def test_pepper_ground_from_a_grinder_onto_a_shrimp_is_poured_not_stirred() -> None:
+    """Course shrimp mango salad FU 85 ``grind`` (a mix-family motion: grinding in a mortar): black
+    pepper from a grinder onto the shrimp on a plate, which no vessel gains. The mix stirred the plate
+    under the shrimp ("60% of the contents were knocked out of plate"). Matter moved out of a vessel
+    onto a food that gains it is poured."""
+    kitchen, units = _oiled_shrimp_then("grind", "black pepper", "grinder")
+    scene = build_scene(units, kitchen)
+    roles = P.resolve_roles(units[1], scene)
+    assert (roles.family, roles.subject, roles.source, roles.target) == (
+        P.POUR,
+        "black pepper",
+        "grinder",
+        "shrimp",
+    )
+    assert "mix executed as a pour" in roles.note
+    # grinding in a bowl stays a mix: the bowl gains what is ground
+    bowl = [obj("bowl", ingredients=("pepper",)), obj("pepper", "whole", container="bowl"), obj("pestle")]
+    grind = unit(
+        bowl, "grind", [obj("bowl", ingredients=("pepper",)), obj("pepper", "ground", container="bowl")]
+    )
+    assert P.resolve_roles(grind, build_scene([grind], bowl)).family == P.MIX
+
+
+def test_celery_salt_tipped_from_a_board_lands_in_the_glass() -> None:
+    """Course cocktail (all four methods) FU 7 ``sprinkle``: celery salt from a cutting board into a
+    highball glass. A board was turned level at travel height like a bottle, so the salt left it 30 cm
+    up and landed 15 cm beyond the glass (0/4). A shallow source is tipped over the target, its lower
+    edge just above the rim (transfer.SHALLOW): 4/4."""
+    salt, board = "celery salt", "cutting board"
+    onto_board = unit(
+        [
+            obj(board, "empty"),
+            obj("shaker", ingredients=(salt,)),
+            obj(salt, "granulated", container="shaker"),
+        ],
+        "sprinkle",
+        [obj(board, ingredients=(salt,)), obj(salt, "granulated", container=board)],
+    )
+    glass = obj("highball glass", ingredients=("vodka",))
+    into_glass = unit(
+        [glass, obj("vodka", "liquid", container="highball glass"), *onto_board.outputs],
+        "sprinkle",
+        [
+            obj("highball glass", ingredients=("vodka", salt)),
+            obj(salt, "granulated", container="highball glass"),
+            obj("vodka", "liquid", container="highball glass"),
+        ],
+    )
+    kitchen = [*onto_board.inputs, glass, into_glass.inputs[1]]
+    scene = build_scene([onto_board, into_glass], kitchen, frozenset({board, "shaker"}))
+    drv = Driver(scene)
+    for u in (onto_board, into_glass):
+        check = run_primitive(drv, P.resolve_roles(u, scene))
+        assert check.ok and check.value >= 0.75, check.why

@@ -27,6 +27,8 @@ Roles come from what the unit changes, not from input order:
   holder that has no body (a misspelt ``in [ribs]``, ``in [muff]``, ``on [meat]``) or that the unit does
   not take (``in [pan]`` where its vessel is the ``cooking pan``) goes to the input that gains the label;
 * the tool is the first utensil input that is not itself moved.
+* a mix-family unit that only moves matter out of a vessel onto a food that gains it, while no vessel
+  gains anything (``grind`` black pepper onto the shrimp), is executed as a pour.
 
 A motion absent from :data:`MOTIONS` is matched by the first word of its name (``"chop finely"`` →
 ``chop``), else it is ``symbolic``.
@@ -343,11 +345,29 @@ def _mix_vessel(c: _Ctx) -> str | None:
 
 
 def _mix_roles(c: _Ctx, fam: str) -> Roles:
+    if _onto_food(c):
+        return _transfer_roles(c, POUR)
     vessel = _mix_vessel(c)
     if vessel is None:
         return c.sym(f"{c.name!r}: no vessel with contents to mix")
     pre = tuple(m for m in c.moves if m[2] == vessel and m[1] != vessel)
     return Roles(MIX, vessel, c.tool, vessel, vessel, pre=pre, motion=c.name)
+
+
+def _onto_food(c: _Ctx) -> bool:
+    """A mix-family unit that only moves matter out of a vessel onto a food, which gains it, and that no
+    vessel gains anything in: ``grind`` black pepper from a grinder onto the shrimp (course shrimp mango
+    salad FU 85) is poured, not a stir of the plate under the shrimp."""
+    if any(lab in c.objs and c.objs[lab].kind == CONTAINER for lab in c.gains):
+        return False
+    return any(
+        c.objs[lab].kind == PARTICLE
+        and src is not None
+        and c.objs[src].kind == CONTAINER
+        and dst is not None
+        and c.objs[dst].kind not in (*_HOLDERS, UTENSIL)
+        for lab, src, dst in c.moves
+    )
 
 
 def _switch_roles(c: _Ctx, fam: str) -> Roles:
