@@ -53,6 +53,7 @@ from foon.model import CONTAINS, IN, FoonObject, FunctionalUnit, State
 from foon.tasktree import given_back
 
 KITCHEN = -1  # Instance.origin of a kitchen item
+COVERED = "covered"  # the state of a vessel a lid is put on
 
 
 @dataclass(frozen=True)
@@ -190,6 +191,35 @@ class Binder:
                 return i
         return None
 
+    def _held_in(self, obj: FoonObject, taken: set[int]) -> int | None:
+        """The latest present instance that is ``obj`` but for how its holder was written, held now by
+        an instance of ``obj``'s container: the uncover's ``pot lid (in [pot])`` is the lid the cover
+        put on the pot, which that step wrote ``in [pan]``."""
+        if not obj.container:
+            return None
+        for i in reversed(self._now):
+            o, h = self._now[i], self._at.get(i)
+            if i in taken or h is None or o.key[:3] != obj.key[:3]:
+                continue
+            if self._insts[h].label == obj.container and h in self._now:
+                return i
+        return None
+
+    def _covered(self, unit: FunctionalUnit, made: Mapping[FoonObject, int], p: FoonObject) -> int | None:
+        """For an output held in a label that is nowhere (not in the step, not present, not in the
+        kitchen): the step's output that becomes ``covered`` (a lid ``in [pan]`` when the step covers
+        the pot: there is no pan), else None."""
+        x = p.container or ""
+        if any(o.label == x for o in (*unit.inputs, *unit.outputs)) or self._present(x, None) is not None:
+            return None
+        if any(k.label == x for k in self._kitchen):
+            return None
+        ins = {o.label: o for o in unit.inputs}
+        for q in unit.outputs:
+            if q is not p and COVERED in q.plain_states and COVERED not in ins.get(q.label, q).plain_states:
+                return made[q]
+        return None
+
     def _holders_of(self, label: str) -> set[int]:
         """Instances that hold an instance of ``label`` now, or held one when it first appeared."""
         out = {h for j, h in self._start_at.items() if self._insts[j].label == label}
@@ -272,6 +302,8 @@ class Binder:
                 h = self._holding(o, ins, taken)
                 if h is None:
                     h = self._misspelt(o, taken)
+                if h is None:
+                    h = self._held_in(o, taken)
                 bound[o] = h if h is not None else self._new(o, KITCHEN)
         local = [(bound[o], o) for o in ins]
         held: dict[FoonObject, int] = {}  # the holder of every input and output with ``in [X]``
@@ -296,6 +328,8 @@ class Binder:
             if h is None:
                 prev = self._at.get(made[p])
                 h = prev if prev is not None and self._insts[prev].label == p.container else None
+            if h is None:
+                h = self._covered(unit, made, p)
             held[p] = h if h is not None else self._holder(p, (), True)
         sb = self._record(unit, bound, made, held)
         self._advance(ins, back, bound, made, held, unit)

@@ -391,3 +391,29 @@ def test_a_vessel_no_output_lists_stays_while_it_holds_what_it_contains() -> Non
     b = bind([oil, salt], [*oil.inputs, obj("salt", container="grinder")])
     assert b.steps[1].inputs[:2] == ("plate", "shrimp")
     assert [i.name for i in b.instances if i.label == "plate"] == ["plate"]
+
+
+def test_a_lid_put_in_a_holder_that_is_nowhere_covers_the_pot_and_is_the_lid_taken_off() -> None:
+    """Course cilantro-lime rice (all four methods) FU 34 ``cover``: the pot becomes ``covered`` and
+    the lid ends ``in [pan]``, a label no step, instance or kitchen item is: it was given a pan of its
+    own, and FU 36 ``uncover`` (``pot lid (in [pot])``) took a second lid from the kitchen, which the
+    scene had laid on the pot's floor under the rice. The lid of a step that covers a vessel is on that
+    vessel, and the lid the uncover takes is the one on the pot."""
+    pot = obj("pot", ingredients=("rice",), container="stove")
+    cover = unit(
+        [pot, obj("pot lid")],
+        "cover",
+        [obj("pot", "covered", ingredients=("rice",), container="stove"), obj("pot lid", container="pan")],
+    )
+    uncover = unit(
+        [obj("pot", "covered", ingredients=("rice",), container="stove"), obj("pot lid", container="pot")],
+        "uncover",
+        [pot, obj("pot lid")],
+    )
+    b = bind([cover, uncover], [pot, obj("pot lid"), obj("pot lid", container="pot"), obj("stove")])
+    assert b.steps[0].unit.outputs[1].container == "pot"
+    assert b.steps[1].inputs == ("pot", "pot lid")
+    assert [i.name for i in b.instances] == ["pot", "pot lid", "stove"]
+    # a holder that is a kitchen item stays what the step names
+    kept = bind([cover], [pot, obj("pot lid"), obj("pan"), obj("stove")])
+    assert kept.steps[0].unit.outputs[1].container == "pan"
