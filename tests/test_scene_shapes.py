@@ -21,7 +21,7 @@ from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
 from executor.scene.aliases import InstanceMap, scene_plan
-from executor.scene.kinds import CONTAINER, INGREDIENT, classify
+from executor.scene.kinds import CONTAINER, INGREDIENT, PARTICLE, classify
 from executor.scene.layout import holders
 
 
@@ -38,6 +38,19 @@ def test_a_wrap_is_food_and_plastic_wrap_a_sheet() -> None:
     for label in ("plastic wrap", "saran wrap"):
         s = classify(label)
         assert s.kind == CONTAINER and s.flat
+
+
+def test_an_extract_is_a_liquid_and_a_lid_rests_on_its_vessel() -> None:
+    """Course chocolate chip muffin (ids) FU 28 ``pour``: ``vanilla extract`` was an unknown label, a
+    grey box carried into a full bowl, from which it rolled out ("landed 8.2 cm outside bowl #8"); it is
+    poured now. A pot lid is wider than the pot, a pan lid than the pan (it rests on the rim)."""
+    for label in ("vanilla extract", "almond extract", "vanilla essence"):
+        assert classify(label).kind == PARTICLE, label
+    for lid, vessel in (("pot lid", "pot"), ("pan lid", "pan"), ("pot lid", "saucepan")):
+        assert (
+            classify(lid).size[0] > classify(vessel).size[0]
+            and classify(lid).size[1] > classify(vessel).size[1]
+        )
 
 
 def test_a_food_that_does_not_fit_its_holder_stands_beside_it() -> None:

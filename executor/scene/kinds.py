@@ -110,6 +110,7 @@ WHITE = (0.97, 0.97, 0.95, 1.0)
 
 _BOWL = _c(0.085, 0.085, 0.04, CERAMIC)
 _POT = _c(0.10, 0.10, 0.06, STEEL)
+LID_OVERHANG = 0.01  # m: a lid is this much wider than its vessel on every side
 _PAN = _c(0.11, 0.11, 0.025, DARK)
 _FLAT = _c(0.12, 0.08, 0.012, WOOD)
 _CUP = _c(0.04, 0.04, 0.05, CERAMIC)
@@ -248,8 +249,11 @@ TABLE: dict[str, KindSpec] = {
     "squeezer": _u(0.05, 0.03, 0.015, PLASTIC),
     "can opener": _u(0.06, 0.02, 0.01, STEEL),
     "hand": _u(0.05, 0.03, 0.015, (0.9, 0.75, 0.65, 1.0)),
-    "pot lid": _u(0.09, 0.09, 0.008, STEEL),
-    "pan lid": _u(0.09, 0.09, 0.008, STEEL),
+    # a lid rests on its vessel's rim with LID_OVERHANG to spare on every side: a narrower one fell in
+    # onto the food (course cilantro-lime rice FU 34: the pot lid 1.2 cm inside a pot 18.8 cm wide
+    # inside), one as wide as the pot slipped 6 mm when the pot was moved and wedged between its walls
+    "pot lid": _u(_POT.size[0] + LID_OVERHANG, _POT.size[1] + LID_OVERHANG, 0.008, STEEL),
+    "pan lid": _u(_PAN.size[0] + LID_OVERHANG, _PAN.size[1] + LID_OVERHANG, 0.008, STEEL),
     "blender lid": _u(0.06, 0.06, 0.01, DARK),
     "blender cover": _u(0.06, 0.06, 0.01, DARK),
     "food processor lid": _u(0.07, 0.07, 0.01, DARK),
@@ -366,7 +370,8 @@ KEYWORDS: tuple[tuple[frozenset[str], KindSpec], ...] = tuple(
             _LIQUID,
         ),
         (
-            "liqueur beer tea soda vinaigrette dressing soup cocktail smoothie batter mixture puree custard",
+            "liqueur beer tea soda vinaigrette dressing soup cocktail smoothie batter mixture puree custard "
+            "extract essence",  # vanilla extract: a generic solid was carried, not poured (course muffin)
             _LIQUID,
         ),
         ("sugar salt flour powder spice seasoning seed seeds flakes", _POWDER),

@@ -11,7 +11,9 @@
   body (a vessel, a piece of food, a utensil) is held by a vessel only if it fits inside it (else it
   stands beside it: a 5.6 cm bacon in a packet 4.8 cm wide inside would be wedged between its walls
   and lift the packet with it), and a holder chain
-  that would loop (``plate in [napkin]``, ``napkin in [plate]``) is cut where it would close.
+  that would loop (``plate in [napkin]``, ``napkin in [plate]``) is cut where it would close. An
+  appliance holds only the bodies that stand side by side on its top (:func:`side_by_side`): the nine
+  pots a recipe takes "in [stove]" are one on the stove and eight beside it, carried on when heated.
 
 A "label" here is a scene label: the run loop builds the scene from the plan with every object written as
 its instance (``bowl #2``, :mod:`foon.binding`), so every instance gets bodies of its own.
@@ -131,6 +133,31 @@ def holders(
         if h == lab:
             continue  # would close a loop
         out[lab] = c
+    return _within_room(out, names, specs)
+
+
+def side_by_side(holder: KindSpec, child: KindSpec) -> int:
+    """How many bodies of ``child``'s size stand side by side on ``holder``'s top (the 3 × 3 grid the
+    builder lays them on: three along an axis whose free width takes three, else one)."""
+    per_axis = []
+    for k in (0, 1):
+        free = holder.size[k] - child.size[k] - FIT_MARGIN
+        per_axis.append(3 if free >= 2.05 * child.size[k] else 1)
+    return per_axis[0] * per_axis[1]
+
+
+def _within_room(out: dict[str, str], names: Sequence[str], specs: Mapping[str, KindSpec]) -> dict[str, str]:
+    """An appliance holds, in ``names`` order, only the bodies that stand side by side on it; the rest
+    start beside it on the table (course cilantro-lime rice takes the kitchen's ``pot (heated; in
+    [stove])`` nine times: nine pots were stacked on one burner, and a lid put on the top one fell)."""
+    taken: dict[str, int] = {}
+    for lab in names:
+        c = out.get(lab)
+        if c is None or specs[c].kind != APPLIANCE or specs[lab].kind == PARTICLE:
+            continue
+        taken[c] = taken.get(c, 0) + 1
+        if taken[c] > side_by_side(specs[c], specs[lab]):
+            del out[lab]
     return out
 
 
