@@ -13,6 +13,7 @@ from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
 from executor.scene.appear import appear
+from executor.scene.bodies import FILM
 from foon.model import FoonObject, FunctionalUnit
 
 
@@ -224,6 +225,15 @@ def test_pepper_ground_from_a_grinder_onto_a_shrimp_is_poured_not_stirred() -> N
         bowl, "grind", [obj("bowl", ingredients=("pepper",)), obj("pepper", "ground", container="bowl")]
     )
     assert P.resolve_roles(grind, build_scene([grind], bowl)).family == P.MIX
+    # chocolate chips tossed in the flour of the bowl both lie in (chocolate chip muffin FU 6): a mix
+    toss_in = [
+        obj("bowl", ingredients=("chocolate chip", "flour")),
+        obj("flour", "powder", container="bowl"),
+        obj("chocolate chip", container="bowl"),
+        obj("spatula"),
+    ]
+    toss = unit(toss_in, "mix", [obj("chocolate chip", ingredients=("flour",), container="bowl")])
+    assert P.resolve_roles(toss, build_scene([toss], toss_in)).family == P.MIX
 
 
 def test_celery_salt_tipped_from_a_board_lands_in_the_glass() -> None:
@@ -257,3 +267,95 @@ def test_celery_salt_tipped_from_a_board_lands_in_the_glass() -> None:
     for u in (onto_board, into_glass):
         check = run_primitive(drv, P.resolve_roles(u, scene))
         assert check.ok and check.value >= 0.75, check.why
+
+
+def test_only_the_pots_that_fit_start_on_the_stove() -> None:
+    """Course cilantro-lime rice (all four methods) takes the kitchen's ``pot (heated; in [stove])``
+    nine times: nine pots were stacked on one burner, the one the recipe used first on top, and a lid
+    put on it fell to the table. An appliance holds the bodies that stand side by side on its top;
+    the rest start beside it on the table (and a heat step carries them on)."""
+    pots = ["pot", "pot #2", "pot #3"]
+    kitchen = [*[obj(p, "heated", container="stove") for p in pots], obj("stove", "on")]
+    heats = [
+        unit(
+            [obj(p, "heated", container="stove"), obj("stove", "on")],
+            "cook",
+            [obj(p, "hot", container="stove"), obj("stove", "on")],
+        )
+        for p in pots
+    ]
+    scene = build_scene(heats, kitchen, kinds_of={"pot #2": "pot", "pot #3": "pot"})
+    assert {lab: h for lab, h in scene.holders.items() if h == "stove"} == {"pot": "stove"}
+    drv = Driver(scene)
+    zs = [float(drv.d.xpos[scene.objects[p].body][2]) for p in pots]
+    assert max(zs) - min(zs) > 0.05  # one on the stove, two on the table: none on top of another
+    for u in heats[1:]:
+        check = run_primitive(drv, P.resolve_roles(u, scene))
+        assert check.ok, check.why
+
+
+def test_a_lid_stays_on_its_pot_while_the_pot_is_cooked_and_comes_off() -> None:
+    """Course cilantro-lime rice FU 34-36: the cover put a pot lid 18 cm wide into a pot 18.8 cm wide
+    inside, onto the rice, and when the cook lifted the pot the lid fell out; as wide as the pot, it
+    slipped and wedged between the walls. A lid is wider than its vessel (kinds.LID_OVERHANG) and
+    rests on the rim, stays there while the pot is moved and cooked, and comes off."""
+    pot = obj("pot", ingredients=("rice",), container="stove")
+    rice = obj("rice", "cooked", container="pot")
+    covered = obj("pot", "covered", ingredients=("rice",), container="stove")
+    cover = unit([pot, rice, obj("pot lid")], "cover", [covered, rice, obj("pot lid", container="pot")])
+    cook = unit(
+        [covered, rice, obj("stove", "on")],
+        "cook",
+        [covered, obj("rice", "hot", container="pot"), obj("stove", "on")],
+    )
+    uncover = unit([covered, obj("pot lid", container="pot")], "uncover", [pot, obj("pot lid")])
+    scene = build_scene([cover, cook, uncover], [pot, rice, obj("pot lid"), obj("stove", "on")])
+    drv = Driver(scene)
+    p, lid = scene.objects["pot"], scene.objects["pot lid"]
+    assert run_primitive(drv, P.resolve_roles(cover, scene)).ok
+    rim = float(drv.d.xpos[p.body][2] + p.spec.size[2])
+    assert float(drv.d.xpos[lid.body][2]) >= rim, "the lid fell into the pot"
+    cooked = run_primitive(drv, P.resolve_roles(cook, scene))
+    assert cooked.ok, cooked.why
+    assert drv.inside(p, drv.d.xpos[lid.body], above=0.03), "the lid came off the pot while it cooked"
+    off = run_primitive(drv, P.resolve_roles(uncover, scene))
+    assert off.ok, off.why
+
+
+def _collide(m: mujoco.MjModel, g1: int, g2: int) -> bool:
+    """MuJoCo's contact filter on two geoms' collision bits."""
+    return bool(m.geom_contype[g1] & m.geom_conaffinity[g2] or m.geom_contype[g2] & m.geom_conaffinity[g1])
+
+
+def test_a_film_touches_only_the_surface_it_landed_on_and_the_table() -> None:
+    """Course grilled cheese sandwich (ids, h1) FU 92 ``scoop and pour``: the melted cheese put on a
+    slice of bread that olive oil had been sprayed on rested on the drops and slid off ("cheese #2
+    landed 3.9 cm outside bread #9"; the unperturbed run succeeds now). Oil that lands on the bread
+    is a film (bodies.FILM): it touches the bread and the table, not the cheese or other particles."""
+    bread = obj("bread", "sliced", container="plate")
+    oiled = obj("bread", "sliced", ingredients=("olive oil",), container="plate")
+    kitchen = [
+        obj("plate", ingredients=("bread",)),
+        bread,
+        obj("bottle", ingredients=("olive oil",)),
+        obj("olive oil", "liquid", container="bottle"),
+        obj("bowl", ingredients=("cheese", "salt")),
+        obj("cheese", "melted", container="bowl"),
+        obj("salt", container="bowl"),
+    ]
+    pour = unit(kitchen[:4], "pour", [oiled, obj("olive oil", container="bread")])
+    later = unit([oiled, *kitchen[4:]], "pick-and-place", [obj("cheese", "melted", container="bread")])
+    scene = build_scene([pour, later], kitchen)
+    m = scene.model
+    oil = scene.objects["olive oil"]
+    assert run_primitive(Driver(scene), P.resolve_roles(pour, scene)).ok
+    films = [g for g in oil.particle_geoms if m.geom_contype[g] == FILM[0]]
+    assert len(films) >= 2
+    table = m.geom("table_top").id
+    for g in films:
+        assert _collide(m, g, table) and all(_collide(m, g, b) for b in scene.objects["bread"].geoms)
+        assert not any(_collide(m, g, c) for c in scene.objects["cheese"].geoms)
+        assert not any(_collide(m, g, p) for p in scene.objects["salt"].particle_geoms)
+    # the salt still touches the bread, the table and the cheese
+    salt = scene.objects["salt"].particle_geoms[0]
+    assert _collide(m, salt, table) and _collide(m, salt, scene.objects["cheese"].geoms[0])

@@ -355,9 +355,10 @@ def _mix_roles(c: _Ctx, fam: str) -> Roles:
 
 
 def _onto_food(c: _Ctx) -> bool:
-    """A mix-family unit that only moves matter out of a vessel onto a food, which gains it, and that no
-    vessel gains anything in: ``grind`` black pepper from a grinder onto the shrimp (course shrimp mango
-    salad FU 85) is poured, not a stir of the plate under the shrimp."""
+    """A mix-family unit that only moves matter out of a vessel onto a food elsewhere, which gains it,
+    and that no vessel gains anything in: ``grind`` black pepper from a grinder onto the shrimp (course
+    shrimp mango salad FU 85) is poured, not a stir of the plate under the shrimp. Chocolate chips
+    mixed into the flour of the bowl they lie in stay a mix (chocolate chip muffin FU 6)."""
     if any(lab in c.objs and c.objs[lab].kind == CONTAINER for lab in c.gains):
         return False
     return any(
@@ -366,6 +367,7 @@ def _onto_food(c: _Ctx) -> bool:
         and c.objs[src].kind == CONTAINER
         and dst is not None
         and c.objs[dst].kind not in (*_HOLDERS, UTENSIL)
+        and (dst not in c.ins or place(c.ins[dst]) != src)  # chips tossed in the flour's bowl: a mix
         for lab, src, dst in c.moves
     )
 

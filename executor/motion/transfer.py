@@ -283,7 +283,7 @@ def pour(
             )
         return fail(f"{source.label} holds none of the {what}", "landed share")
     if surface(target):  # what already lies on it is a film too (oil poured on it while in a bowl)
-        wet(drv, contents_particles(drv, target))
+        wet(drv, contents_particles(drv, target), target)
     if shallow(source):
         poured = pour_from_shallow(drv, source, aim, tracked)
     else:
@@ -350,7 +350,7 @@ def _landed(
         if drv.inside(target, drv.d.xpos[b], above=max(above, heap + half_height(drv, b) + REST_ABOVE))
     ]
     if surface(target):
-        wet(drv, on)
+        wet(drv, on, target)
     landed = len(on)
     share = landed / len(tracked)
     spilled = sum(1 for b in tracked if not _in_source(drv, source, b)) - landed
@@ -367,12 +367,21 @@ def surface(target: SceneObject) -> bool:
     return not target.vessel or target.spec.flat
 
 
-def wet(drv: Driver, bodies: list[int]) -> None:
-    """The particles ``bodies``, landed on a surface, become a film on it (:data:`FILM`)."""
-    for b in bodies:
-        for g in np.flatnonzero(drv.m.geom_bodyid == b):
-            if drv.m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE:
-                set_collision(drv.m, int(g), *FILM)
+def wet(drv: Driver, bodies: list[int], on: SceneObject) -> None:
+    """The particles ``bodies``, landed on the surface ``on``, become a film on it (:data:`FILM`)."""
+    m = drv.m
+    films = [
+        int(g)
+        for b in bodies
+        for g in np.flatnonzero(m.geom_bodyid == b)
+        if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
+    ]
+    if not films or on.body < 0:
+        return
+    for g in (*on.geoms, *on.piece_geoms, m.geom("table_top").id):
+        set_collision(m, g, int(m.geom_contype[g]), int(m.geom_conaffinity[g]) | FILM[1])
+    for g in films:
+        set_collision(m, g, *FILM)
 
 
 def _in_source(drv: Driver, source: SceneObject, body: int) -> bool:

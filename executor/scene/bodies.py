@@ -46,11 +46,12 @@ GHOST = (0, 0)
 PARKED = (8, 8)  # parked bodies and their shelf
 #: a particle touches what SOLID touches, and other particles (bit 16): the same pairs as SOLID
 PARTICLE_GROUP = (16, 19)
-#: a particle that has landed on a surface (a slice, a shrimp, a sheet) is a film on it: it rests on
-#: solids and the table and no other particle touches it, so that the salt ground onto an oiled
-#: shrimp lands on the shrimp, not on the drops of oil, which it rolled off (course shrimp mango salad
-#: FU 84: 1/4 of the salt on the shrimp, the rest 6 cm beside it)
-FILM = (32, 3)
+#: a particle that has landed on a surface (a slice, a shrimp, a sheet) is a film on it: it touches
+#: only the surfaces it has landed on and the table (their conaffinity gains bit 64 then), so what is
+#: put on the surface next lands on the surface, not on the drops: the salt ground onto an oiled
+#: shrimp rolled off the drops of oil (course shrimp mango salad FU 84: 1/4 on the shrimp, the rest
+#: 6 cm beside it), and cheese put on an oiled slice of bread slid off them (grilled cheese FU 92)
+FILM = (64, 64)
 
 
 def box(
