@@ -234,6 +234,24 @@ def test_pepper_ground_from_a_grinder_onto_a_shrimp_is_poured_not_stirred() -> N
     ]
     toss = unit(toss_in, "mix", [obj("chocolate chip", ingredients=("flour",), container="bowl")])
     assert P.resolve_roles(toss, build_scene([toss], toss_in)).family == P.MIX
+    # salmon put into the bowl of oil and pepper it is mixed with (salmon FU 39; the bowl is written
+    # as containing the salmon before and after): a mix
+    oil_in = [
+        obj("bowl", ingredients=("black pepper", "salmon", "sesame oil")),
+        obj("black pepper", "ground", container="bowl"),
+        obj("sesame oil", "liquid", container="bowl"),
+        obj("salmon", "diced", container="plate"),
+        obj("plate", ingredients=("salmon",)),
+    ]
+    coat = unit(
+        oil_in[:4],
+        "mix",
+        [
+            obj("bowl", ingredients=("black pepper", "salmon", "sesame oil")),
+            obj("salmon", "oiled", ingredients=("black pepper", "sesame oil"), container="bowl"),
+        ],
+    )
+    assert P.resolve_roles(coat, build_scene([coat], oil_in)).family == P.MIX
 
 
 def test_celery_salt_tipped_from_a_board_lands_in_the_glass() -> None:

@@ -358,7 +358,8 @@ def _onto_food(c: _Ctx) -> bool:
     """A mix-family unit that only moves matter out of a vessel onto a food elsewhere, which gains it,
     and that no vessel gains anything in: ``grind`` black pepper from a grinder onto the shrimp (course
     shrimp mango salad FU 85) is poured, not a stir of the plate under the shrimp. Chocolate chips
-    mixed into the flour of the bowl they lie in stay a mix (chocolate chip muffin FU 6)."""
+    mixed into the flour of the bowl they lie in (chocolate chip muffin FU 6), and salmon put into
+    the bowl of oil and pepper it is mixed with (salmon FU 39), stay a mix."""
     if any(lab in c.objs and c.objs[lab].kind == CONTAINER for lab in c.gains):
         return False
     return any(
@@ -367,9 +368,15 @@ def _onto_food(c: _Ctx) -> bool:
         and c.objs[src].kind == CONTAINER
         and dst is not None
         and c.objs[dst].kind not in (*_HOLDERS, UTENSIL)
-        and (dst not in c.ins or place(c.ins[dst]) != src)  # chips tossed in the flour's bowl: a mix
+        and src not in _places(c, dst)  # chips tossed in the flour's bowl, salmon put in the oil's: a mix
         for lab, src, dst in c.moves
     )
+
+
+def _places(c: _Ctx, label: str) -> set[str | None]:
+    """Where ``label`` is before and after the unit."""
+    outs = _by_label(c.unit.outputs)
+    return {place(o) for o in (c.ins.get(label), outs.get(label)) if o is not None}
 
 
 def _switch_roles(c: _Ctx, fam: str) -> Roles:
