@@ -9,6 +9,7 @@ import numpy as np
 from units import obj, unit
 
 from executor.motion import families as P
+from executor.motion import transfer as T
 from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
@@ -377,3 +378,61 @@ def test_a_film_touches_only_the_surface_it_landed_on_and_the_table() -> None:
     # the salt still touches the bread, the table and the cheese
     salt = scene.objects["salt"].particle_geoms[0]
     assert _collide(m, salt, table) and _collide(m, salt, scene.objects["cheese"].geoms[0])
+
+
+def test_a_sandwich_filling_put_on_the_filling_before_it_has_landed_on_the_bread() -> None:
+    """Official 0061 (club sandwich) FU 7: turkey put on the ham on the mayonnaise on a slice of bread
+    rested 15 cm above the bread, higher than what the bread was taken to hold (only what lay within
+    its own height of the bread): "turkey landed 0.0 cm outside bread #5". What is stacked on the
+    contents is contents too (transfer.contents)."""
+    fill = ["mayonnaise", "ham", "turkey", "cheese"]
+    kitchen = [
+        obj("cutting board", ingredients=("bread",)),
+        obj("bread", "sliced", container="cutting board"),
+        *[obj(x, container="plate") for x in fill],
+        obj("plate", ingredients=tuple(fill)),
+    ]
+    units, have = [], []
+    for x in fill:
+        before = obj("bread", "sliced", ingredients=tuple(sorted(have)), container="cutting board")
+        have.append(x)
+        after = obj("bread", "sliced", ingredients=tuple(sorted(have)), container="cutting board")
+        units.append(
+            unit([before, obj(x, container="plate")], "pick-and-place", [after, obj(x, container="bread")])
+        )
+    scene = build_scene(units, kitchen)
+    drv = Driver(scene)
+    for u in units:
+        check = run_primitive(drv, P.resolve_roles(u, scene))
+        assert check.ok, check.why
+
+
+def test_matter_poured_onto_a_heap_above_the_rim_has_landed() -> None:
+    """Official 0065 (chicken broccoli alfredo) FU 14: chicken broth poured into a cooking pan heaped
+    with chicken and garlic pieces rested on the pieces above the pan's low rim, and counted as
+    spilled (0/4): the heap was measured at the pieces' centres, not their tops (contents_top measures
+    tops). A particle resting on a particle that lies above the rim has landed."""
+    pan = obj("cooking pan", ingredients=("rice",))
+    kitchen = [
+        pan,
+        obj("rice", container="cooking pan"),
+        obj("cup", ingredients=("broth",)),
+        obj("broth", container="cup"),
+    ]
+    pour = unit(
+        [*kitchen],
+        "pour",
+        [obj("cooking pan", ingredients=("broth", "rice")), obj("broth", container="cooking pan")],
+    )
+    scene = build_scene([pour], kitchen)
+    m, d = scene.model, scene.data
+    p, rice, broth = scene.objects["cooking pan"], scene.objects["rice"], scene.objects["broth"]
+    c = d.xpos[p.body].copy()
+    rim = c[2] + p.spec.size[2]
+    r = float(m.geom_size[rice.particle_geoms[0], 0])
+    for body, z in ((rice.particles[0], rim + 0.01), (broth.particles[0], rim + 0.01 + 2 * r)):
+        j = int(m.body_jntadr[body])
+        d.qpos[m.jnt_qposadr[j] : m.jnt_qposadr[j] + 3] = (c[0], c[1], z)
+    mujoco.mj_forward(m, d)
+    check = T._landed(Driver(scene), [broth.particles[0]], "broth particles", scene.objects["cup"], p)
+    assert check.ok, check.why

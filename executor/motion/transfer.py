@@ -220,17 +220,33 @@ def half_height(drv: Driver, body: int) -> float:
 
 
 def contents(drv: Driver, vessel: SceneObject) -> list[SceneObject]:
-    """The free bodies (present) whose centre lies in ``vessel``."""
+    """The free bodies (present) whose centre lies in ``vessel``, and what is stacked on them: a body
+    over its footprint whose bottom rests within :data:`REST_ABOVE` of the top of the contents below
+    it (official 0061 club sandwich: the turkey put on the ham on the mayonnaise on the bread was
+    above what the bread was taken to hold, "landed 0.0 cm outside bread #5")."""
     sc = drv.scene
-    return [
+    cands = [
         so
         for so in sc.objects.values()
-        if so.label != vessel.label
-        and so.body >= 0
-        and so.free
-        and so.label in sc.present
-        and drv.inside(vessel, drv.d.xpos[so.body], above=2 * so.spec.size[2] + REST_ABOVE)
+        if so.label != vessel.label and so.body >= 0 and so.free and so.label in sc.present
     ]
+    inside = {
+        so.label
+        for so in cands
+        if drv.inside(vessel, drv.d.xpos[so.body], above=2 * so.spec.size[2] + REST_ABOVE)
+    }
+    if inside:
+        top = max(drv.top_z(sc.objects[lab]) for lab in inside)
+        over = [
+            so
+            for so in cands
+            if so.label not in inside and drv.inside(vessel, drv.d.xpos[so.body], above=1.0)
+        ]
+        for so in sorted(over, key=lambda so: float(drv.d.xpos[so.body][2])):
+            if bottom_z(drv, so) <= top + REST_ABOVE:
+                inside.add(so.label)
+                top = max(top, drv.top_z(so))
+    return [so for so in cands if so.label in inside]
 
 
 def contents_particles(drv: Driver, vessel: SceneObject) -> list[int]:
@@ -342,7 +358,13 @@ def _landed(
         mine = set(tracked)
         rim = float(drv.d.xpos[target.body][2] + target.spec.size[2])
         tops = [drv.top_z(so) for so in contents(drv, target) if so.body not in mine]
-        tops += [float(drv.d.xpos[b][2]) for b in contents_particles(drv, target) if b not in mine]
+        # a particle's or a piece's top, not its centre (as contents_top): broth poured onto chicken
+        # pieces heaped in a pan rested on them and counted as spilled (official 0065, 0/4)
+        tops += [
+            float(drv.d.xpos[b][2]) + half_height(drv, b)
+            for b in contents_particles(drv, target)
+            if b not in mine
+        ]
         heap = max(tops, default=-math.inf) - rim
     on = [
         b
