@@ -317,7 +317,9 @@ def test_a_lid_stays_on_its_pot_while_the_pot_is_cooked_and_comes_off() -> None:
     """Course cilantro-lime rice FU 34-36: the cover put a pot lid 18 cm wide into a pot 18.8 cm wide
     inside, onto the rice, and when the cook lifted the pot the lid fell out; as wide as the pot, it
     slipped and wedged between the walls. A lid is wider than its vessel (kinds.LID_OVERHANG) and
-    rests on the rim, stays there while the pot is moved and cooked, and comes off."""
+    rests on the rim, stays there while the pot is cooked, and comes off; a pot that stands on the
+    burner is cooked where it stands (appliance.ON_ZONE; h2 FU 32 lifted it by its lid's grasp point
+    and the lid fell)."""
     pot = obj("pot", ingredients=("rice",), container="stove")
     rice = obj("rice", "cooked", container="pot")
     covered = obj("pot", "covered", ingredients=("rice",), container="stove")
@@ -334,8 +336,10 @@ def test_a_lid_stays_on_its_pot_while_the_pot_is_cooked_and_comes_off() -> None:
     assert run_primitive(drv, P.resolve_roles(cover, scene)).ok
     rim = float(drv.d.xpos[p.body][2] + p.spec.size[2])
     assert float(drv.d.xpos[lid.body][2]) >= rim, "the lid fell into the pot"
+    before = drv.d.xpos[p.body].copy()
     cooked = run_primitive(drv, P.resolve_roles(cook, scene))
     assert cooked.ok, cooked.why
+    assert np.linalg.norm(drv.d.xpos[p.body] - before) < 0.005, "a pot on the burner was lifted to be cooked"
     assert drv.inside(p, drv.d.xpos[lid.body], above=0.03), "the lid came off the pot while it cooked"
     off = run_primitive(drv, P.resolve_roles(uncover, scene))
     assert off.ok, off.why

@@ -36,6 +36,11 @@ from executor.scene.kinds import APPLIANCE
 from executor.scene.model import SceneObject
 
 SWEEP_START = 0.8  # rad behind the lever where the finger comes down
+#: a vessel standing with this share of its footprint on the heated zone is heated where it stands: a
+#: cook does not lift a covered pot off the burner to set it down again (course cilantro-lime rice
+#: h2 FU 32: the gripper came down on the lid over the pot's grasp point, the lid fell and the pot
+#: came down on its own spilled contents)
+ON_ZONE = 0.9
 FINGER_LIFT = 0.025  # m: the finger's centre above the knob (its lower end overlaps the lever)
 
 ROOM_C = 20.0
@@ -133,7 +138,7 @@ def clear_zone(drv: Driver, subj: SceneObject, app: SceneObject) -> None:
 def heat(drv: Driver, subj: SceneObject, app: SceneObject, motion: str, aim: SceneObject) -> PrimitiveCheck:
     """Set ``subj`` down on ``app`` (aimed at ``aim``), then integrate its temperature (module docstring)."""
     need = NEED_C.get(motion, DEFAULT_NEED_C)
-    if subj.free:
+    if subj.free and on_top_share(drv, subj, app) < ON_ZONE:
         clear_zone(drv, subj, app)
         placed = carry_one(drv, subj, app, aim)
         if placed.measure == "grasp":

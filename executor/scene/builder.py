@@ -338,6 +338,10 @@ def _held_position(
     iy = (hs.size[1] - (0 if hs.kind == APPLIANCE or hs.flat else hs.wall)) - hy - 0.002
     step_x = max(0.0, min(ix, hx * 2.05))
     step_y = max(0.0, min(iy, hy * 2.05))
+    if hs.kind == APPLIANCE:  # what an appliance holds fits side by side (layout.side_by_side): one
+        # along an axis stands in the middle of it (a pot started in the stove's corner, off its zone)
+        step_x = step_x if step_x >= hx * 2.05 else 0.0
+        step_y = step_y if step_y >= hy * 2.05 else 0.0
     col, row, layer = (k % 3) - 1, ((k // 3) % 3) - 1, k // 9
     return (x0 + col * step_x, y0 + row * step_y, base + hz + 0.002 + layer * (2 * hz + 0.002))
 
