@@ -27,7 +27,7 @@ from executor.motion.driver import SPEED, TRAVEL_Z, Driver, qmul, quat_about
 from executor.motion.room import RELEASE_GAP, bottom_z, free_spot, support_z
 from executor.scene.bodies import FILM, PARTICLE_RADIUS
 from executor.scene.kinds import APPLIANCE, CONTAINER, PARTICLE
-from executor.scene.model import SceneObject, set_collision
+from executor.scene.model import SceneObject, set_collision, wake
 
 WEDGED_DEPTH = 0.005  # m: an overlap deeper than the solver's contact give (a few mm)
 UNWEDGE_S = 0.2  # s: a body wedged into another is pushed out within 60 steps (measured: carrot salad)
@@ -402,8 +402,10 @@ def wet(drv: Driver, bodies: list[int], on: SceneObject) -> None:
         return
     for g in (*on.geoms, *on.piece_geoms, m.geom("table_top").id):
         set_collision(m, g, int(m.geom_contype[g]), int(m.geom_conaffinity[g]) | FILM[1])
+        wake(m, drv.d, int(m.geom_bodyid[g]))
     for g in films:
         set_collision(m, g, *FILM)
+        wake(m, drv.d, int(m.geom_bodyid[g]))
 
 
 def _in_source(drv: Driver, source: SceneObject, body: int) -> bool:

@@ -113,6 +113,17 @@ def set_collision(model: mujoco.MjModel, geom: int, contype: int, conaffinity: i
     model.body_conaffinity[b] = int(np.bitwise_or.reduce(model.geom_conaffinity[gs]))
 
 
+def wake(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> None:
+    """Wake ``body``'s tree if it sleeps, changing nothing else: its zero velocities are written as
+    -0.0, which MuJoCo's wake test (a bytewise comparison to 0) takes for a touch. Collision bits
+    changed on a sleeping tree otherwise reach the collision pass before any wake signal."""
+    va, n = int(model.body_dofadr[body]), int(model.body_dofnum[body])
+    if n == 0:
+        return  # static: never asleep
+    v = data.qvel[va : va + n]
+    v[v == 0.0] = -0.0
+
+
 def model_digest(model: mujoco.MjModel) -> str:
     """sha256 of the compiled model as ``mj_saveModel`` writes it."""
     buf = np.zeros(mujoco.mj_sizeModel(model), dtype=np.uint8)
