@@ -172,7 +172,9 @@ def default_blueprint(*, camera: bool = False, eye: Eye | None = None) -> rrb.Bl
             ),
             column_shares=[4, 4, 6],
         ),
-        # loop "all": the viewer starts at t = 0 instead of following the end (0.47 has no paused start)
+        # loop "all": the viewer starts at t = 0 instead of following the end. It cannot start paused:
+        # the 0.47 SDK's TimePanel has no play_state, and the 0.47 viewer drops a logged
+        # "TimePanelBlueprint:play_state" (a store migration removes it; tried in the web viewer)
         rrb.TimePanel(timeline=TIMELINE_SIM, playback_speed=1.0, state="expanded", loop_mode="all"),
         rrb.SelectionPanel(state="collapsed"),
         rrb.BlueprintPanel(state="collapsed"),
