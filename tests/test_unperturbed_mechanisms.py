@@ -15,6 +15,7 @@ from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
 from executor.scene.appear import appear
 from executor.scene.bodies import FILM
+from executor.scene.model import wake
 from foon.model import FoonObject, FunctionalUnit
 
 
@@ -440,3 +441,23 @@ def test_matter_poured_onto_a_heap_above_the_rim_has_landed() -> None:
     mujoco.mj_forward(m, d)
     check = T._landed(Driver(scene), [broth.particles[0]], "broth particles", scene.objects["cup"], p)
     assert check.ok, check.why
+
+
+def test_wake_wakes_a_sleeping_tree_and_changes_no_velocity() -> None:
+    """A film changes collision bits of trees that may be asleep (official 0082 ended in MuJoCo's
+    "countContact: contact 14 involves sleeping geom 12"); scene.model.wake wakes them first."""
+    bowl = [obj("bowl", ingredients=("salt",)), obj("salt", container="bowl")]
+    scene = build_scene([unit(bowl, "mix", bowl)], bowl)
+    m, d = scene.model, scene.data
+    body = scene.objects["salt"].particles[0]
+    tree = int(m.body_treeid[body])
+    for _ in range(2000):
+        mujoco.mj_step(m, d)
+        if d.tree_asleep[tree] >= 0:
+            break
+    assert d.tree_asleep[tree] >= 0, "the salt never fell asleep"
+    wake(m, d, body)
+    va = int(m.body_dofadr[body])
+    assert np.all(d.qvel[va : va + 6] == 0.0)
+    mujoco.mj_step(m, d)
+    assert d.tree_asleep[tree] < 0
