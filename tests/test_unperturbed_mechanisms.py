@@ -461,3 +461,36 @@ def test_wake_wakes_a_sleeping_tree_and_changes_no_velocity() -> None:
     assert np.all(d.qvel[va : va + 6] == 0.0)
     mujoco.mj_step(m, d)
     assert d.tree_asleep[tree] < 0
+
+
+def test_a_vessel_a_scrape_moves_onto_the_stove_is_set_on_it() -> None:
+    """Official EPIC-P01_01 (stir-fry rice) FU 22 ``scrape``: the celery is scraped off the board into
+    the cooking pan, which ends ``on [stove]``. A pour-family move of a vessel onto an appliance tipped
+    the pan's contents onto the stove ("0/3 of the contents of cooking pan landed in stove"); an
+    appliance holds no particles, so the pan is set on it."""
+    kitchen = [
+        obj("cutting board", ingredients=("celery",)),
+        obj("celery", "sliced", "on [cutting board]"),
+        obj("knife", "clean"),
+        obj("cooking pan", "empty"),
+        obj("stove", "on"),
+    ]
+    scrape = unit(
+        kitchen[:4],
+        "scrape",
+        [
+            obj("knife", "dirty"),
+            obj("cutting board", "dirty"),
+            obj("cooking pan", "on [stove]", ingredients=("celery",)),
+            obj("celery", "sliced", container="pan"),
+        ],
+    )
+    later = unit([obj("stove", "on")], "turn off", [obj("stove", "off")])  # the recipe's stove
+    scene = build_scene([scrape, later], kitchen, frozenset({"knife", "cutting board"}))
+    drv = Driver(scene)
+    check = run_primitive(drv, P.resolve_roles(scrape, scene))
+    assert check.ok, check.why
+    pan, stove = scene.objects["cooking pan"], scene.objects["stove"]
+    assert drv.inside(stove, drv.d.xpos[pan.body], above=0.1)
+    celery = scene.objects["celery"]
+    assert all(drv.inside(pan, drv.d.xpos[b], above=0.05) for b in celery.particles)

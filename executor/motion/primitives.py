@@ -16,7 +16,7 @@ from executor.motion.checks import PrimitiveCheck, fail
 from executor.motion.driver import Driver
 from executor.motion.families import CARRY, CUT, HEAT, MIX, POUR, SWITCH, SYMBOLIC, WHOLE_CUTS, Roles
 from executor.scene.appear import appear
-from executor.scene.kinds import PARTICLE, UTENSIL
+from executor.scene.kinds import APPLIANCE, CONTAINER, PARTICLE, UTENSIL
 from executor.scene.model import SceneObject
 
 
@@ -70,6 +70,10 @@ def _transfer(
     if carry and subj.in_pieces:
         return transfer.carry_pieces(drv, subj, dst, aimed)
     if carry and not liquid:
+        return transfer.carry_one(drv, subj, dst, aimed, keep)
+    if dst.kind == APPLIANCE and subj.kind == CONTAINER and subj.free:
+        # an appliance holds no particles (layout.can_hold): a vessel a pour-family unit moves onto the
+        # stove is set there (official EPIC-P01_01 FU 22 tipped a cooking pan's contents onto the stove)
         return transfer.carry_one(drv, subj, dst, aimed, keep)
     return transfer.pour(drv, subj, src, dst, aimed)
 
