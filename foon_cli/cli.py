@@ -4,7 +4,8 @@ Each module in :data:`COMMANDS` has ``register(subparsers)``, which adds its par
 (``args -> int`` exit code). A command parses its arguments, makes one call into the public API
 (:mod:`foon`, :mod:`executor`) and prints. Only the command being run is imported (every one for
 ``--help``), so ``foon info`` does not load the simulator. Exit codes: 0 ok, 1 unreachable / check
-failed / different, 2 bad input (one line on stderr, no traceback), 130 interrupted.
+failed / different, 2 bad input (one line on stderr, no traceback), 130 interrupted (Ctrl-C), 143
+terminated (SIGTERM: ``timeout``, ``kill``, a job scheduler cancelling it).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
 from typing import NoReturn
 
@@ -28,6 +30,20 @@ QUICK_EXIT = frozenset({"info", "retrieve", "check"})
 # nothing of theirs is left to finish, and after a full disk killed rerun-sdk's file writer, its
 # clean-up at interpreter exit would wait for that writer for ever.
 QUICK_EXIT_ON_ERROR = frozenset({"run", "demo"})
+# Commands for which SIGTERM is handled as Ctrl-C is: the run's partial files are kept as
+# ``<out>.partial/`` and its lock and temporary directory removed, instead of the process dying with
+# them left beside the output until the next run into it. (``sweep`` is left to its pool, whose
+# workers are ended with SIGTERM; ``view`` stops its viewer on SIGTERM itself.)
+TERM_AS_INTERRUPT = frozenset({"run", "demo"})
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM arrived: handled as an interrupt, reported as ``terminated``, exit 143."""
+
+
+def _raise_terminated(signum: int, frame: object) -> None:
+    raise Terminated()
+
 
 # command name -> the module that registers it, in the order ``foon --help`` lists them
 COMMANDS: dict[str, str] = {
@@ -140,6 +156,8 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    if _command_of(args_list) in TERM_AS_INTERRUPT and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
+        signal.signal(signal.SIGTERM, _raise_terminated)
     try:
         return int(args.func(args) or 0)
     except BrokenPipeError:
@@ -151,8 +169,18 @@ def main(argv: list[str] | None = None) -> int:
         print(f"foon: error: {one_line(e.filename or '')}: {one_line(e.strerror or e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as e:  # its message, when it has one, says what was kept where
-        print(f"foon: interrupted: {one_line(e)}" if str(e) else "foon: interrupted", file=sys.stderr)
-        return 130
+        word, code = ("terminated", 143) if _terminated(e) else ("interrupted", 130)
+        print(f"foon: {word}: {one_line(e)}" if str(e) else f"foon: {word}", file=sys.stderr)
+        return code
+
+
+def _terminated(e: BaseException | None) -> bool:
+    """Whether this interrupt is, or was raised while handling, a SIGTERM."""
+    while e is not None:
+        if isinstance(e, Terminated):
+            return True
+        e = e.__context__
+    return False
 
 
 def entry() -> NoReturn:

@@ -712,6 +712,47 @@ def test_13_sigint_exits_130_with_an_audit_failing_partial(fresh_run: Path, tmp_
     assert cli("replay", str(partial)).returncode in (0, 1)  # usable: the FUs before the interrupt
 
 
+@pytest.mark.slow
+def test_13_sigterm_keeps_the_partial_and_leaves_no_lock(fresh_run: Path, tmp_path: Path) -> None:
+    """`timeout`, `kill` or a scheduler ending a run: as Ctrl-C, not a death that leaves the lock
+    and the temporary directory beside the output."""
+    d = tmp_path / "run"
+    shutil.copytree(fresh_run, d)
+    before = tree_of(d)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "foon_cli",
+            "run",
+            "--goal",
+            "salad",
+            "--seed",
+            "8",
+            "--camera",
+            "--out",
+            str(d),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        env=ENV,
+    )
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        found = list(tmp_path.glob(f".run.*.tmp/.{L.RUN_MCAP}.partial"))
+        if found and found[0].stat().st_size > 20_000:
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run ended before it could be terminated"
+    proc.terminate()
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143, err
+    assert tree_of(d) == before
+    last = err.decode(errors="replace").strip().splitlines()[-1]
+    assert last.startswith("foon: terminated") and f"{tmp_path / 'run.partial'}/" in last, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run", "run.partial"]  # no lock, no .tmp
+
+
 # -- issue 25: nothing written outside the inputs and outputs; sweep directories; bounds --
 @pytest.mark.slow
 def test_25_reading_recordings_writes_nothing_in_home(tmp_path: Path) -> None:
