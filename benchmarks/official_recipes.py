@@ -2,7 +2,8 @@
 
 Usage::
 
-    python benchmarks/official_recipes.py [DIR] [--workers 2] [--method h1] [--only 0008,ACT-*] [--json]
+    python benchmarks/official_recipes.py [DIR] [--workers 2] [--method h1] [--only 0008,ACT-*]
+        [--skip 0082] [--journal FILE.jsonl] [--json]
 
 ``DIR``: the lab's subgraphs (default ``$FOON_DATA_DIR/official``, else ``../shared/foon-data/official``).
 Each file is loaded as a recipe (``foon.load_problem(file)``: goal its final product, kitchen every input
@@ -11,6 +12,8 @@ physics only: ``--success always``, no retries, no replans, seed 0, nothing reco
 the runs by outcome and cause (:func:`executor.defects.cause_of`): success; physics failure by the
 motion family of the failing step; plan defect by its code; not run (unreachable, aborted); error (an
 exception: a bug, with its message). ``--json`` prints every run and the counts instead.
+``--journal`` appends each run's record to a JSON-lines file as it finishes, so an interrupted
+sweep keeps what it measured; ``--skip`` leaves out files matching its globs.
 
 Runs are spread over ``--workers`` spawned processes (each case is one file: the slowest take about
 two minutes of wall time on a busy 2-core machine); progress goes to stderr, one line a run.
@@ -78,7 +81,9 @@ def _fu(f: Any) -> dict[str, Any]:
     }
 
 
-def run_all(files: list[Path], method: str, workers: int) -> list[dict[str, Any]]:
+def run_all(
+    files: list[Path], method: str, workers: int, journal: Path | None = None
+) -> list[dict[str, Any]]:
     out: list[dict[str, Any]] = []
     ctx = multiprocessing.get_context("spawn")  # no state forked from this process
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
@@ -88,6 +93,9 @@ def run_all(files: list[Path], method: str, workers: int) -> list[dict[str, Any]
         for n, fut in enumerate(as_completed(futures), 1):
             rec = fut.result()
             out.append(rec)
+            if journal is not None:
+                with journal.open("a", encoding="utf-8") as j:
+                    j.write(json.dumps(rec) + "\n")
             cause = f" ({rec['cause']})" if rec.get("cause") else ""
             print(
                 f"{n:>4}/{len(files)} {rec['file'][:44]:<44} {rec['outcome']}{cause} {rec['wall_s']:.0f} s",
@@ -134,16 +142,22 @@ def print_table(records: list[dict[str, Any]], wall_s: float, workers: int) -> N
     print(f"{c['runs']} recipes, {wall_s:.0f} s wall on {workers} workers")
 
 
+def _matching(folder: Path, globs: str) -> list[Path]:
+    patterns = [p if p.endswith(".txt") else p.rstrip("*") + "*.txt" for p in globs.split(",") if p]
+    return [f for p in patterns for f in folder.glob(p)]
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
     ap.add_argument("dir", nargs="?", type=Path, default=DATA_DIR / "official", help="the subgraph files")
     ap.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     ap.add_argument("--method", default="h1", help="retrieval method (default h1, as foon run)")
     ap.add_argument("--only", default="*", help="globs of the files to run, comma-separated (default *)")
+    ap.add_argument("--skip", default="", help="globs of files to leave out, comma-separated")
+    ap.add_argument("--journal", type=Path, help="append each run's record to this JSON-lines file")
     ap.add_argument("--json", action="store_true", help="print every run and the counts as JSON")
     args = ap.parse_args(argv)
-    patterns = [p if p.endswith(".txt") else p.rstrip("*") + "*.txt" for p in args.only.split(",") if p]
-    files = sorted({f for p in patterns for f in args.dir.glob(p)})
+    files = sorted(set(_matching(args.dir, args.only)) - set(_matching(args.dir, args.skip)))
     if not files:
         print(f"official_recipes: no {args.only} files in {args.dir} (set FOON_DATA_DIR)", file=sys.stderr)
         return 2
@@ -151,7 +165,7 @@ def main(argv: list[str] | None = None) -> int:
         print("official_recipes: --workers must be 1 or more", file=sys.stderr)
         return 2
     t0 = time.perf_counter()
-    records = run_all(files, args.method, args.workers)
+    records = run_all(files, args.method, args.workers, args.journal)
     wall = time.perf_counter() - t0
     if args.json:
         doc = {"method": args.method, "workers": args.workers, "wall_s": round(wall, 1), **counts(records)}
