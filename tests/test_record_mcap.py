@@ -288,3 +288,93 @@ def test_tf_encoder_is_byte_identical_to_the_json_form() -> None:
         assert got == want
         assert [len(json.loads(g)["transforms"]) for g in got] == [3, 0, 1, 2, 2]
         assert json.loads(got[0])["transforms"][1]["child_frame_id"] == names[1]
+
+
+@pytest.mark.dataset
+def test_scene_update_draws_every_geom_of_a_course_scene_as_the_model_has_it(course_dir: Path) -> None:
+    """The /scene message of the greek-salad scene (67 FUs): one Foxglove primitive per geom of the
+    compiled model, its size ``2 * model.geom_size`` (a capsule as its cylinder part), its pose
+    ``model.geom_pos``/``geom_quat`` in its body's /tf frame (a static geom's in the world frame)
+    and its colour ``model.geom_rgba``. The .rrd's twin: test_record_rerun's every-geom test."""
+    import mujoco
+
+    from executor.events import SceneBuilt
+    from executor.record.mcap_sink import WORLD_FRAME, scene_update
+    from executor.run_loop import cut_labels
+    from executor.scene import build_scene
+    from executor.scene.model import park_height, scene_geoms
+    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
+    from foon.loading import load_foon
+    from foon.retrieval import Planner
+
+    kitchen = load_kitchen(course_dir / "kitchen.json")
+    utensils = load_utensils(course_dir / "utensils.txt")
+    motions = load_motion_table(course_dir / "motion.txt")
+    planner = Planner(load_foon([course_dir / "FOON.txt"]), kitchen, motions, utensils)
+    goal = next(g for g in load_goals(course_dir / "goal_nodes.json") if g.label == "greek salad")
+    tree = planner.retrieve(goal, "h1", "strict")
+    scene = build_scene(tree.units, kitchen, utensils, cut_labels=cut_labels(tree.units))
+    m, d = scene.model, scene.data
+    mujoco.mj_kinematics(m, d)
+    ev = SceneBuilt(
+        scene.bodies,
+        0.002,
+        scene.model_sha256,
+        scene.unknown_labels,
+        (),
+        scene_geoms(scene),
+        park_height(scene),
+    )
+    upd = scene_update(ev, 0)
+
+    def entry(kind: str, size, pos, quat_wxyz, rgba) -> tuple:
+        w, x, y, z = (float(v) for v in quat_wxyz)
+        return (
+            kind,
+            *(float(v) for v in size),
+            *(float(v) for v in pos),
+            x,
+            y,
+            z,
+            w,
+            *(float(v) for v in rgba),
+        )
+
+    drawn: dict[str, list[tuple]] = {}
+    for e in upd["entities"]:
+        for kind in ("cubes", "spheres", "cylinders"):
+            for p in e[kind]:
+                s, pos, q, c = p["size"], p["pose"]["position"], p["pose"]["orientation"], p["color"]
+                drawn.setdefault(e["frame_id"], []).append(
+                    entry(kind, s.values(), pos.values(), (q["w"], q["x"], q["y"], q["z"]), c.values())
+                )
+        assert not (e["lines"] or e["triangles"] or e["arrows"] or e["models"])
+    names = {int(b): info.name for b, info in zip(scene.pose_bodies, scene.bodies, strict=True)}
+    want: dict[str, list[tuple]] = {}
+    for g in range(m.ngeom):
+        r, s1, s2 = (float(v) for v in m.geom_size[g])
+        kind, size = {
+            mujoco.mjtGeom.mjGEOM_BOX: ("cubes", (2 * r, 2 * s1, 2 * s2)),
+            mujoco.mjtGeom.mjGEOM_SPHERE: ("spheres", (2 * r,) * 3),
+            mujoco.mjtGeom.mjGEOM_ELLIPSOID: ("spheres", (2 * r, 2 * s1, 2 * s2)),
+            mujoco.mjtGeom.mjGEOM_CYLINDER: ("cylinders", (2 * r, 2 * r, 2 * s1)),
+            mujoco.mjtGeom.mjGEOM_CAPSULE: ("cylinders", (2 * r, 2 * r, 2 * s1)),
+        }[int(m.geom_type[g])]
+        body = int(m.geom_bodyid[g])
+        if body in names:
+            frame, pos, quat = names[body], m.geom_pos[g], m.geom_quat[g]
+        else:
+            quat = np.zeros(4)
+            mujoco.mju_mat2Quat(quat, d.geom_xmat[g])
+            frame, pos = WORLD_FRAME, d.geom_xpos[g]
+        want.setdefault(frame, []).append(entry(kind, size, pos, quat, m.geom_rgba[g]))
+    assert sum(map(len, drawn.values())) == m.ngeom
+    assert drawn.keys() == want.keys()
+    for frame, geoms in want.items():
+        for got, exp in zip(sorted(drawn[frame]), sorted(geoms), strict=True):
+            assert got[0] == exp[0], frame
+            assert got[1:4] == pytest.approx(exp[1:4], abs=1e-9), (frame, "size")
+            assert got[4:7] == pytest.approx(exp[4:7], abs=1e-6), (frame, "position")
+            sign = 1.0 if np.dot(got[7:11], exp[7:11]) >= 0 else -1.0  # q and -q: the same rotation
+            assert np.multiply(sign, got[7:11]) == pytest.approx(exp[7:11], abs=1e-6), (frame, "orientation")
+            assert got[11:] == pytest.approx(exp[11:], abs=1e-9), (frame, "colour")
