@@ -378,3 +378,48 @@ def test_scene_update_draws_every_geom_of_a_course_scene_as_the_model_has_it(cou
             sign = 1.0 if np.dot(got[7:11], exp[7:11]) >= 0 else -1.0  # q and -q: the same rotation
             assert np.multiply(sign, got[7:11]) == pytest.approx(exp[7:11], abs=1e-6), (frame, "orientation")
             assert got[11:] == pytest.approx(exp[11:], abs=1e-9), (frame, "colour")
+
+
+def test_scene_draws_a_body_only_while_it_is_out_of_the_parking_shelf(tmp_path: Path) -> None:
+    """Objects not made yet (or cut) wait parked under the table; Foxglove must not draw them there.
+    At every /tf sample, the last /scene message is the whole scene by itself (Foxglove redraws a
+    seek from it): the static geoms and exactly the bodies whose centre is at or above ``park_z``."""
+    import dataclasses
+
+    from executor.events import PoseBatch, SceneBuilt
+
+    events = make_events(seed=4, fail_index=2)
+    batches = [k for k, e in enumerate(events) if isinstance(e, PoseBatch)]
+    assert len(batches) >= 3
+    for n, k in enumerate(batches):
+        pos = events[k].positions.copy()
+        if n == 0:
+            pos[:, 1, 2] = -1.0  # body 1 is made in the second batch
+        if n == len(batches) - 1:
+            pos[len(pos) // 2 :, 3, 2] = -1.0  # body 3 is cut halfway through the last one
+        events[k] = dataclasses.replace(events[k], positions=pos)
+    events = [dataclasses.replace(e, park_z=-0.5) if isinstance(e, SceneBuilt) else e for e in events]
+    path = write_mcap(tmp_path / "parked.mcap", events)
+    msgs, *_ = read_all(path)
+    names = [b.name for b in next(e for e in events if isinstance(e, SceneBuilt)).bodies]
+    scenes = [(m.log_time, json.loads(m.data)) for t, _, _, m in msgs if t == L.TOPIC_SCENE3D]
+    assert [e["id"] for e in scenes[0][1]["entities"]] == names  # the first one: every geom
+    assert len(scenes) == 1 + 3  # body 1 hidden at t = 0, drawn, body 3 hidden
+    validator = Draft202012Validator(load_schema("foxglove.SceneUpdate"))
+    for t, s in scenes[1:]:
+        validator.validate(s)
+        assert s["deletions"] == [{"timestamp": {"sec": t // 10**9, "nsec": t % 10**9}, "type": 1, "id": ""}]
+    in_order = [m.log_time for t, _, _, m in msgs if t in (L.TOPIC_SCENE3D, L.TOPIC_TF)]
+    assert in_order == sorted(in_order)  # each /scene message before the /tf sample it goes with
+    want = [
+        [n for n, z in zip(names, p[:, 2], strict=True) if z >= -0.5]
+        for k in batches
+        for p in events[k].positions
+    ]
+    drawn, now = [], None
+    for t, _, _, m in msgs:
+        if t == L.TOPIC_SCENE3D:
+            now = [e["id"] for e in json.loads(m.data)["entities"] if e["id"] != "static"]
+        elif t == L.TOPIC_TF:
+            drawn.append(now)
+    assert drawn == want

@@ -46,6 +46,7 @@ from executor.record.schemas import SCHEMA_ENCODING, schema_bytes, to_wire
 
 LOG_LEVELS = {"debug": 1, "info": 2, "warning": 3, "error": 4, "fatal": 5}
 WORLD_FRAME = "world"
+DELETE_ALL = 1  # foxglove.SceneEntityDeletionType ALL: every entity of the topic
 LOG_NAME = "foon"
 PROFILE = ""  # no ROS profile: plain JSON channels
 
@@ -91,6 +92,8 @@ class McapSink(Recorder):
         self._bodies: tuple[str, ...] = ()
         self._scene: SceneBuilt | None = None
         self._first_pose: dict[str, list[float]] = {}
+        self._park_z = -np.inf
+        self._shown: np.ndarray | None = None  # per body: drawn by the last /scene message
         self._camera = False
         self._tf: TfEncoder | None = None
         self._closed = False
@@ -150,8 +153,10 @@ class McapSink(Recorder):
     def on_scene_built(self, ev: SceneBuilt) -> None:
         self._bodies = tuple(b.name for b in ev.bodies)
         self._scene = ev
+        self._park_z = float(ev.park_z)
+        self._shown = None
         self.write(L.TOPIC_SCENE, self.now_ns, self.body(ev))
-        self.write(L.TOPIC_SCENE3D, self.now_ns, scene_update(ev, self.now_ns))
+        self.write(L.TOPIC_SCENE3D, self.now_ns, scene_update(ev, self.now_ns))  # every geom
 
     def on_task_tree(self, ev: TaskTreeReady) -> None:
         self.write(L.TOPIC_TASK_TREE, self.now_ns, self.body(ev))
@@ -196,24 +201,47 @@ class McapSink(Recorder):
         one pose-sample period (a second is not a whole number of 3 ms steps). A body left out of a sample
         rests where the last message put it, which is how a transform tree reads ``/tf``. A sample
         where nothing moved is an empty message, so every sample keeps its time.
+
+        At a sample where a body enters or leaves the scene (:meth:`_scene_changes`), a ``/scene``
+        message comes first, so objects not made yet (or cut) are not drawn on the parking shelf.
         """
         if len(ev.sim_ns) == 0:
             return
         times = ev.sim_ns.tolist()
         if not self._first_pose and len(self._bodies) == ev.positions.shape[1]:
             self._first_pose = dict(zip(self._bodies, ev.positions[0].tolist(), strict=True))
+        scenes = self._scene_changes(ev)
         if np.isfinite(ev.positions).all() and np.isfinite(ev.quats_xyzw).all():
-            for t, data in zip(
-                times, self._tf_encoder().encode(ev.sim_ns, ev.positions, ev.quats_xyzw), strict=True
-            ):
+            encoded = self._tf_encoder().encode(ev.sim_ns, ev.positions, ev.quats_xyzw)
+            for k, (t, data) in enumerate(zip(times, encoded, strict=True)):
+                if k in scenes:
+                    self.write(L.TOPIC_SCENE3D, t, scenes[k])
                 self.write_encoded(L.TOPIC_TF, t, data)
         else:  # not JSON numbers: let the encoder say so (NaN), every body, same shape
             self._tf = None
             for k, t in enumerate(times):
+                if k in scenes:
+                    self.write(L.TOPIC_SCENE3D, t, scenes[k])
                 self.write(
                     L.TOPIC_TF, t, frame_transforms(self._bodies, t, ev.positions[k], ev.quats_xyzw[k])
                 )
         self.now_ns = max(self.now_ns, times[-1])
+
+    def _scene_changes(self, ev: PoseBatch) -> dict[int, dict[str, Any]]:
+        """The ``/scene`` message of each sample of ``ev`` where the set of bodies in the scene
+        (centre at or above ``park_z``, as the Rerun sink draws them) changes: every entity deleted,
+        then the static geoms and the bodies in the scene drawn, so the message alone is the scene
+        (Foxglove redraws a seek from the last message of the topic). The first message of the run
+        draws every body; a scene with nothing parked adds none."""
+        if self._scene is None or ev.positions.shape[1] != len(self._bodies):
+            return {}
+        inside = np.asarray(ev.positions)[:, :, 2] >= self._park_z
+        prev = self._shown if self._shown is not None else np.ones(inside.shape[1], dtype=bool)
+        col = np.vstack([prev, inside])
+        rows = np.flatnonzero((col[1:] != col[:-1]).any(axis=1))
+        self._shown = inside[-1].copy()
+        t = ev.sim_ns
+        return {int(r): scene_update(self._scene, int(t[r]), shown=inside[r].tolist()) for r in rows}
 
     def _tf_encoder(self) -> TfEncoder:
         if self._tf is None or self._tf.names != self._bodies:
@@ -414,17 +442,23 @@ def _prim_entries(prims: Sequence[D.Prim]) -> dict[str, list[dict[str, Any]]]:
     return out
 
 
-def scene_update(ev: SceneBuilt, t_ns: int) -> dict[str, Any]:
+def scene_update(ev: SceneBuilt, t_ns: int, shown: Sequence[bool] | None = None) -> dict[str, Any]:
     """One Foxglove entity per body, drawn in the body's frame (``/tf`` moves it) from the model's
     geoms when the scene lists them (else rebuilt from the body: containers open and translucent),
     one entity in the world frame for static geoms, and a text primitive with the body's label above
-    it (the particles of one label are labelled once), see :mod:`executor.record.drawing`."""
+    it (the particles of one label are labelled once), see :mod:`executor.record.drawing`.
+
+    With ``shown`` (one flag per body): every entity drawn before is deleted first and only the
+    bodies flagged are drawn, so the message replaces the scene."""
     ts = foxglove_time(t_ns)
     entities = []
     prims: dict[str, list[D.Prim]] = {}
     for p in D.scene_prims(ev.bodies, ev.geoms):
         prims.setdefault(p.body, []).append(p)
-    for b, with_label in zip(ev.bodies, D.labelled(ev.bodies), strict=True):
+    flags = [True] * len(ev.bodies) if shown is None else list(shown)
+    for b, with_label, on in zip(ev.bodies, D.labelled(ev.bodies), flags, strict=True):
+        if not on:
+            continue
         label = D.body_label(b)
         metadata = [{"key": "label", "value": label}, {"key": "kind", "value": b.kind}]
         texts = [_label_text(b, label)] if with_label else []
@@ -433,7 +467,8 @@ def scene_update(ev: SceneBuilt, t_ns: int) -> dict[str, Any]:
     if static:
         metadata = [{"key": "kind", "value": "static"}]
         entities.append(_entity(ts, WORLD_FRAME, "static", metadata, _prim_entries(static), []))
-    return {"deletions": [], "entities": entities}
+    deletions = [] if shown is None else [{"timestamp": ts, "type": DELETE_ALL, "id": ""}]
+    return {"deletions": deletions, "entities": entities}
 
 
 def _label_text(b: BodyInfo, label: str) -> dict[str, Any]:
