@@ -240,6 +240,25 @@ def test_the_viewer_starts_at_t0_on_sim_time_looking_at_the_table(recorded) -> N
     assert eye["position"][2] > eye["look_target"][2] + 0.5  # above the table, looking down at it
 
 
+@pytest.mark.parametrize("half", [(0.9, 0.9), (1.3, 1.1), (1.3, 1.3), (2.0, 0.6), (0.3, 0.2)])
+def test_the_scene_view_holds_the_whole_table_and_is_filled_by_it(half: tuple[float, float]) -> None:
+    """The golden table (0.9 m half sizes), the course's (1.3 x 1.1, 1.3 x 1.3) and others: seen
+    through Rerun's 55-degree eye in the default layout's portrait Scene view, every corner of the
+    table is inside the view, and the widest ones are near its edge (the table is not small)."""
+    from executor.record.rerun_sink import SCENE_ASPECT, eye_ndc, table_eye
+
+    centre = (0.8, 0.6, -0.02)
+    eye = table_eye(centre, half)
+    corners = [
+        (centre[0] + sx * half[0], centre[1] + sy * half[1], centre[2]) for sx in (-1, 1) for sy in (-1, 1)
+    ]
+    for aspect in (SCENE_ASPECT, 0.65):  # 0.65: the browser test's page
+        ndc = eye_ndc(eye, corners, aspect)
+        assert all(abs(x) < 0.96 and abs(y) < 0.96 for x, y in ndc), (aspect, ndc)
+    assert max(abs(x) for x, _ in eye_ndc(eye, corners)) > 0.9
+    assert eye[1][:2] == centre[:2] and eye[0][2] > eye[1][2]  # looking down at the middle of the table
+
+
 def test_blueprint_is_stored_with_every_view(recorded) -> None:
     path, _ = recorded
     views = blueprint_views(path)

@@ -62,6 +62,25 @@ def coloured(px: np.ndarray) -> float:
     return float(((px.max(axis=2) - px.min(axis=2)) > 60).mean())
 
 
+def table_in_scene_view(img) -> tuple[int, int, int]:
+    """The first and last column of table pixels in the Scene view and the view's width (to the
+    grey line that ends it): a table cut by the view's edge reaches column 0 or the last one."""
+    px = np.asarray(img.convert("RGB")).astype(int)
+    h, w = px.shape[:2]
+    rows = px[int(SCENE[2] * h) : int(SCENE[3] * h), : int(0.35 * w)]
+    line = np.flatnonzero((np.abs(rows[0] - 223) <= 8).all(axis=1) & (np.arange(rows.shape[1]) > 0.2 * w))
+    width = int(line[0])
+    table = (np.abs(rows[:, :width] - np.array(TABLE_RGB)).max(axis=2) <= 16).any(axis=0)
+    cols = np.flatnonzero(table)
+    return int(cols[0]), int(cols[-1]), width
+
+
+def assert_frames_the_table(img) -> None:
+    first, last, width = table_in_scene_view(img)
+    assert first >= 3 and last <= width - 4, (first, last, width)  # neither edge cuts the table
+    assert last - first >= 0.8 * width, (first, last, width)  # and it fills the view's width
+
+
 def end_s(rrd: Path) -> float:
     return read_rrd(rrd).event_times[-1] / 1e9
 
@@ -114,3 +133,4 @@ def test_a_67_fu_course_run_unfolds_in_the_web_viewer(course_run: Path) -> None:
     bars = [coloured(region(p.image, CHART)) for p in (start, middle, end)]
     assert bars[0] < 0.01 < min(bars[1:]), bars
     assert share(region(start.image, SCENE), TABLE_RGB, tol=16) > 0.02
+    assert_frames_the_table(start.image)  # checked here: the golden recording's camera predates it

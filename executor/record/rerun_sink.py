@@ -31,8 +31,10 @@ task tree, log lines, camera frames and the run header/summary are logged as the
 from __future__ import annotations
 
 import errno
+import math
 import re
 import uuid
+from collections.abc import Sequence
 from datetime import timedelta
 from pathlib import Path
 from typing import Any
@@ -73,9 +75,14 @@ TIMELINE_SIM = "sim_time"
 LEVELS = {"debug": "DEBUG", "info": "INFO", "warning": "WARN", "error": "ERROR", "fatal": "CRITICAL"}
 LABEL_POINT_RADIUS = 0.002  # m: the (nearly invisible) point that carries a body's label
 _BUILTIN: dict[str, Any] = {"TextLog": rr.TextLog, "StateChange": rr.StateChange}
-EYE_DISTANCE_PER_M = 2.5  # camera distance per metre of the table's larger half size
-EYE_DISTANCE_MIN = 0.3  # m
+EYE_DISTANCE_MIN = 0.3  # m: the camera's least distance from the middle of the table
 EYE_LOOK_Z = 0.05  # m above the table top: the middle of what stands on it
+EYE_DIRECTION = (0.0, -0.6, 0.8)  # from the look target to the camera: in front (-y) and above
+EYE_FOV_Y = math.radians(55.0)  # the Rerun 0.47 3D view's vertical field of view (Eye::DEFAULT_FOV_Y)
+# width / height of the Scene view in the default blueprint (the first of columns 4:4:6, above the
+# time panel): 0.65 on the browser test's 1600 x 913 page, about 0.57 at 1600 x 1000
+SCENE_ASPECT = 0.6
+EYE_FIT = 0.95  # the table's corners within this share of the view's half width and half height
 NOT_MADE = "not made yet"  # a lane's state before the FU that makes its object
 SHAPE = "shape"  # scene/<body>/shape: the body's drawn geoms and label (cleared while it is parked)
 STATIC = "static"  # scene/static/<geom>: geoms of bodies whose pose is not sampled
@@ -95,11 +102,52 @@ Eye = tuple[tuple[float, float, float], tuple[float, float, float]]  # camera po
 
 
 def table_eye(centre: tuple[float, float, float], half: tuple[float, float]) -> Eye:
-    """A camera in front of the table (-y) and above it, far enough that the whole table and what
-    stands on it fit the Scene view."""
-    d = EYE_DISTANCE_PER_M * max(half[0], half[1]) + EYE_DISTANCE_MIN
+    """A camera in front of the table (-y) and above it, as near as it can be with the whole table
+    and what stands on it in the Scene view: the corners of the table fall inside :data:`EYE_FIT`
+    of the view (:func:`eye_ndc`: Rerun's field of view at the default layout's
+    :data:`SCENE_ASPECT`, a portrait view in which the near corners are the widest), and no nearer
+    than :data:`EYE_DISTANCE_MIN`."""
     look = (centre[0], centre[1], EYE_LOOK_Z)
-    return (look[0], look[1] - 0.6 * d, look[2] + 0.8 * d), look
+    corners = [
+        (centre[0] + sx * half[0], centre[1] + sy * half[1], centre[2]) for sx in (-1, 1) for sy in (-1, 1)
+    ]
+    dx, dy, dz = EYE_DIRECTION
+
+    def at(d: float) -> tuple[float, float, float]:
+        return (look[0] + d * dx, look[1] + d * dy, look[2] + d * dz)
+
+    def fits(d: float) -> bool:
+        ndc = eye_ndc((at(d), look), corners)
+        return all(abs(x) <= EYE_FIT and abs(y) <= EYE_FIT for x, y in ndc)
+
+    near, far = EYE_DISTANCE_MIN, EYE_DISTANCE_MIN
+    while not fits(far) and far < 1e3:
+        near, far = far, 2 * far
+    for _ in range(40):  # the nearest distance that fits, to a few micrometres
+        mid = (near + far) / 2
+        near, far = (near, mid) if fits(mid) else (mid, far)
+    return at(far), look
+
+
+def eye_ndc(
+    eye: Eye, points: Sequence[tuple[float, float, float]], aspect: float | None = None
+) -> list[tuple[float, float]]:
+    """Where ``points`` fall in the Scene view seen from ``eye`` (z up): (x, y), -1 to 1 at the
+    view's edges, for Rerun's perspective (:data:`EYE_FOV_Y`) at ``aspect`` (width / height,
+    :data:`SCENE_ASPECT` unless given)."""
+    aspect = SCENE_ASPECT if aspect is None else aspect
+    pos, look = np.asarray(eye[0], dtype=float), np.asarray(eye[1], dtype=float)
+    fwd = (look - pos) / np.linalg.norm(look - pos)
+    right = np.cross(fwd, (0.0, 0.0, 1.0))
+    right /= np.linalg.norm(right)
+    up = np.cross(right, fwd)
+    t = math.tan(EYE_FOV_Y / 2)
+    out = []
+    for p in points:
+        v = np.asarray(p, dtype=float) - pos
+        depth = float(v @ fwd)
+        out.append((float(v @ right) / depth / (t * aspect), float(v @ up) / depth / t))
+    return out
 
 
 def _log_view() -> rrb.TextLogView:
