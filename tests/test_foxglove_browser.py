@@ -1,4 +1,4 @@
-"""The golden recording and a course run (54 FUs) in Foxglove Studio 1.48, as a person opens them:
+"""The golden recording and a course run (40+ FUs) in Foxglove Studio 1.48, as a person opens them:
 the web bundle of npm ``@foxglove/studio-base`` (``tests/foxglove/``, installed by
 ``scripts/install_viewers.sh``) in headless Debian Chromium, the ``.mcap`` as a remote file over a
 local HTTP server (127.0.0.1), the run's own ``foxglove-layout.json``. No Problems, every channel in
@@ -35,7 +35,9 @@ GOLDEN = REPO / "recordings" / "golden"
 ARTIFACTS = REPO / "build" / "artifacts"
 BACKGROUND = np.array([18, 18, 23])  # the 3D panel's dark background
 TABLE = np.array([148, 115, 85])  # the table (0.55, 0.42, 0.30) as the 3D panel lights it
-FOON = Path(sys.executable).parent / "foon"
+# the recorder of this tree: `-m foon_cli` from the repository root (the venv's `foon` script runs
+# the checkout the venv was installed from, another one when the tree is a git worktree)
+FOON = [sys.executable, "-m", "foon_cli"]
 
 
 def _need(ok: bool, reason: str) -> None:
@@ -111,13 +113,13 @@ def viewer() -> None:
 
 @pytest.fixture(scope="module")
 def course_run(course_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """carrot salad, h2, physics only: 54 FUs, the last one failing."""
+    """carrot salad, h2, physics only: 40+ FUs (79, all succeeding, at 3a76a6e)."""
     out = tmp_path_factory.mktemp("foxglove") / "carrot-salad"
     c = course_dir
     files = ["--kitchen", c / "kitchen.json", "--motions", c / "motion.txt", "--utensils", c / "utensils.txt"]
     args = [*files, "--goals", c / "goal_nodes.json", "--goal", "carrot salad", "--method", "h2"]
-    cmd = [FOON, "run", c / "FOON.txt", *args, "--success", "always", "--seed", "1", "--out", out]
-    done = subprocess.run([str(x) for x in cmd], capture_output=True, text=True, timeout=900)
+    cmd = [*FOON, "run", c / "FOON.txt", *args, "--success", "always", "--seed", "1", "--out", out]
+    done = subprocess.run([str(x) for x in cmd], capture_output=True, text=True, timeout=900, cwd=REPO)
     # exit 1: the run failed (its last FU), and was recorded
     assert done.returncode in (0, 1) and (out / "run.mcap").is_file(), done.stderr[-2000:]
     return out
