@@ -29,8 +29,10 @@ steps), walking the steps in order:
 * A **holder** ``in [X]`` is resolved to an instance of ``X``: for an input, the holder it was last
   put in, else one of the step's own instances of ``X`` that contains it, one present that contains it,
   a kitchen ``X`` that contains it, the step's own ``X``, one present, a kitchen ``X``, a new bare ``X``;
-  for an output, the step's output ``X`` that contains it, its output ``X``, its input ``X``, the holder
-  it was in, then as for an input.
+  for an output, the step's output ``X`` that contains it, its output ``X``, its input ``X``, the step's
+  output whose head word is ``X`` that contains it (``meat mix (in [pan])`` made in the ``cooking pan``
+  that now contains it), the holder it was in, then as for an input. What an object lies on,
+  ``on [X]``, names the step's instance of ``X`` when the step takes or makes one.
 * A **single** label (a simulator passes its appliances and fixtures: a kitchen has one stove) has one
   instance, whatever its states: every input, output and holder of that label is it; it starts as the
   kitchen object the plan first takes it as (the stove that is on), before any step changes it.
@@ -54,6 +56,7 @@ from foon.tasktree import given_back
 
 KITCHEN = -1  # Instance.origin of a kitchen item
 COVERED = "covered"  # the state of a vessel a lid is put on
+ON = "on"  # what an object lies on: ``on [plate]``
 
 
 @dataclass(frozen=True)
@@ -325,6 +328,11 @@ class Binder:
             h = next((i for i, q in out_local if q.label == p.container and p.label in q.ingredients), None)
             if h is None:
                 h = next((i for i, q in out_local + local if q.label == p.container), None)
+            if h is None:  # ``in [pan]`` made in the step's ``cooking pan`` that contains it
+                h = next(
+                    (i for i, q in out_local if _head(q.label) == p.container and p.label in q.ingredients),
+                    None,
+                )
             if h is None:
                 prev = self._at.get(made[p])
                 h = prev if prev is not None and self._insts[prev].label == p.container else None
@@ -510,17 +518,36 @@ def _fit(o: FoonObject, p: FoonObject, ins: Sequence[FoonObject]) -> tuple[int, 
 
 
 def _renamed(o: FoonObject, name: str, holder: str | None, names: Mapping[str, str]) -> FoonObject:
-    """``o`` as instance ``name``: its ``in [X]`` as ``holder``, its ingredients as ``names`` say."""
-    if name == o.label and holder in (None, o.container) and not any(g in names for g in o.ingredients):
+    """``o`` as instance ``name``: its ``in [X]`` as ``holder``, its ingredients and what it lies on
+    (``on [X]``, an object of the step) as ``names`` say."""
+    if (
+        name == o.label
+        and holder in (None, o.container)
+        and not any(g in names for g in o.ingredients)
+        and not any(_on(s) and s.args[0] in names for s in o.states)
+    ):
         return o
     states = []
     for s in o.states:
         if s.name == IN and s.bracket == "[" and holder is not None and s.args and s.args[0] == o.container:
             s = State(IN, "[", (holder,), s.id)
+        elif _on(s) and s.args[0] in names:
+            # bread ``on [cooking pan]`` lies on the step's pan, not on the first pan of the kitchen
+            # (official 0077: every slice went on the first pan, taken off the stove, and was stacked)
+            s = State(ON, "[", (names[s.args[0]], *s.args[1:]), s.id)
         elif s.name == CONTAINS and s.bracket == "{":
             s = State(CONTAINS, "{", tuple(names.get(a, a) for a in s.args), s.id)
         states.append(s)
     return FoonObject(name, tuple(states), o.moving, o.id, o.marker, o.goal_mark)
+
+
+def _head(label: str) -> str:
+    """The head (last) word of a label: ``pan`` of ``cooking pan``."""
+    return label.rsplit(" ", 1)[-1]
+
+
+def _on(s: State) -> bool:
+    return s.name == ON and s.bracket == "[" and bool(s.args)
 
 
 def bind(

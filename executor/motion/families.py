@@ -26,6 +26,8 @@ Roles come from what the unit changes, not from input order:
   gained in any list state: ``contains {…}``, ``greased {oil}``, ``salted {salt}``); a relocation to a
   holder that has no body (a misspelt ``in [ribs]``, ``in [muff]``, ``on [meat]``) or that the unit does
   not take (``in [pan]`` where its vessel is the ``cooking pan``) goes to the input that gains the label;
+* a liquid or powder put ``on [X]``, a food the unit takes (``olive oil (on [shrimp])``), is poured
+  onto it;
 * the tool is the first utensil input that is not itself moved.
 * a mix-family unit that only moves matter out of a vessel onto a food that gains it, while no vessel
   gains anything (``grind`` black pepper onto the shrimp), is executed as a pour.
@@ -274,6 +276,10 @@ def _relocations(
         if lab not in objs or kind[lab] in (APPLIANCE, FIXTURE):
             continue
         dst_ok = dst if dst in objs and objs[dst].kind in (*_HOLDERS, UTENSIL) and dst != lab else None
+        if dst_ok is None and dst in ins and dst != lab and objs[lab].kind == PARTICLE and dst in objs:
+            # a liquid or powder put ``on [shrimp]``, a food the unit takes: poured onto it (official
+            # 0014 grilled shrimp FU 8 "add": "olive oil has nowhere to go")
+            dst_ok = dst
         # a holder the unit does not take (``in [pan]`` where its vessel is the cooking pan, ``in [muff]``,
         # ``on [meat]``), or none with a body: the input that gains the label is where it goes
         if (dst_ok is None or dst_ok not in ins) and gainer.get(lab, lab) != lab:

@@ -1,0 +1,105 @@
+"""Pour-family mechanisms the unperturbed official sweep failed on (issue 19), each from the data: what
+a step lays ``on [X]`` lies on the step's own ``X``; a liquid put on a food is poured onto it; a body
+held off its centre is set down with its centre over the spot; a vessel poured from is lifted to travel
+height before it is carried back; what lands on a food that is now in pieces has landed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import executor
+import foon
+from executor.motion import families as P
+from executor.scene import build_scene
+from executor.scene.aliases import scene_plan
+from foon.loading import load_foon
+
+ALWAYS = executor.RunConfig(seed=0, success="always", max_retries=0, max_replans=0)
+
+
+def _unit(path: Path, motion: str, subject: str):
+    """The first unit of ``path`` with ``motion`` that takes ``subject``."""
+    units = load_foon([path]).units
+    return next(u for u in units if u.motion.name == motion and any(o.label == subject for o in u.inputs))
+
+
+def test_an_object_laid_on_a_holder_lies_on_the_steps_instance_of_it(official_dir: Path) -> None:
+    """Official 0077 bread toast: its sub-plan (a pan on the stove, a buttered slice on the pan) is
+    repeated; every slice's ``on [cooking pan]`` was the first pan of the kitchen, taken off the stove
+    when the second was put there, and the four slices were stacked on it (FU 19: the milk poured on
+    the top slice knocked the stack over, 0/4 landed)."""
+    p = foon.load_problem(official_dir / "0077-bread_toast.txt")
+    t = foon.retrieve(p, "h1")
+    b = scene_plan(t.units, p.kitchen, p.utensils)
+    laid = 0
+    for sb in b.steps:
+        for o in sb.unit.outputs:
+            on = [s.args[0] for s in o.states if s.name == "on" and s.bracket == "[" and s.args]
+            if o.label.startswith("bread") and on and on[0].startswith("cooking pan"):
+                assert on[0] in sb.inputs, (sb.inputs, o.label, on)
+                laid += 1
+    assert laid >= 2
+    pans = {
+        next(s.args[0] for s in o.states if s.name == "on" and s.args)
+        for sb in b.steps
+        for o in sb.unit.outputs
+        if o.label.startswith("bread") and any(s.name == "on" and s.args for s in o.states)
+    }
+    assert len(pans - {"plate"}) >= 2  # each slice on its own pan
+
+
+def test_a_liquid_put_on_a_food_is_poured_onto_it(official_dir: Path) -> None:
+    """Official 0014 grilled shrimp FU 8 ``add``: olive oil, salt and black pepper end ``on [shrimp]``;
+    a food is no holder, so each "had nowhere to go". A liquid or powder the unit puts on a food it
+    takes is poured onto that food."""
+    u = _unit(official_dir / "0014-grilled_shrimp.txt", "add*", "shrimp")
+    scene = build_scene([u], [o for o in u.inputs], labels=[o.label for o in u.inputs])
+    roles = P.resolve_roles(u, scene)
+    assert roles.family == P.POUR
+    assert {m[0]: m[2] for m in roles.moves} == {
+        "olive oil": "shrimp",
+        "salt": "shrimp",
+        "black pepper": "shrimp",
+    }
+    assert {m[0]: m[1] for m in roles.moves} == {
+        "olive oil": "bottle",
+        "salt": "grinder",
+        "black pepper": "pepper mill",
+    }
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "recipe",
+    [
+        "0077-bread_toast",  # each slice on its own pan
+        "0014-grilled_shrimp",  # oil, salt and pepper onto the shrimp
+        "0069-potato_croquette",  # the meat mix made in the step's cooking pan
+    ],
+)
+def test_official_pour_recipes_succeed(official_dir: Path, recipe: str) -> None:
+    p = foon.load_problem(official_dir / f"{recipe}.txt")
+    r = executor.run(foon.retrieve(p, "h1"), p, config=ALWAYS)
+    assert r.status == "succeeded", r.reason
+
+
+def test_a_made_object_in_a_head_word_holder_is_in_the_steps_vessel(official_dir: Path) -> None:
+    """Official 0069 potato croquette: the mix makes ``meat mix (in [pan])`` in the ``cooking pan``
+    that then ``contains {meat mix}``; no step has a ``pan``, so the meat mix was made in a bare pan
+    of the kitchen, where it toppled as it appeared, and the scrape's grasp missed it by 4.5 cm (FU 61).
+    The step's output whose head word is the holder and that contains it is where it is made."""
+    p = foon.load_problem(official_dir / "0069-potato_croquette.txt")
+    t = foon.retrieve(p, "h1")
+    b = scene_plan(t.units, p.kitchen, p.utensils)
+    made = [
+        (sb, o)
+        for sb in b.steps
+        for o in sb.unit.outputs
+        if o.label.startswith("meat mix") and sb.unit.motion.name == "mix"
+    ]
+    assert made
+    for sb, o in made:
+        assert o.container is not None and o.container.startswith("cooking pan"), o.container
+        assert o.container in sb.outputs
