@@ -7,11 +7,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import mujoco
+import numpy as np
 import pytest
+from units import obj, unit
 
 import executor
 import foon
 from executor.motion import families as P
+from executor.motion.driver import TRAVEL_Z, Driver
+from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
 from executor.scene.aliases import scene_plan
 from foon.loading import load_foon
@@ -70,10 +75,48 @@ def test_a_liquid_put_on_a_food_is_poured_onto_it(official_dir: Path) -> None:
     }
 
 
+def test_a_body_held_off_its_centre_is_set_down_with_its_centre_over_the_spot() -> None:
+    """Official 0086 apple turnover FU 27: the filling lay on its side, so its grasp site was on a side
+    face, 3 cm from its centre; the gripper was put over the dough's middle, the filling's centre over
+    its edge, and it fell off ("landed 4.5 cm outside dough")."""
+    dough = obj("dough", "flattened")
+    filling = obj("filling", container="plate")
+    pour = unit(
+        [dough, filling],
+        "pour",
+        [obj("dough", "flattened", ingredients=("filling",)), obj("filling", "on [dough]")],
+    )
+    scene = build_scene([pour], [dough, filling, obj("plate")], labels=["dough", "filling", "plate"])
+    m, d = scene.model, scene.data
+    f = scene.objects["filling"]
+    q = int(m.jnt_qposadr[int(m.body_jntadr[f.body])])
+    d.qpos[q + 3 : q + 7] = (np.sqrt(0.5), 0.0, -np.sqrt(0.5), 0.0)  # on its side, as it lay
+    mujoco.mj_forward(m, d)
+    for _ in range(200):
+        mujoco.mj_step(m, d)
+    site, centre = d.site_xpos[f.site], d.xpos[f.body]
+    assert float(np.hypot(*(site - centre)[:2])) > 0.02  # the case this is about
+    drv = Driver(scene)
+    check = run_primitive(drv, P.resolve_roles(pour, scene))
+    assert check.ok, check.why
+
+
+@pytest.mark.slow
+def test_a_vessel_poured_from_rises_before_it_is_carried_back(official_dir: Path) -> None:
+    """Official ACT-0068 apple cake FU 26: the bottle poured into the mug was carried back from 30 cm
+    up, through the 20 cm blender jar standing between, which fell over (FU 28: the butter "landed
+    4.5 cm outside blender jar #2"). It rises to travel height first; the recipe succeeds."""
+    p = foon.load_problem(official_dir / "ACT-0068-apple_cake.txt")
+    r = executor.run(foon.retrieve(p, "h1"), p, config=ALWAYS)
+    assert r.status == "succeeded", r.reason
+    assert TRAVEL_Z > 0.4
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "recipe",
     [
+        "0016-easy_garlic_bread-one-pot-chef",  # butter spread on a sliced bread: its pieces
         "0077-bread_toast",  # each slice on its own pan
         "0014-grilled_shrimp",  # oil, salt and pepper onto the shrimp
         "0069-potato_croquette",  # the meat mix made in the step's cooking pan

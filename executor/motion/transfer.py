@@ -109,7 +109,7 @@ def carry_one(
         if v >= SETTLE_SPEED:
             why += f", still moving at {v:.2f} m/s"
         return PrimitiveCheck(ok, why, dist, STAGING_DIST, "distance from the spot (m)")
-    ins = drv.inside(target, p, above=heap + 2 * hz + REST_ABOVE)
+    ins = within(drv, target, p, above=heap + 2 * hz + REST_ABOVE)
     ok = ins and v < SETTLE_SPEED
     if ins:
         on = "on" if target.kind == APPLIANCE or target.spec.flat else "in"
@@ -196,10 +196,14 @@ def carry_pieces(drv: Driver, matter: SceneObject, target: SceneObject, aim: Sce
 
 def drop_point(drv: Driver, vessel: SceneObject, subj: SceneObject) -> tuple[float, float, float]:
     """Where the gripper releases the held ``subj`` over ``vessel``: over a free spot
-    (:func:`executor.motion.room.free_spot`), with the body's bottom just above what it will rest on."""
+    (:func:`executor.motion.room.free_spot`), with the body's bottom just above what it will rest on.
+    The body's centre, not the gripper, goes over the spot: a body lying on its side is held by a
+    site on a side face (official 0086 apple turnover FU 27: the filling, held 3 cm off its centre,
+    was set on the edge of the dough and fell off it, "landed 4.5 cm outside dough #4")."""
     x, y, rest = free_spot(drv, vessel, subj)
+    off = drv.pos[:2] - drv.d.xpos[subj.body][:2]  # the gripper beside the held body's centre
     lift = float(drv.pos[2]) - bottom_z(drv, subj)  # the gripper above the held body's lowest point
-    return (x, y, rest + RELEASE_GAP + lift)
+    return (x + float(off[0]), y + float(off[1]), rest + RELEASE_GAP + lift)
 
 
 def contents_top(drv: Driver, vessel: SceneObject) -> float:
@@ -369,7 +373,7 @@ def _landed(
     on = [
         b
         for b in tracked
-        if drv.inside(target, drv.d.xpos[b], above=max(above, heap + half_height(drv, b) + REST_ABOVE))
+        if within(drv, target, drv.d.xpos[b], above=max(above, heap + half_height(drv, b) + REST_ABOVE))
     ]
     if surface(target):
         wet(drv, on, target)
@@ -382,6 +386,21 @@ def _landed(
     if spilled > 0:
         why += f"; {spilled / len(tracked):.0%} spilled"
     return PrimitiveCheck(share >= POUR_SHARE, why, share, POUR_SHARE, "landed share")
+
+
+def within(drv: Driver, target: SceneObject, p: np.ndarray, above: float) -> bool:
+    """Does point ``p`` lie in ``target`` (:meth:`Driver.inside`), or, for a target that is now its
+    pieces or particles (no body), over their footprint, between their bottom and their top plus
+    ``above``? The butter spread on a sliced bread lay on its pieces but was judged against no body
+    (official 0016 garlic bread FU 12: "garlic butter landed 0.0 cm outside bread")."""
+    if target.body >= 0:
+        return drv.inside(target, p, above=above)
+    parts = list(target.particles)
+    if not parts:
+        return False
+    zs = [(float(drv.d.xpos[b][2]), half_height(drv, b)) for b in parts]
+    low, top = min(z - h for z, h in zs), max(z + h for z, h in zs)
+    return drv.outside_by(target, p) == 0.0 and low <= float(p[2]) <= top + above
 
 
 def surface(target: SceneObject) -> bool:
@@ -493,6 +512,10 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
     drv.dwell(0.3)
     drv.move_to((c[0], y, high), level)
     drv.move_to((c[0], y, high), (1, 0, 0, 0))
+    # up to travel height before it is carried back: on the way from ``high`` (as low as 30 cm) the
+    # vessel hanging from the gripper swept through a 20 cm blender jar and knocked it over (official
+    # ACT-0068 apple cake FU 26; the next step's butter "landed 4.5 cm outside blender jar #2")
+    drv.move_to((c[0], y, TRAVEL_Z))
     drv.put_back(src)
     drv.dwell(0.2)
     return True
