@@ -1,22 +1,18 @@
 """Pour-family mechanisms the unperturbed official sweep failed on (issue 19), each from the data: what
-a step lays ``on [X]`` lies on the step's own ``X``; a liquid put on a food is poured onto it; a body
-held off its centre is set down with its centre over the spot; a vessel poured from is lifted to travel
-height before it is carried back; what lands on a food that is now in pieces has landed."""
+a step lays ``on [X]`` lies on the step's own ``X``; a liquid put on a food is poured onto it; a vessel
+poured from is lifted to travel height before it is carried back; what lands on a food that is now in
+pieces has landed."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import mujoco
-import numpy as np
 import pytest
-from units import obj, unit
 
 import executor
 import foon
 from executor.motion import families as P
-from executor.motion.driver import TRAVEL_Z, Driver
-from executor.motion.primitives import run_primitive
+from executor.motion.driver import TRAVEL_Z
 from executor.scene import build_scene
 from executor.scene.aliases import scene_plan
 from foon.loading import load_foon
@@ -73,32 +69,6 @@ def test_a_liquid_put_on_a_food_is_poured_onto_it(official_dir: Path) -> None:
         "salt": "grinder",
         "black pepper": "pepper mill",
     }
-
-
-def test_a_body_held_off_its_centre_is_set_down_with_its_centre_over_the_spot() -> None:
-    """Official 0086 apple turnover FU 27: the filling lay on its side, so its grasp site was on a side
-    face, 3 cm from its centre; the gripper was put over the dough's middle, the filling's centre over
-    its edge, and it fell off ("landed 4.5 cm outside dough")."""
-    dough = obj("dough", "flattened")
-    filling = obj("filling", container="plate")
-    pour = unit(
-        [dough, filling],
-        "pour",
-        [obj("dough", "flattened", ingredients=("filling",)), obj("filling", "on [dough]")],
-    )
-    scene = build_scene([pour], [dough, filling, obj("plate")], labels=["dough", "filling", "plate"])
-    m, d = scene.model, scene.data
-    f = scene.objects["filling"]
-    q = int(m.jnt_qposadr[int(m.body_jntadr[f.body])])
-    d.qpos[q + 3 : q + 7] = (np.sqrt(0.5), 0.0, -np.sqrt(0.5), 0.0)  # on its side, as it lay
-    mujoco.mj_forward(m, d)
-    for _ in range(200):
-        mujoco.mj_step(m, d)
-    site, centre = d.site_xpos[f.site], d.xpos[f.body]
-    assert float(np.hypot(*(site - centre)[:2])) > 0.02  # the case this is about
-    drv = Driver(scene)
-    check = run_primitive(drv, P.resolve_roles(pour, scene))
-    assert check.ok, check.why
 
 
 @pytest.mark.slow

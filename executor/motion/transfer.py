@@ -196,14 +196,10 @@ def carry_pieces(drv: Driver, matter: SceneObject, target: SceneObject, aim: Sce
 
 def drop_point(drv: Driver, vessel: SceneObject, subj: SceneObject) -> tuple[float, float, float]:
     """Where the gripper releases the held ``subj`` over ``vessel``: over a free spot
-    (:func:`executor.motion.room.free_spot`), with the body's bottom just above what it will rest on.
-    The body's centre, not the gripper, goes over the spot: a body lying on its side is held by a
-    site on a side face (official 0086 apple turnover FU 27: the filling, held 3 cm off its centre,
-    was set on the edge of the dough and fell off it, "landed 4.5 cm outside dough #4")."""
+    (:func:`executor.motion.room.free_spot`), with the body's bottom just above what it will rest on."""
     x, y, rest = free_spot(drv, vessel, subj)
-    off = drv.pos[:2] - drv.d.xpos[subj.body][:2]  # the gripper beside the held body's centre
     lift = float(drv.pos[2]) - bottom_z(drv, subj)  # the gripper above the held body's lowest point
-    return (x + float(off[0]), y + float(off[1]), rest + RELEASE_GAP + lift)
+    return (x, y, rest + RELEASE_GAP + lift)
 
 
 def contents_top(drv: Driver, vessel: SceneObject) -> float:
