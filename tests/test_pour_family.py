@@ -1,18 +1,21 @@
 """Pour-family mechanisms the unperturbed official sweep failed on (issue 19), each from the data: what
 a step lays ``on [X]`` lies on the step's own ``X``; a liquid put on a food is poured onto it; a vessel
 poured from is lifted to travel height before it is carried back; what lands on a food that is now in
-pieces has landed."""
+pieces has landed; a bowl on a mixer is not lifted by the finger that switched the mixer on."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
+from units import obj, unit
 
 import executor
 import foon
 from executor.motion import families as P
-from executor.motion.driver import TRAVEL_Z
+from executor.motion.driver import TRAVEL_Z, Driver
+from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
 from executor.scene.aliases import scene_plan
 from foon.loading import load_foon
@@ -116,3 +119,24 @@ def test_a_made_object_in_a_head_word_holder_is_in_the_steps_vessel(official_dir
     for sb, o in made:
         assert o.container is not None and o.container.startswith("cooking pan"), o.container
         assert o.container in sb.outputs
+
+
+def test_a_bowl_on_a_mixer_stays_when_the_mixer_is_switched_on() -> None:
+    """Official 0058 chocolate cake FU 23: the bowl on the mixer overhangs its front, over the knob; the
+    finger that turned the knob rose under the bowl's rim, lifted it 4 cm and tipped it off the mixer,
+    and the water poured into it next all spilled (FU 24, 0/4); at FU 55, the knob already on, the
+    finger came down beside the lever onto the bowl's rim."""
+    bowl = obj("bowl", ingredients=("milk",), container="mixer")
+    milk = obj("milk", container="bowl")
+    on = unit([obj("mixer", "off"), bowl], "turn on", [obj("mixer", "on"), bowl])
+    scene = build_scene([on], [obj("mixer", "off"), bowl, milk], labels=["mixer", "bowl", "milk"])
+    drv = Driver(scene)
+    drv.dwell(0.3)
+    b = scene.objects["bowl"]
+    start = drv.d.xpos[b.body].copy()
+    for _ in range(2):  # and again at a knob already on (the repeated sub-plan's FU 55)
+        check = run_primitive(drv, P.resolve_roles(on, scene))
+        assert check.ok, check.why
+        drv.dwell(0.5)
+        moved = float(np.linalg.norm(drv.d.xpos[b.body] - start))
+        assert moved < 0.005, f"the bowl moved {100 * moved:.1f} cm"

@@ -79,12 +79,16 @@ def switch(drv: Driver, app: SceneObject, on: bool, aim: SceneObject) -> Primiti
         return (k[0] + rho * math.cos(a), k[1] + rho * math.sin(a), z)
 
     drv.goto_above(np.array(at(a0)), quat=(1, 0, 0, 0))
+    # the finger is the tool only while it pushes the lever: it comes down and rises as the gripper
+    # travels, colliding with nothing. Rising (and, at a knob already on, coming down beside the lever)
+    # it struck the bowl that overhangs a mixer's front over the knob and tipped it off (official 0058
+    # chocolate cake FU 23 and 55; the water poured into the bowl next all spilled)
+    drv.move_to(at(a0), speed=0.3)
     with Finger(drv):
-        drv.move_to(at(a0), speed=0.3)
         n = max(2, int(abs(a1 - a0) / 0.15))
         for i in range(1, n + 1):
             drv.move_to(at(a0 + (a1 - a0) * i / n), speed=0.15)
-        drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
+    drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
     drv.dwell(0.05)
     a = knob_angle(drv, app)
     if on:
