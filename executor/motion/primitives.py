@@ -97,11 +97,19 @@ def _cut(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
 def _mix(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
     vessel = _obj(drv, roles.target)
     assert vessel is not None
-    checks = [_transfer(drv, m, None, carry=False) for m in roles.pre]  # ingredients from elsewhere first
+    aimed, tool = _obj(drv, aim) or vessel, _obj(drv, roles.tool)
+    # a lid on the vessel (or one fallen in onto the food) is in the way of what is added and of the
+    # stirring tool: it is taken off to the table first and put back after (official 0021: the finger
+    # pressed the blender cup's lid down and drove the cup through the table)
+    covers = tooling.covers(drv, vessel, tool)
+    checks = [transfer.carry_one(drv, so, None, None) for so in covers]
+    if all(c.ok for c in checks):  # then the ingredients from elsewhere
+        checks += [_transfer(drv, m, None, carry=False) for m in roles.pre]
     if any(not c.ok for c in checks):
         return _combine(checks)
-    aimed = _obj(drv, aim) or vessel
-    return _combine([*checks, tooling.mix(drv, vessel, _obj(drv, roles.tool), aimed)])
+    stirred = tooling.mix(drv, vessel, tool, aimed)
+    back = [transfer.carry_one(drv, so, vessel, vessel) for so in covers] if stirred.ok else []
+    return _combine([*checks, stirred, *back])
 
 
 def _switch(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:

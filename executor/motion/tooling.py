@@ -25,6 +25,7 @@ from executor.motion.transfer import contents, contents_particles
 from executor.scene.appear import split
 from executor.scene.bodies import PARTICLE_RADIUS
 from executor.scene.builder import FINGER_GROUP
+from executor.scene.kinds import UTENSIL
 from executor.scene.model import SceneObject, set_collision
 
 CUT_STROKES = 3
@@ -207,6 +208,14 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
     return _mix_verdict(who, vessel.label, touched[0], moved, still_in)
 
 
+def covers(drv: Driver, vessel: SceneObject, tool: SceneObject | None) -> list[SceneObject]:
+    """The utensils lying on or in ``vessel`` other than the stirring ``tool``: a lid on its rim, or
+    one fallen in onto the food. They stand between the tool and the contents."""
+    return [
+        so for so in contents(drv, vessel) if so.kind == UTENSIL and (tool is None or so.label != tool.label)
+    ]
+
+
 def _stirring_tip(drv: Driver, tool: SceneObject | None) -> tuple[tuple[int, ...], np.ndarray]:
     """Hold the grasped tool upright; its geoms, and the grip point's offset from its lower tip (the
     finger's tip without a tool)."""
@@ -292,7 +301,7 @@ def stir_pitch(tool_half: np.ndarray) -> float:
     return float(2 * min(tool_half[:2]) + 1.5 * PARTICLE_RADIUS)
 
 
-__all__ = ["cut", "mix", "qmul"]
+__all__ = ["covers", "cut", "mix", "qmul"]
 
 
 def matter_point(drv: Driver, matter: SceneObject, vessel: SceneObject) -> np.ndarray:
