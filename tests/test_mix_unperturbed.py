@@ -64,3 +64,59 @@ def test_what_a_repeated_cover_puts_on_a_vessel_lies_on_the_steps_own_vessel(off
         cup = next(lab for lab in sb.inputs if lab.startswith("blender cup"))
         lid = next(o for o in sb.unit.outputs if o.label.startswith("blender lid"))
         assert P.place(lid) == cup, (sb.inputs, lid)
+
+
+def test_a_food_folded_over_its_filling_is_a_shape_change_and_folding_into_batter_a_mix() -> None:
+    """Official 0070 (gyoza) FU 12 ``fold``: the finger stirred the dumpling wrapper (a flat vessel in
+    the scene) and pushed the filling off it ("100% of the contents were knocked out"); 0028 FU 15
+    stirred the plate under the tortilla ("plate #11 holds nothing to mix"). Folding a food over what
+    it holds changes its shape: symbolic. Chocolate chips folded into the batter (ACT-0009, the
+    batter gains them) stay a mix."""
+    wrapper = obj("dumpling wrapper", ingredients=("gyoza filling",), container="hand")
+    filling = obj("gyoza filling", "on [wrapper]")
+    gyoza = unit(
+        [wrapper, filling],
+        "fold",
+        [
+            obj("dumpling", "wrapped", ingredients=("gyoza filling",), container="hand"),
+            obj("gyoza filling", container="dumpling"),
+        ],
+    )
+    plate, tortilla = (
+        obj("plate", ingredients=("tortilla",)),
+        obj("tortilla", "on [plate]", ingredients=("cheese",)),
+    )
+    quesadilla = unit([plate, tortilla], "fold", [obj("tortilla", "folded {cheese}", "on [plate]")])
+    bowl = obj("bowl", ingredients=("muffin batter", "chocolate chip"))
+    batter = obj("muffin batter", ingredients=("flour",), container="bowl")
+    chips = obj("chocolate chip", container="bowl")
+    muffin = unit(
+        [obj("spatula"), bowl, batter, chips],
+        "fold",
+        [bowl, obj("muffin batter", ingredients=("flour", "chocolate chip"), container="bowl")],
+    )
+    for u in (gyoza, quesadilla):
+        scene = build_scene([u], list(u.inputs))
+        roles = P.resolve_roles(u, scene)
+        assert roles.symbolic and "folded over" in roles.note, roles
+    scene = build_scene([muffin], list(muffin.inputs))
+    assert P.resolve_roles(muffin, scene).family == P.MIX
+
+
+def test_a_tool_dips_into_a_solid_that_lies_on_the_table() -> None:
+    """Official 0083 (pastel) FU 9 ``scoop`` butter (a stick) onto a spoon, 0074 (tuna patties) FU 28
+    ``insert`` the garlic into the garlic press: neither lies in a vessel, and the dip failed ("no
+    vessel holds butter for the spoon to dip into"). The tool dips into the matter where it lies."""
+    butter, spoon = obj("butter", "stick"), obj("spoon", "clean", "empty")
+    scoop = unit(
+        [butter, spoon],
+        "scoop",
+        [obj("butter", "stick", "on [spoon]"), obj("spoon", ingredients=("butter",))],
+    )
+    scene = build_scene([scoop], [butter, spoon])
+    drv = Driver(scene)
+    b = scene.objects["butter"]
+    start = drv.d.xpos[b.body].copy()
+    check = run_primitive(drv, P.resolve_roles(scoop, scene))
+    assert check.ok, check.why
+    assert abs(float(drv.d.xpos[b.body][2] - start[2])) < 0.005, "the spoon pressed the butter into the table"

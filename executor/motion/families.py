@@ -31,6 +31,8 @@ Roles come from what the unit changes, not from input order:
 * the tool is the first utensil input that is not itself moved.
 * a mix-family unit that only moves matter out of a vessel onto a food that gains it, while no vessel
   gains anything (``grind`` black pepper onto the shrimp), is executed as a pour.
+* a ``fold`` of a food over the filling it holds (a tortilla, a dumpling wrapper), into which nothing
+  is mixed, changes its shape: symbolic.
 
 A motion absent from :data:`MOTIONS` is matched by the first word of its name (``"chop finely"`` →
 ``chop``), else it is ``symbolic``.
@@ -353,6 +355,9 @@ def _mix_vessel(c: _Ctx) -> str | None:
 def _mix_roles(c: _Ctx, fam: str) -> Roles:
     if _onto_food(c):
         return _transfer_roles(c, POUR)
+    food = _folded_over(c)
+    if food is not None:
+        return c.sym(f"{c.name!r}: {food} is folded over what it holds, a shape change ({SYMBOLIC_WHY})")
     vessel = _mix_vessel(c)
     if vessel is None:
         return c.sym(f"{c.name!r}: no vessel with contents to mix")
@@ -377,6 +382,22 @@ def _onto_food(c: _Ctx) -> bool:
         and src not in _places(c, dst)  # chips tossed in the flour's bowl, salmon put in the oil's: a mix
         for lab, src, dst in c.moves
     )
+
+
+def _folded_over(c: _Ctx) -> str | None:
+    """The food a ``fold`` folds over the filling it holds (a tortilla over its cheese and chicken, a
+    dumpling wrapper over its filling: a flat vessel in the scene), when nothing is mixed into
+    anything: a change of shape, not a stir (a finger stirring official 0070's wrapper pushed the
+    filling off it; 0028's plate under the tortilla held nothing to stir). Chocolate chips folded into
+    the batter (the batter gains them) stay a mix."""
+    if not c.name.startswith("fold") or c.gains:
+        return None
+    holding = [lab for lab in c.labels if c.kind[lab] not in (APPLIANCE, FIXTURE, UTENSIL, PARTICLE)]
+    holding = [lab for lab in holding if held_labels(c.ins[lab])]
+    foods = [lab for lab in holding if c.kind[lab] != CONTAINER]
+    # a sheet of food the scene holds things on, as a flat vessel (a dumpling wrapper)
+    sheets = [lab for lab in holding if c.kind[lab] == CONTAINER and c.objs[lab].spec.flat]
+    return next(iter(foods + sheets), None)
 
 
 def _places(c: _Ctx, label: str) -> set[str | None]:

@@ -21,7 +21,7 @@ from executor.motion.checks import (
     fail,
 )
 from executor.motion.driver import TRAVEL_Z, Driver, qmul, quat_about
-from executor.motion.transfer import contents, contents_particles
+from executor.motion.transfer import contents, contents_particles, half_height
 from executor.scene.appear import split
 from executor.scene.bodies import PARTICLE_RADIUS
 from executor.scene.builder import FINGER_GROUP
@@ -35,6 +35,7 @@ MIX_STEPS = 8  # points of the path per turn
 MIX_RIM_SLACK = 0.02
 MIX_REACH = 0.85  # share of the inner half width the stirring path reaches out to
 MIX_WALL_GAP = 0.002  # m: the stirring tool's side stays at least this far from the walls
+DIP_INTO = 0.004  # m: a tool dipped into matter lying on no vessel goes this far below its top
 
 
 class Finger:
@@ -304,14 +305,14 @@ def stir_pitch(tool_half: np.ndarray) -> float:
 __all__ = ["covers", "cut", "mix", "qmul"]
 
 
-def matter_point(drv: Driver, matter: SceneObject, vessel: SceneObject) -> np.ndarray:
+def matter_point(drv: Driver, matter: SceneObject, vessel: SceneObject | None) -> np.ndarray:
     """Where a tool dipped for ``matter`` goes down: a solid's centre; for particles or pieces, the one
-    in ``vessel`` nearest to their middle (four particles scattered over a bowl's floor leave their
-    centroid bare: a spoon going down there touches none)."""
+    in ``vessel`` (any, without one) nearest to their middle (four particles scattered over a bowl's
+    floor leave their centroid bare: a spoon going down there touches none)."""
     if matter.body >= 0:
         return drv.centre(matter)
     xs = drv.d.xpos[list(matter.particles)]
-    inside = [p for p in xs if drv.inside(vessel, p, above=PARTICLE_IN_TARGET)]
+    inside = [p for p in xs if vessel is not None and drv.inside(vessel, p, above=PARTICLE_IN_TARGET)]
     pts = np.array(inside) if inside else xs
     mid = pts.mean(axis=0)
     return pts[int(np.argmin(np.linalg.norm(pts[:, :2] - mid[:2], axis=1)))].copy()
@@ -324,7 +325,7 @@ def dip(drv: Driver, tool: SceneObject, matter: SceneObject, source: SceneObject
 
     bodies = list(matter.particles) if matter.body < 0 else [matter.body]
     vessel = holder_of(drv, bodies, exclude=None) or source
-    if vessel is None or vessel.body < 0:
+    if vessel is not None and vessel.body < 0:
         return fail(f"no vessel holds {matter.label} for the {tool.label} to dip into", "contacts")
     if not drv.pick(tool):
         drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
@@ -349,16 +350,25 @@ def dip(drv: Driver, tool: SceneObject, matter: SceneObject, source: SceneObject
             touched[0] += 1
 
     c = drv.aim(matter_point(drv, matter, vessel))
-    floor = float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor)
     drv.goto_above(c + offset)
-    drv.move_to((c[0] + offset[0], c[1] + offset[1], floor + 0.006 + offset[2]), speed=0.2, monitor=watch)
+    low = _dip_low(drv, matter, vessel, c)
+    drv.move_to((c[0] + offset[0], c[1] + offset[1], low + offset[2]), speed=0.2, monitor=watch)
     drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z), monitor=watch)
     drv.move_to(drv.pos, (1, 0, 0, 0))
     drv.put_back(tool)
     ok = touched[0] > 0
-    why = (
-        f"{tool.label} dipped into {matter.label}"
-        if ok
-        else f"{tool.label} missed {matter.label} in {vessel.label}"
-    )
+    where = f" in {vessel.label}" if vessel is not None else ""
+    why = f"{tool.label} dipped into {matter.label}" if ok else f"{tool.label} missed {matter.label}{where}"
     return PrimitiveCheck(ok, why, float(touched[0]), 1.0, "contacts")
+
+
+def _dip_low(drv: Driver, matter: SceneObject, vessel: SceneObject | None, at: np.ndarray) -> float:
+    """How low a dipped tool's tip goes: just above ``vessel``'s floor; without a vessel (a stick of
+    butter, a garlic clove lying on the table or a board: official 0083 FU 9, 0074 FU 28) into the top
+    of the matter by :data:`DIP_INTO`, not down through it onto what it lies on."""
+    if vessel is not None:
+        return float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor) + 0.006
+    if matter.body >= 0:
+        return drv.top_z(matter) - DIP_INTO
+    b = min(matter.particles, key=lambda k: float(np.linalg.norm(drv.d.xpos[k] - at)))
+    return float(drv.d.xpos[b][2]) + half_height(drv, b) - DIP_INTO
