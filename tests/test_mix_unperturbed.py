@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import mujoco
 from units import obj, unit
 
 import foon
@@ -120,3 +121,24 @@ def test_a_tool_dips_into_a_solid_that_lies_on_the_table() -> None:
     check = run_primitive(drv, P.resolve_roles(scoop, scene))
     assert check.ok, check.why
     assert abs(float(drv.d.xpos[b.body][2] - start[2])) < 0.005, "the spoon pressed the butter into the table"
+
+
+def test_the_stirring_finger_goes_down_beside_a_solid_not_onto_it() -> None:
+    """Official 0053 (beef enchiladas) FU 2 ``cook and stir``: the stirring path starts in the middle of
+    the pan, where the ground beef lay; the finger came down on it, pressed it into the pan's floor
+    and shot it out ("100% of the contents were knocked out of cooking pan"). The finger goes down
+    at the first point of its path clear of the solid."""
+    stove = obj("stove", "on", "with [pan]")
+    pan = obj("cooking pan", ingredients=("ground beef",), container="stove")
+    beef = obj("ground beef", "uncooked", container="cooking pan")
+    stir = unit([stove, pan, beef], "cook and stir", [obj("ground beef", "cooked", container="cooking pan")])
+    scene = build_scene([stir], [stove, pan, beef])
+    m, d = scene.model, scene.data
+    vessel, b = scene.objects["cooking pan"], scene.objects["ground beef"]
+    j = int(m.body_jntadr[b.body])  # where the run's beef lay: in the middle of the pan
+    c = d.xpos[vessel.body]
+    floor = c[2] - vessel.spec.size[2] + 2 * vessel.spec.floor
+    d.qpos[m.jnt_qposadr[j] : m.jnt_qposadr[j] + 3] = (c[0], c[1], floor + b.spec.size[2] + 0.001)
+    mujoco.mj_forward(m, d)
+    check = run_primitive(Driver(scene), P.resolve_roles(stir, scene))
+    assert check.ok, check.why

@@ -200,7 +200,8 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
         if drv.touching(tool_mask, content_mask):
             touched[0] += 1
 
-    _stir(drv, aim, tool, tool_geoms, offset, watch)
+    boxes = _solid_boxes(drv, solids, particles)
+    _stir(drv, aim, tool, tool_geoms, offset, watch, boxes)
     moved = float(np.linalg.norm(drv.d.xpos[bodies] - start_pos, axis=1).mean())
     still_in = sum(
         1 for b, up in zip(bodies, margins, strict=True) if drv.inside(vessel, drv.d.xpos[b], above=up)
@@ -241,13 +242,19 @@ def _stir(
     tool_geoms: tuple[int, ...],
     offset: np.ndarray,
     watch: Callable[[], None],
+    boxes: list[tuple[np.ndarray, np.ndarray]],
 ) -> None:
-    """Run the stirring path through ``aim`` with the tip skimming its floor, then put the tool back."""
+    """Run the stirring path through ``aim`` with the tip skimming its floor, then put the tool back.
+    The tool goes down where no solid of ``boxes`` (footprint centre, half extents) lies: the path
+    starts at its first point clear of them and comes round to it at the end."""
     c = drv.aim(drv.site_pos(aim))
     floor = float(drv.d.xpos[aim.body][2] - aim.spec.size[2] + 2 * aim.spec.floor)
     rim = float(drv.d.xpos[aim.body][2] + aim.spec.size[2])
     depth = min(floor + 0.005, rim + MIX_RIM_SLACK - 0.008)  # the tip skims the floor: it pushes the contents
-    path = _stir_path(aim.inner, _footprint_half(drv, tool_geoms))
+    half = _footprint_half(drv, tool_geoms)
+    path = _stir_path(aim.inner, half)
+    k = _clear_start(path, c[:2], half, boxes)  # where the tip goes down
+    path = path[k:] + path[1 : k + 1] if k > 0 else path
     with Finger(drv) if tool is None else _nothing():
         drv.goto_above(c)
         start = np.array([c[0] + path[0][0], c[1] + path[0][1], depth]) + offset
@@ -259,6 +266,37 @@ def _stir(
     if tool is not None:
         drv.move_to(drv.pos, (1, 0, 0, 0))
         drv.put_back(tool)
+
+
+def _solid_boxes(
+    drv: Driver, solids: list[SceneObject], particles: list[int]
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Footprints (centre, half extents) of the contents a tool must not come down on: solids and
+    pieces. A sphere (a particle) pressed by the tool's tip rolls aside; a flat-topped body is pressed
+    into the floor (official 0053 FU 2: the finger came down on the ground beef in the middle of the
+    pan and shot it out)."""
+    m = drv.m
+    out = [(drv.d.xpos[so.body][:2].copy(), _footprint_half(drv, so.geoms)) for so in solids]
+    for b in particles:
+        g = int(m.body_geomadr[b])
+        if m.geom_type[g] != mujoco.mjtGeom.mjGEOM_SPHERE:
+            out.append((drv.d.xpos[b][:2].copy(), _footprint_half(drv, (g,))))
+    return out
+
+
+def _clear_start(
+    path: list[tuple[float, float]],
+    centre: np.ndarray,
+    tool_half: np.ndarray,
+    boxes: list[tuple[np.ndarray, np.ndarray]],
+) -> int:
+    """The first point of ``path`` (offsets from ``centre``) where the tool's footprint, with
+    :data:`MIX_WALL_GAP` to spare, overlaps none of ``boxes``; 0 when every point does."""
+    for k, (dx, dy) in enumerate(path):
+        p = centre + np.array([dx, dy])
+        if all(np.any(np.abs(p - bc) > bh + tool_half + MIX_WALL_GAP) for bc, bh in boxes):
+            return k
+    return 0
 
 
 def _mix_verdict(who: str, label: str, touched: int, moved: float, still_in: float) -> PrimitiveCheck:
