@@ -16,12 +16,14 @@ import numpy as np
 
 from executor.motion.checks import GRASP_TOL
 from executor.motion.perturb import Noise
+from executor.scene.kinds import APPLIANCE
 from executor.scene.model import Scene, SceneObject
 
 SPEED = 0.6  # m/s average speed of a travel segment
 ANG_SPEED = 2.5  # rad/s
 MIN_T = 0.12  # s, shortest segment
 TRAVEL_Z = 0.42  # gripper height while travelling
+REAIM = 0.001  # m: a grasp site that moved more than this while the gripper travelled is aimed at anew
 
 NEVER = 1 << 62  # a step no run reaches
 
@@ -190,7 +192,7 @@ class Driver:
         """Highest point of ``so`` now (geom sizes included: a cut piece is flatter)."""
         m, d = self.m, self.d
         if so.body < 0:
-            return float(d.xpos[list(so.particles)][:, 2].max()) + float(m.geom_size[so.particle_geoms[0], 0])
+            return float(self.matter_box(so)[1][2])
         return max(
             float(d.geom_xpos[g][2] + abs(d.geom_xmat[g].reshape(3, 3)[2]) @ m.geom_size[g]) for g in so.geoms
         )
@@ -199,25 +201,54 @@ class Driver:
         r = self.d.xmat[so.body].reshape(3, 3)
         return r.T @ (np.asarray(p) - self.d.xpos[so.body])
 
-    def inside(self, so: SceneObject, p: np.ndarray, above: float = 0.0) -> bool:
-        """Is point ``p`` within ``so``'s inner footprint, between its bottom and its top plus ``above``?"""
-        lx, ly, lz = self.local(so, p)
+    def _footprint(self, so: SceneObject, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``p`` in ``so``'s frame and ``so``'s half widths (inner x, y and height), both ordered with
+        the axis that points up last. A vessel keeps its own frame (upside down it holds nothing); a
+        food may lie on any face (a cube of dough turned over when put on its board: what is set on it
+        lies on its top, which is its local -z)."""
+        local = self.local(so, p)
         ix, iy = so.inner
-        hz = so.spec.size[2]
+        half = np.array([ix, iy, so.spec.size[2]])
+        if so.vessel or so.kind == APPLIANCE or so.body < 0:
+            return local, half
+        r = self.d.xmat[so.body].reshape(3, 3)
+        up = int(np.argmax(np.abs(r[2])))
+        axes = [a for a in range(3) if a != up] + [up]
+        sizes = np.asarray(so.spec.size)
+        local = local[axes] * np.array([1.0, 1.0, math.copysign(1.0, float(r[2, up]))])
+        return local, sizes[axes]
+
+    def matter_box(self, so: SceneObject) -> tuple[np.ndarray, np.ndarray]:
+        """The world box (lowest and highest corner) round a material's particles or pieces as they lie
+        now, each geom with its extent (a particle's radius, a piece's rotated half sizes)."""
+        m, d = self.m, self.d
+        geoms = list(so.particle_geoms)
+        sizes = m.geom_size[geoms]
+        half = np.einsum("gij,gj->gi", np.abs(d.geom_xmat[geoms].reshape(-1, 3, 3)), sizes)
+        sphere = m.geom_type[geoms] == mujoco.mjtGeom.mjGEOM_SPHERE
+        half[sphere] = sizes[sphere][:, :1]
+        pos = d.geom_xpos[geoms]
+        return (pos - half).min(axis=0), (pos + half).max(axis=0)
+
+    def inside(self, so: SceneObject, p: np.ndarray, above: float = 0.0) -> bool:
+        """Is point ``p`` within ``so``'s inner footprint, between its bottom and its top plus ``above``?
+        For a material (particles, a cut object's pieces): over the box round them, up to their top."""
+        if so.body < 0 and so.particles:
+            lo, hi = self.matter_box(so)
+            over = bool(np.all(lo[:2] <= p[:2]) and np.all(p[:2] <= hi[:2]))
+            return over and lo[2] <= p[2] <= hi[2] + above
+        (lx, ly, lz), (ix, iy, hz) = self._footprint(so, p)
         return abs(lx) <= ix and abs(ly) <= iy and -hz <= lz <= hz + above
 
     def outside_by(self, so: SceneObject, p: np.ndarray) -> float:
         """How far (m, in the plane) point ``p`` lies outside ``so``'s inner footprint (0 inside); for
         particles, outside their footprint now."""
         if so.body < 0:
-            xy = self.d.xpos[list(so.particles)][:, :2]
-            r = float(self.m.geom_size[so.particle_geoms[0], 0])
-            lo, hi = xy.min(axis=0) - r, xy.max(axis=0) + r
+            lo, hi = self.matter_box(so)
             dx = max(0.0, lo[0] - p[0], p[0] - hi[0])
             dy = max(0.0, lo[1] - p[1], p[1] - hi[1])
             return float(math.hypot(dx, dy))
-        lx, ly, _ = self.local(so, p)
-        ix, iy = so.inner
+        (lx, ly, _), (ix, iy, _) = self._footprint(so, p)
         return float(math.hypot(max(0.0, abs(lx) - ix), max(0.0, abs(ly) - iy)))
 
     def geom_mask(self, geoms: Iterable[int]) -> np.ndarray:
@@ -259,15 +290,27 @@ class Driver:
 
     def pick(self, so: SceneObject) -> bool:
         """Approach ``so``'s grasp site from above (off by the attempt's grasp error), grasp, lift to
-        travel height. True if grasped."""
-        p = self.site_pos(so)
-        p[0] += self.noise.grasp[0]
-        p[1] += self.noise.grasp[1]
+        travel height. True if grasped. Over it, the site is looked at again: a body that was still
+        creeping (dough made among the particles of its container rose 2 cm, below the settling speed,
+        while the gripper travelled to it, and was missed by 2.2 cm: official 0083 pastel FU 50) is
+        grasped where it is now."""
+        p = self._grasp_point(so)
         self.goto_above(p, quat=(1, 0, 0, 0))
+        q = self._grasp_point(so)
+        if float(np.linalg.norm(q - p)) > REAIM:
+            p = q
+            self.goto_above(p, quat=(1, 0, 0, 0))
         self.move_to(p)
         ok = self.grasp(so.site, so.eq)
         self.move_to((p[0], p[1], TRAVEL_Z))
         return ok
+
+    def _grasp_point(self, so: SceneObject) -> np.ndarray:
+        """Where the gripper closes on ``so`` now: its grasp site, off by the attempt's grasp error."""
+        p = self.site_pos(so)
+        p[0] += self.noise.grasp[0]
+        p[1] += self.noise.grasp[1]
+        return p
 
 
 def _unit(q: np.ndarray) -> np.ndarray:

@@ -40,6 +40,7 @@ A motion absent from :data:`MOTIONS` is matched by the first word of its name (`
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
@@ -267,28 +268,39 @@ def _relocations(
     """The unit's relocations as scene moves ``(label, source, destination)``."""
     # who gains each label as an ingredient (``salt (in [ribs])`` with ``rib (contains {salt})``: the
     # output names no holder in the scene, the rib that gains it is where it goes)
+    # (a utensil that gains it is loaded with it: ``olive oil (on {brush})`` with ``brush (contains
+    # {olive oil})``, official 0085, is a dip of the brush)
     gainer = {
         lab: tgt
         for tgt, new in reversed(list(gains.items()))  # the first gainer wins
         for lab in new
-        if tgt in objs and objs[tgt].kind in (*_HOLDERS, "ingredient")
+        if tgt in objs and objs[tgt].kind in (*_HOLDERS, UTENSIL, "ingredient")
     }
     moves = []
     for lab, src, dst in moved:
         if lab not in objs or kind[lab] in (APPLIANCE, FIXTURE):
             continue
-        dst_ok = dst if dst in objs and objs[dst].kind in (*_HOLDERS, UTENSIL) and dst != lab else None
-        if dst_ok is None and dst in ins and dst != lab and objs[lab].kind == PARTICLE and dst in objs:
-            # a liquid or powder put ``on [shrimp]``, a food the unit takes: poured onto it (official
-            # 0014 grilled shrimp FU 8 "add": "olive oil has nowhere to go")
-            dst_ok = dst
+        # a food of the unit is a holder too: ``white rice (on [seaweed])``, the seaweed sheet an input
+        # (official 0067 onigiri: "white rice has nowhere to go"); olive oil put ``on [shrimp]`` (0014)
+        kinds = (*_HOLDERS, UTENSIL, "ingredient") if dst in ins else (*_HOLDERS, UTENSIL)
+        dst_ok = dst if dst in objs and objs[dst].kind in kinds and dst != lab else None
         # a holder the unit does not take (``in [pan]`` where its vessel is the cooking pan, ``in [muff]``,
         # ``on [meat]``), or none with a body: the input that gains the label is where it goes
         if (dst_ok is None or dst_ok not in ins) and gainer.get(lab, lab) != lab:
             dst_ok = gainer[lab]
+        if dst_ok is None and dst is not None and dst not in objs:
+            dst_ok = _named_by_head(dst, lab, ins)
         src_ok = src if src in objs and src != lab else None
         moves.append((lab, src_ok, dst_ok))
     return moves
+
+
+def _named_by_head(name: str, moved: str, ins: dict[str, FoonObject]) -> str | None:
+    """The one input of the unit (not ``moved``) whose label ends in the word(s) ``name``, the head of
+    its name: ``paprika (on [kofta])`` sprinkled on the ``lentil kofta`` (official ACT-0054 lentil
+    kofta: "no object of the scene is 'kofta'"). None when no input, or more than one, is so named."""
+    found = [lab for lab in ins if lab != moved and re.sub(r" #\d+$", "", lab).endswith(" " + name)]
+    return found[0] if len(found) == 1 else None
 
 
 def _ingredient_moves(

@@ -12,6 +12,7 @@ down rather than dropped from the rim onto a heap.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import mujoco
@@ -113,9 +114,8 @@ def candidates(holder: SceneObject, half: np.ndarray) -> list[tuple[float, float
 def free_spot(drv: Driver, holder: SceneObject, subj: SceneObject) -> tuple[float, float, float]:
     """Where ``subj`` is set down on ``holder``: the world (x, y) of its centre and the height its
     bottom will rest at."""
-    if holder.body < 0:  # onto pieces or particles: on top of them, over their middle
-        c = drv.centre(holder)
-        return (float(c[0]), float(c[1]), drv.top_z(holder))
+    if holder.body < 0:  # onto pieces or particles: on top of them
+        return spot_on_matter(drv, holder, subj)
     half = body_half(drv, subj)
     fps = occupants(drv, holder, frozenset((subj.body, *subj.particles)))
     base = support_z(drv, holder)
@@ -136,6 +136,72 @@ def free_spot(drv: Driver, holder: SceneObject, subj: SceneObject) -> tuple[floa
     return (float(p[0]), float(p[1]), rest)
 
 
+def spot_on_matter(drv: Driver, matter: SceneObject, subj: SceneObject) -> tuple[float, float, float]:
+    """Where ``subj`` is set down on a material (a cut object's pieces, particles): on a grid over the
+    box round them, nearest to their middle first, a centre over one of its pieces where the body's
+    footprint overlaps nothing else lying there; it rests on the highest of the pieces under it. Put
+    over their middle, three garlic pieces on three slices of steak stacked there and two tumbled off
+    (official 0046 cook beef steak). With no free candidate the body goes where what is under it is
+    lowest."""
+    own = frozenset(matter.particles)
+    mine = [_world_footprint(drv, int(g)) for g in matter.particle_geoms]
+    lo, hi = drv.matter_box(matter)
+    half = body_half(drv, subj)
+    others = [
+        fp for fp in _bodies_over(drv, lo, hi, own | {subj.body, *subj.particles}) if fp.top > hi[2] - 1e-3
+    ]
+    mid = (lo[:2] + hi[:2]) / 2
+    sx, sy = (max(0.0, float(v)) for v in (hi[:2] - lo[:2]) / 2 - half[:2])
+    pts = [
+        (float(mid[0] + x), float(mid[1] + y))
+        for x in (np.linspace(-sx, sx, GRID) if sx > 0 else np.zeros(1))
+        for y in (np.linspace(-sy, sy, GRID) if sy > 0 else np.zeros(1))
+    ]
+    pts.sort(key=lambda p: (round((p[0] - mid[0]) ** 2 + (p[1] - mid[1]) ** 2, 9), p))
+    best, best_top = (float(mid[0]), float(mid[1])), np.inf
+    for x, y in pts:
+        if not any(_overlaps(fp, x, y, 0.0, 0.0) for fp in mine):
+            continue  # its centre over a gap between the pieces: it tips in
+        under = [fp.top for fp in mine if _overlaps(fp, x, y, half[0], half[1])]
+        if not any(_overlaps(fp, x, y, half[0], half[1]) for fp in others):
+            return (x, y, max(under))
+        top = max(under + [fp.top for fp in others if _overlaps(fp, x, y, half[0], half[1])])
+        if top < best_top - 1e-6:
+            best, best_top = (x, y), top
+    return (best[0], best[1], float(best_top if np.isfinite(best_top) else hi[2]))
+
+
+def _world_footprint(drv: Driver, geom: int) -> Footprint:
+    """The footprint of ``geom`` as it lies now, in the world frame."""
+    half = _half_extents(drv, geom)
+    p = drv.d.geom_xpos[geom]
+    return Footprint(float(p[0]), float(p[1]), float(half[0]), float(half[1]), float(p[2] + half[2]))
+
+
+def _bodies_over(drv: Driver, lo: np.ndarray, hi: np.ndarray, exclude: frozenset[int]) -> list[Footprint]:
+    """World footprints of the present bodies and particles whose centre lies over the box ``lo``-``hi``
+    and at most :data:`HEIGHT_ABOVE` above it."""
+    sc, m = drv.scene, drv.m
+    bodies = [
+        b
+        for so in sc.objects.values()
+        if so.label in sc.present
+        for b in ((so.body,) if so.body >= 0 and so.free else ()) + so.particles
+        if b not in exclude
+    ]
+    out = []
+    for b in bodies:
+        p = drv.d.xpos[b]
+        if np.all(lo[:2] <= p[:2]) and np.all(p[:2] <= hi[:2]) and lo[2] <= p[2] <= hi[2] + HEIGHT_ABOVE:
+            out.extend(_world_footprint(drv, int(g)) for g in np.flatnonzero(m.geom_bodyid == b))
+    return out
+
+
 def bottom_z(drv: Driver, so: SceneObject) -> float:
     """Lowest point of ``so``'s geoms as they lie now."""
-    return min(float(drv.d.geom_xpos[g][2] - _half_extents(drv, g)[2]) for g in so.geoms)
+    return geoms_bottom(drv, so.geoms)
+
+
+def geoms_bottom(drv: Driver, geoms: Iterable[int]) -> float:
+    """Lowest point of ``geoms`` as they lie now."""
+    return min(float(drv.d.geom_xpos[g][2] - _half_extents(drv, g)[2]) for g in geoms)

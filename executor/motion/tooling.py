@@ -78,7 +78,9 @@ def cut(
                 best[0] = min(best[0], mujoco.mj_geomDistance(m, d, g1, g2, 0.05, None))
 
     def where() -> tuple[np.ndarray, float]:
-        if aim.in_pieces:  # cut again: the piece nearest to where the pieces lie
+        # cut again, or poke a heap of particles (official 0067 onigiri: the finger went down between
+        # the four rice particles, at their centroid, and touched none): the one nearest their middle
+        if aim.body < 0 and aim.particles:
             xs = drv.d.xpos[list(aim.particles)]
             k = int(np.argmin(np.linalg.norm(xs - xs.mean(axis=0), axis=1)))
             return xs[k].copy(), _piece_top(drv, aim.particle_geoms[k])
@@ -141,6 +143,8 @@ def _cut_verdict(who: str, label: str, hits: int, worst: float) -> PrimitiveChec
 def _piece_top(drv: Driver, geom: int) -> float:
     """Highest point of a piece (a box) as it lies now: a slab-shaped piece that fell on its side is
     as high as its thickness, not its length."""
+    if drv.m.geom_type[geom] == mujoco.mjtGeom.mjGEOM_SPHERE:  # a particle
+        return float(drv.d.geom_xpos[geom][2] + drv.m.geom_size[geom][0])
     r = drv.d.geom_xmat[geom].reshape(3, 3)
     return float(drv.d.geom_xpos[geom][2] + np.abs(r[2]) @ drv.m.geom_size[geom])
 
@@ -347,7 +351,7 @@ def matter_point(drv: Driver, matter: SceneObject, vessel: SceneObject | None) -
     """Where a tool dipped for ``matter`` goes down: a solid's centre; for particles or pieces, the one
     in ``vessel`` (any, without one) nearest to their middle (four particles scattered over a bowl's
     floor leave their centroid bare: a spoon going down there touches none)."""
-    if matter.body >= 0:
+    if matter.body >= 0 and not matter.in_pieces:
         return drv.centre(matter)
     xs = drv.d.xpos[list(matter.particles)]
     inside = [p for p in xs if vessel is not None and drv.inside(vessel, p, above=PARTICLE_IN_TARGET)]
@@ -357,14 +361,18 @@ def matter_point(drv: Driver, matter: SceneObject, vessel: SceneObject | None) -
 
 
 def dip(drv: Driver, tool: SceneObject, matter: SceneObject, source: SceneObject | None) -> PrimitiveCheck:
-    """Dip ``tool`` into the vessel holding ``matter`` (a scoop, a loaded brush): succeeds when the tool's
-    tip touched the matter. The matter stays where it is; a later transfer takes it from there."""
+    """Dip ``tool`` into the vessel holding ``matter`` (a scoop, a loaded brush), or, when no vessel holds
+    it, down onto the matter where it lies: succeeds when the tool's tip touched the matter. The matter
+    stays where it is; a later transfer takes it from there."""
     from executor.motion.transfer import holder_of
 
-    bodies = list(matter.particles) if matter.body < 0 else [matter.body]
+    cut = matter.body < 0 or matter.in_pieces  # particles, or a cut object's pieces (its body is parked)
+    bodies = list(matter.particles) if cut else [matter.body]
     vessel = holder_of(drv, bodies, exclude=None) or source
-    if vessel is not None and vessel.body < 0:
-        return fail(f"no vessel holds {matter.label} for the {tool.label} to dip into", "contacts")
+    if vessel is not None and (vessel.body < 0 or not vessel.vessel):
+        vessel = None
+    if not bodies:
+        return fail(f"{matter.label} has no body for the {tool.label} to dip into", "contacts")
     if not drv.pick(tool):
         drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
         return fail(
@@ -406,7 +414,7 @@ def _dip_low(drv: Driver, matter: SceneObject, vessel: SceneObject | None, at: n
     of the matter by :data:`DIP_INTO`, not down through it onto what it lies on."""
     if vessel is not None:
         return float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor) + 0.006
-    if matter.body >= 0:
+    if matter.body >= 0 and not matter.in_pieces:
         return drv.top_z(matter) - DIP_INTO
     b = min(matter.particles, key=lambda k: float(np.linalg.norm(drv.d.xpos[k] - at)))
     return float(drv.d.xpos[b][2]) + half_height(drv, b) - DIP_INTO

@@ -78,9 +78,8 @@ def carry_one(
         drv.dwell(UNWEDGE_S)  # it is pushed out of what it overlaps first: then the grasp aims at it
     # what already lies in the target: the subject may come to rest on it
     heap = 0.0
-    if target is not None and target.body >= 0:
-        rim = float(drv.d.xpos[target.body][2] + target.spec.size[2])
-        heap = max(0.0, contents_top(drv, target) - rim)
+    if target is not None and holds(target):
+        heap = max(0.0, contents_top(drv, target) - rim_z(drv, target))
     if not drv.pick(subj):
         return fail(
             f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {subj.label}: no grasp",
@@ -177,9 +176,8 @@ def carry_pieces(drv: Driver, matter: SceneObject, target: SceneObject, aim: Sce
     target held before (the criterion :func:`carry_one` applies to each piece): pieces put on a
     board that already carries something rest on it, not on the board."""
     heap = 0.0
-    if target.body >= 0:
-        rim = float(drv.d.xpos[target.body][2] + target.spec.size[2])
-        heap = max(0.0, contents_top(drv, target) - rim)
+    if holds(target):
+        heap = max(0.0, contents_top(drv, target) - rim_z(drv, target))
     checks = [carry_one(drv, part, target, aim) for part in matter.piece_parts]
     landed = sum(
         1
@@ -202,9 +200,24 @@ def drop_point(drv: Driver, vessel: SceneObject, subj: SceneObject) -> tuple[flo
     return (x, y, rest + RELEASE_GAP + lift)
 
 
+def holds(so: SceneObject) -> bool:
+    """``so`` has a place where things can lie: a body, or a material's pieces or particles."""
+    return so.body >= 0 or bool(so.particles)
+
+
+def rim_z(drv: Driver, so: SceneObject) -> float:
+    """The top of a holder as it stands (a body's top face); of a material, the top of its pieces."""
+    if so.body < 0:
+        return drv.top_z(so)
+    return float(drv.d.xpos[so.body][2] + so.spec.size[2])
+
+
 def contents_top(drv: Driver, vessel: SceneObject) -> float:
-    """Top of whatever lies in ``vessel`` now (its floor when empty)."""
-    top = float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor)
+    """Top of whatever lies in ``vessel`` now (its floor when empty; of a material, its pieces' top)."""
+    if vessel.body < 0:
+        top = drv.top_z(vessel)
+    else:
+        top = float(drv.d.xpos[vessel.body][2] - vessel.spec.size[2] + 2 * vessel.spec.floor)
     for so in contents(drv, vessel):
         top = max(top, drv.top_z(so))
     for b in contents_particles(drv, vessel):  # a particle's or a piece's top, not its centre
@@ -259,12 +272,15 @@ def contents_particles(drv: Driver, vessel: SceneObject) -> list[int]:
 
 
 def holder_of(drv: Driver, bodies: list[int], exclude: str | None) -> SceneObject | None:
-    """The free vessel holding most of ``bodies``."""
+    """The free vessel holding most of ``bodies``. On a plate or a sheet (flat) matter lies above its
+    top, up to :data:`PARTICLE_IN_TARGET` (cinnamon sprinkled on a plate was held by none, and the add
+    after it poured from another plate: official 0011 easy tomato soup)."""
     best, n_best = None, 0
     for so in drv.scene.objects.values():
         if so.kind != CONTAINER or so.label == exclude or not so.free or so.label not in drv.scene.present:
             continue
-        n = sum(1 for b in bodies if drv.inside(so, drv.d.xpos[b]))
+        above = PARTICLE_IN_TARGET if so.spec.flat else 0.0
+        n = sum(1 for b in bodies if drv.inside(so, drv.d.xpos[b], above=above))
         if n > n_best:
             best, n_best = so, n
     return best
@@ -354,9 +370,9 @@ def _landed(
     # what else lies in the target now (what it held, solids that came along with the pour) may heap
     # above its rim: matter resting on that heap has landed as well
     heap = -math.inf  # top of the other contents above the rim
-    if target.body >= 0:
+    if holds(target):
         mine = set(tracked)
-        rim = float(drv.d.xpos[target.body][2] + target.spec.size[2])
+        rim = rim_z(drv, target)
         tops = [drv.top_z(so) for so in contents(drv, target) if so.body not in mine]
         # a particle's or a piece's top, not its centre (as contents_top): broth poured onto chicken
         # pieces heaped in a pan rested on them and counted as spilled (official 0065, 0/4)
@@ -413,7 +429,7 @@ def wet(drv: Driver, bodies: list[int], on: SceneObject) -> None:
         for g in np.flatnonzero(m.geom_bodyid == b)
         if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE
     ]
-    if not films or on.body < 0:
+    if not films or not (on.geoms or on.piece_geoms):  # a liquid is no surface; a cut food's pieces are
         return
     for g in (*on.geoms, *on.piece_geoms, m.geom("table_top").id):
         set_collision(m, g, int(m.geom_contype[g]), int(m.geom_conaffinity[g]) | FILM[1])

@@ -1,0 +1,243 @@
+"""Carry and cut do what a unit says on the targets recipes name (issue 19): a scoop dips into matter
+that no vessel holds (a stick of butter on the table, garlic chopped on a board), what is put on a
+food lands on it whichever face it lies on and on a cut food's pieces, a repeated sub-plan's steak
+gains its own garlic, and a body put back on the table has a spot clear of the appliances."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from units import obj, unit
+
+from executor.motion import families as P
+from executor.motion.driver import Driver
+from executor.motion.primitives import run_primitive
+from executor.scene import build_scene
+from foon.model import FoonObject, State
+
+
+def _with(o: FoonObject, name: str, *args: str) -> FoonObject:
+    """``o`` with a list state ``name {args}`` added (``stuffed {garlic}``)."""
+    return FoonObject(o.label, (*o.states, State(name, "{", tuple(args))))
+
+
+def test_a_scoop_dips_into_a_stick_of_butter_on_the_table() -> None:
+    """official 0083 pastel FU 9: ``butter (stick)`` scooped with a spoon, ``on [spoon]``: "no vessel
+    holds butter for the spoon to dip into"; the spoon now goes down onto the butter where it lies."""
+    butter, spoon = obj("butter", "stick"), obj("spoon", "clean", "empty")
+    scoop = unit(
+        [butter, spoon],
+        "scoop",
+        [
+            FoonObject("butter", (State("stick"), State("on", "[", ("spoon",)))),
+            _with(spoon, "contains", "butter"),
+        ],
+    )
+    scene = build_scene([scoop], [butter, spoon], frozenset({"spoon"}))
+    roles = P.resolve_roles(scoop, scene)
+    assert roles.moves == (("butter", None, "spoon"),), roles
+    check = run_primitive(Driver(scene), roles)
+    assert check.ok and not check.symbolic and check.value >= 1, check.why
+
+
+def test_a_scoop_dips_into_garlic_chopped_on_a_board() -> None:
+    """official 0018 barbecue-style ribs FU 1: garlic chopped on a cutting board is its pieces (its
+    body parked), which the holder was looked for under: "no vessel holds garlic for the spoon to dip
+    into"."""
+    garlic, board = obj("garlic", "peeled", container="cutting board"), obj("cutting board", "clean")
+    chop = unit(
+        [garlic, obj("knife")], "chop", [obj("garlic", "chopped", container="cutting board"), obj("knife")]
+    )
+    spoon = obj("spoon", "clean")
+    # the recipe writes where the chopped garlic lies as ``on [surface]``: no vessel of the scene
+    chopped = FoonObject("garlic", (State("chopped"), State("on", "[", ("surface",))))
+    scoop = unit(
+        [chopped, spoon],
+        "scoop",
+        [_with(spoon, "contains", "garlic"), obj("garlic", "chopped", container="spoon")],
+    )
+    scene = build_scene(
+        [chop, scoop], [garlic, board, obj("knife"), spoon], {"spoon", "knife"}, cut_labels=["garlic"]
+    )
+    drv = Driver(scene)
+    assert run_primitive(drv, P.resolve_roles(chop, scene)).ok
+    assert scene.objects["garlic"].in_pieces
+    check = run_primitive(drv, P.resolve_roles(scoop, scene))
+    assert check.ok and not check.symbolic, check.why
+
+
+def _turn_over(scene, label: str) -> None:
+    """Turn ``label``'s body upside down where it lies (180° about x)."""
+    import mujoco
+
+    m, d = scene.model, scene.data
+    b = scene.objects[label].body
+    qa = int(m.jnt_qposadr[int(m.body_jntadr[b])])
+    d.qpos[qa + 3 : qa + 7] = (0, 1, 0, 0)
+    mujoco.mj_forward(m, d)
+
+
+def test_cheese_put_on_a_dough_lying_upside_down_lands_on_it() -> None:
+    """official 0052 pigs in a blanket FU 10: the dough cube lay upside down on its board and the
+    cheese resting on its top was taken to be below it ("landed 0.0 cm outside dough #8")."""
+    dough = obj("dough", "flattened", container="cutting board")
+    cheese = obj("cheese", "sliced", container="plate")
+    place = unit(
+        [obj("cutting board", ingredients=("dough",)), dough, obj("plate", ingredients=("cheese",)), cheese],
+        "pick-and-place",
+        [
+            _with(dough, "contains", "cheese"),
+            FoonObject("cheese", (State("sliced"), State("on", "[", ("dough",)))),
+        ],
+    )
+    scene = build_scene([place], [obj("cutting board", ingredients=("dough",)), dough, obj("plate"), cheese])
+    drv = Driver(scene)
+    drv.dwell(0.2)
+    _turn_over(scene, "dough")
+    drv.dwell(0.5)
+    assert scene.data.xmat[scene.objects["dough"].body][8] < -0.9  # it lies upside down
+    check = run_primitive(drv, P.resolve_roles(place, scene))
+    assert check.ok and not check.symbolic, check.why
+
+
+def test_garlic_pieces_put_on_a_cut_steak_lie_on_its_pieces() -> None:
+    """official 0046 cook beef steak FU 7: three garlic pieces put on the three slices of a steak
+    were all put over their middle (two tumbled off) and judged against the steak's parked body
+    (0/3 landed)."""
+    steak = obj("beefsteak", "uncooked", container="plate")
+    garlic = obj("garlic", "peeled", container="cutting board")
+    cut_steak = unit([steak, obj("knife")], "cut", [obj("beefsteak", "cut", container="plate"), obj("knife")])
+    slice_garlic = unit(
+        [garlic, obj("knife")], "slice", [obj("garlic", "sliced", container="cutting board"), obj("knife")]
+    )
+    stuff = unit(
+        [obj("beefsteak", "cut", container="plate"), obj("garlic", "sliced", container="cutting board")],
+        "pick-and-place",
+        [
+            _with(obj("beefsteak", "cut", container="plate"), "stuffed", "garlic"),
+            obj("garlic", "sliced", container="meat"),
+        ],
+    )
+    kitchen = [steak, garlic, obj("plate"), obj("cutting board"), obj("knife")]
+    scene = build_scene(
+        [cut_steak, slice_garlic, stuff], kitchen, {"knife"}, cut_labels=["beefsteak", "garlic"]
+    )
+    drv = Driver(scene)
+    assert run_primitive(drv, P.resolve_roles(cut_steak, scene)).ok
+    assert run_primitive(drv, P.resolve_roles(slice_garlic, scene)).ok
+    roles = P.resolve_roles(stuff, scene)
+    assert roles.moves[0][2] == "beefsteak"
+    check = run_primitive(drv, roles)
+    assert check.ok and check.value == 1.0, check.why
+    steak_top = drv.top_z(scene.objects["beefsteak"])
+    for p in scene.objects["garlic"].piece_parts:  # each lies on the steak's pieces, not beside them
+        assert drv.inside(scene.objects["beefsteak"], drv.d.xpos[p.body], above=0.03)
+        assert drv.d.xpos[p.body][2] > steak_top
+
+
+def test_sprinkled_cinnamon_on_a_plate_is_held_by_that_plate() -> None:
+    """official 0011 easy tomato soup FU 8: cinnamon sprinkled on ``plate #2`` lies above the flat
+    plate's top, where no vessel was taken to hold it; the add poured from the ``plate`` the unit names
+    ("plate holds none of the cinnamon particles")."""
+    import mujoco
+
+    from executor.motion.transfer import holder_of
+
+    lab = "cinnamon"
+    kitchen = [obj("shaker", ingredients=(lab,)), obj(lab, "ground", container="shaker"), obj("plate")]
+    u = unit(kitchen, "sprinkle", [obj("plate", ingredients=(lab,)), obj(lab, "ground", container="plate")])
+    scene = build_scene([u], kitchen)
+    m, d = scene.model, scene.data
+    plate, grains = scene.objects["plate"], scene.objects[lab]
+    assert grains.particles
+    top = d.xpos[plate.body][2] + plate.spec.size[2]
+    r = float(m.geom_size[grains.particle_geoms[0]][0])
+    for k, b in enumerate(grains.particles):  # lying on the plate, side by side
+        qa = int(m.jnt_qposadr[int(m.body_jntadr[b])])
+        d.qpos[qa : qa + 3] = (d.xpos[plate.body][0] + (k - 1.5) * 2.2 * r, d.xpos[plate.body][1], top + r)
+    mujoco.mj_forward(m, d)
+    drv = Driver(scene)
+    drv.dwell(0.3)
+    assert top < min(d.xpos[list(grains.particles)][:, 2])
+    assert holder_of(drv, list(grains.particles), exclude=None) is scene.objects["plate"]
+
+
+def test_a_grasp_aims_at_a_body_where_it_is_once_over_it() -> None:
+    """official 0083 pastel FU 50: dough made among the particles of its container crept 2 cm up while
+    the gripper travelled to it and was missed by 2.2 cm ("no grasp")."""
+    import mujoco
+
+    scene = build_scene([], [obj("tomato")], labels=["tomato"])
+    drv = Driver(scene)
+    drv.dwell(0.2)
+    tomato = scene.objects["tomato"]
+    goto, moved = drv.goto_above, []
+
+    def creeping(p, quat=None):  # the tomato moves 3 cm while the gripper first travels to it
+        goto(p, quat)
+        if not moved:
+            moved.append(True)
+            m, d = scene.model, scene.data
+            qa = int(m.jnt_qposadr[int(m.body_jntadr[tomato.body])])
+            d.qpos[qa] += 0.03
+            mujoco.mj_forward(m, d)
+
+    drv.goto_above = creeping  # type: ignore[method-assign]
+    assert drv.pick(tomato), f"missed by {100 * drv.last_grasp_miss:.1f} cm"
+
+
+def test_a_poke_goes_down_onto_a_particle_of_a_heap() -> None:
+    """official 0067 onigiri FU 11: the finger poked the pressed rice (four particles) at their
+    centroid, between them, and touched none ("finger did not reach white rice #2 (0/3 strokes cut)")."""
+    import mujoco
+
+    rice = obj("white rice", "pressed", container="bowl")
+    poke = unit([rice], "poke", [obj("white rice", "holed", container="bowl")])
+    scene = build_scene([poke], [obj("bowl"), rice])
+    bowl, grains = scene.objects["bowl"], scene.objects["white rice"]
+    m, d = scene.model, scene.data
+    c = d.xpos[bowl.body].copy()
+    r = float(m.geom_size[grains.particle_geoms[0]][0])
+    k = bowl.inner[0] - r - 0.002
+    floor = c[2] - bowl.spec.size[2] + 2 * bowl.spec.floor + r
+    for b, (sx, sy) in zip(grains.particles, ((1, 1), (-1, 1), (1, -1), (-1, -1)), strict=True):
+        qa = int(m.jnt_qposadr[int(m.body_jntadr[b])])
+        d.qpos[qa : qa + 3] = (c[0] + sx * k, c[1] + sy * k, floor)
+    mujoco.mj_forward(m, d)
+    roles = P.resolve_roles(poke, scene)
+    assert roles.family == "cut"
+    check = run_primitive(Driver(scene), roles)
+    assert check.ok, check.why
+
+
+def _unit_of(path: Path, motion: str, needle: str):
+    """The first unit of ``path`` with ``motion`` whose text mentions ``needle``."""
+    from foon.parser import parse_file
+
+    for u in parse_file(path).units:
+        text = " ".join(s.text() for o in (*u.inputs, *u.outputs) for s in o.states)
+        if u.motion.name == motion and needle in text:
+            return u
+    raise AssertionError(f"no {motion} unit naming {needle} in {path.name}")
+
+
+@pytest.mark.parametrize(
+    ("name", "motion", "needle", "matter", "target"),
+    [
+        # ``olive oil (on {brush})`` with ``brush (contains {olive oil})``: the brush is loaded (a dip),
+        # not "olive oil moves and the plan does not say where to"
+        ("0085-mini_bacon_egg_breakfast_pizza.txt", "pour", "{brush}", "olive oil", "brush"),
+        # ``white rice (on [seaweed])``, the seaweed sheet an input: "white rice has nowhere to go"
+        ("0067-onigiri.txt", "pick-and-place", "[seaweed]", "white rice", "seaweed"),
+        # ``paprika (on [kofta])`` sprinkled on the ``lentil kofta``: "no object of the scene is 'kofta'"
+        ("ACT-0054-lentil_kofta-2.txt", "sprinkle", "[kofta]", "paprika", "lentil kofta"),
+    ],
+)
+def test_destinations_the_data_writes_are_the_unit_s_objects(
+    official_dir: Path, name: str, motion: str, needle: str, matter: str, target: str
+) -> None:
+    u = _unit_of(official_dir / name, motion, needle)
+    scene = build_scene([u], list(u.inputs))
+    roles = P.resolve_roles(u, scene)
+    assert (matter, target) in [(m[0], m[2]) for m in roles.moves], roles.moves
