@@ -51,7 +51,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from foon.model import CONTAINS, IN, FoonObject, FunctionalUnit, State
+from foon.model import IN, FoonObject, FunctionalUnit, State
 from foon.tasktree import given_back
 
 KITCHEN = -1  # Instance.origin of a kitchen item
@@ -518,12 +518,16 @@ def _fit(o: FoonObject, p: FoonObject, ins: Sequence[FoonObject]) -> tuple[int, 
 
 
 def _renamed(o: FoonObject, name: str, holder: str | None, names: Mapping[str, str]) -> FoonObject:
-    """``o`` as instance ``name``: its ``in [X]`` as ``holder``, its ingredients and what it lies on
-    (``on [X]``, an object of the step) as ``names`` say."""
+    """``o`` as instance ``name``: its ``in [X]`` as ``holder``, what it lies on (``on [X]``, an object
+    of the step) and the labels of its lists (``contains {…}``, ``stuffed {garlic}``, ``seasoned {…}``)
+    as ``names`` say: the second steak of a repeated sub-plan, ``stuffed {garlic}``, gains the step's
+    ``garlic #2`` (official 0046 cook beef steak, whose ``garlic #2 in [meat]`` otherwise went to the
+    table, the steak gaining no instance of the unit)."""
+    listed = (a for s in o.states if s.bracket == "{" for a in s.args)
     if (
         name == o.label
         and holder in (None, o.container)
-        and not any(g in names for g in o.ingredients)
+        and not any(g in names for g in listed)
         and not any(_on(s) and s.args[0] in names for s in o.states)
     ):
         return o
@@ -535,8 +539,8 @@ def _renamed(o: FoonObject, name: str, holder: str | None, names: Mapping[str, s
             # bread ``on [cooking pan]`` lies on the step's pan, not on the first pan of the kitchen
             # (official 0077: every slice went on the first pan, taken off the stove, and was stacked)
             s = State(ON, "[", (names[s.args[0]], *s.args[1:]), s.id)
-        elif s.name == CONTAINS and s.bracket == "{":
-            s = State(CONTAINS, "{", tuple(names.get(a, a) for a in s.args), s.id)
+        elif s.bracket == "{":
+            s = State(s.name, "{", tuple(names.get(a, a) for a in s.args), s.id)
         states.append(s)
     return FoonObject(name, tuple(states), o.moving, o.id, o.marker, o.goal_mark)
 

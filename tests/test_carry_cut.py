@@ -10,10 +10,12 @@ from pathlib import Path
 import pytest
 from units import obj, unit
 
+import foon
 from executor.motion import families as P
 from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
+from foon.binding import bind
 from foon.model import FoonObject, State
 
 
@@ -185,6 +187,26 @@ def test_a_grasp_aims_at_a_body_where_it_is_once_over_it() -> None:
 
     drv.goto_above = creeping  # type: ignore[method-assign]
     assert drv.pick(tomato), f"missed by {100 * drv.last_grasp_miss:.1f} cm"
+
+
+def test_a_repeated_sub_plan_s_steak_is_stuffed_with_its_own_garlic(official_dir: Path) -> None:
+    """official 0046: the plan makes two steaks; the second's unit reads ``garlic #2 (in [meat])`` and
+    ``beefsteak #2 (stuffed {garlic})``, so the garlic found no gainer and went to the table, and the
+    salt after it had "nowhere to go". Every list state names the step's instances."""
+    p = foon.load_problem([official_dir / "0046-cook_beef_steak.txt"])
+    tree = foon.retrieve(p, "h1")
+    b = bind(tree.units, p.kitchen)
+    stuffed = [s for s in b.steps if any(st.name == "stuffed" for o in s.unit.outputs for st in o.states)]
+    assert len(stuffed) >= 2
+    for s in stuffed:
+        garlic = next(o.label for o in s.unit.inputs if o.label.startswith("garlic"))
+        out = next(o for o in s.unit.outputs if o.label.startswith("beefsteak"))
+        listed = {a for st in out.states if st.name == "stuffed" for a in st.args}
+        assert listed == {garlic}, (s.inputs, listed)
+    assert {next(o.label for o in s.unit.inputs if o.label.startswith("garlic")) for s in stuffed} >= {
+        "garlic",
+        "garlic #2",
+    }
 
 
 def test_a_poke_goes_down_onto_a_particle_of_a_heap() -> None:
