@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from units import obj, unit
 
@@ -15,6 +16,7 @@ from executor.motion import families as P
 from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
+from executor.scene.kinds import APPLIANCE, FIXTURE
 from foon.binding import bind
 from foon.model import FoonObject, State
 
@@ -207,6 +209,31 @@ def test_a_repeated_sub_plan_s_steak_is_stuffed_with_its_own_garlic(official_dir
         "garlic",
         "garlic #2",
     }
+
+
+@pytest.mark.parametrize(
+    "name", ["0045-cook_pork_chops.txt", "0011-easy_tomato_soup.txt", "0009-potato_salad.txt"]
+)
+def test_no_table_spot_lies_on_an_appliance(official_dir: Path, name: str) -> None:
+    """official 0045 FU 27: the cooking pan's table spot, half a slot from its slot, lay 8 cm over the
+    stove of the next slot; put back there it leant on the stove, and the plate set on the stove next
+    rested on another pan put back onto its edge ("plate #10 landed 0.0 cm outside stove")."""
+    from executor.scene.aliases import scene_plan
+
+    p = foon.load_problem([official_dir / name])
+    tree = foon.retrieve(p, "h1")
+    sb = scene_plan(tree.units, p.kitchen, p.utensils)
+    units = [s.unit for s in sb.steps]
+    scene = build_scene(units, sb.kitchen, p.utensils, cut_labels=P.cut_labels(units), kinds_of=sb.label_of())
+    fixed = [so for so in scene.objects.values() if so.kind in (APPLIANCE, FIXTURE)]
+    assert fixed
+    for lab, (x, y) in scene.staging.items():
+        so = scene.objects[lab]
+        if so.kind in (APPLIANCE, FIXTURE):
+            continue
+        for f in fixed:
+            apart = np.abs(np.array([x, y]) - np.array(f.home[:2]))
+            assert np.any(apart >= np.array(so.spec.size[:2]) + np.array(f.spec.size[:2])), (lab, f.label)
 
 
 def test_a_poke_goes_down_onto_a_particle_of_a_heap() -> None:

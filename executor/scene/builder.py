@@ -101,7 +101,7 @@ def build_scene(
     objects = index_objects(model, plan.names, plan.specs, plan.made, plan.cut, names, homes)
     _initial_knobs(data, objects, plan.starts)
     mujoco.mj_forward(model, data)
-    staging = _staging(plan, objects, slots)
+    staging = _staging(plan, objects, slots, (centre, half))
     unknown = tuple(lab for lab in plan.names if plan.specs[lab].kind == GENERIC)
     pose_ids = np.array([model.body(b.name).id for b in infos], dtype=np.int64)
     return Scene(
@@ -127,22 +127,76 @@ def build_scene(
 
 
 def _staging(
-    plan: _Plan, objects: Mapping[str, SceneObject], slots: Mapping[str, tuple[float, float]]
+    plan: _Plan,
+    objects: Mapping[str, SceneObject],
+    slots: Mapping[str, tuple[float, float]],
+    table: tuple[tuple[float, float], tuple[float, float]],
 ) -> dict[str, tuple[float, float]]:
     """The free table spot of every label (where it is set down when nothing holds it): half a slot
-    from its grid slot, from its home when it has none, or, made inside a made holder, from the slot
-    of its outermost holder."""
-    staging = {lab: (so.home[0] + SPACING / 2, so.home[1] + SPACING / 2) for lab, so in objects.items()}
-    for lab, (x, y) in slots.items():
-        staging[lab] = (x + SPACING / 2, y + SPACING / 2)
+    diagonally from its grid slot, from its home when it has none, or, made inside a made holder, from
+    the slot of its outermost holder (:func:`_free_diagonal`)."""
+    base = {lab: (so.home[0], so.home[1]) for lab, so in objects.items()}
+    base.update(slots)
     for lab in plan.made:
         if lab not in slots:  # made inside a made holder: the table spot of its outermost holder
             h = lab
             while h in plan.holder:
                 h = plan.holder[h]
-            x, y = slots.get(h, (0.0, 0.0))
-            staging[lab] = (x + SPACING / 2, y + SPACING / 2)
+            base[lab] = slots.get(h, (0.0, 0.0))
+    staging = {lab: (x + SPACING / 2, y + SPACING / 2) for lab, (x, y) in base.items()}
+    fixed = [so for so in objects.values() if so.kind in (APPLIANCE, FIXTURE)]
+    for lab in base:
+        so = objects[lab]
+        if so.kind in (APPLIANCE, FIXTURE) or not _overlaps_any(staging[lab], so, fixed):
+            continue
+        # the body at its slot and what is set down at the other spots are in the way too
+        others = [(*slots[k], o) for k, o in objects.items() if k != lab and k in slots]
+        others += [(x, y, objects[k]) for k, (x, y) in staging.items() if k != lab]
+        spot = _free_spot(base[lab], so, fixed, others, table)
+        if spot is not None:
+            staging[lab] = spot
     return staging
+
+
+def _overlaps_any(
+    p: tuple[float, float],
+    so: SceneObject,
+    fixed: Sequence[SceneObject],
+    others: Sequence[tuple[float, float, SceneObject]] = (),
+) -> bool:
+    """Would ``so`` set down at ``p`` overlap the footprint of an appliance or fixture (which never
+    moves), or of one of ``others`` (at x, y)? The spot half a slot from a pan's slot lay 8 cm over the
+    stove of the next slot: the pan put back there leant on the stove's edge and what was set on the
+    stove next rested on the pan (official 0045 cook pork chops)."""
+    hx, hy = so.spec.size[0], so.spec.size[1]
+    at = [(f.home[0], f.home[1], f) for f in fixed] + list(others)
+    return any(abs(p[0] - x) < hx + o.spec.size[0] and abs(p[1] - y) < hy + o.spec.size[1] for x, y, o in at)
+
+
+def _free_spot(
+    at: tuple[float, float],
+    so: SceneObject,
+    fixed: Sequence[SceneObject],
+    others: Sequence[tuple[float, float, SceneObject]],
+    table: tuple[tuple[float, float], tuple[float, float]],
+) -> tuple[float, float] | None:
+    """The spot nearest to ``at`` on the half-slot grid round it (the four diagonals first, then
+    further out, up to three half slots) on the table where ``so`` overlaps no appliance or fixture, no
+    body at its slot and nothing set down at its own spot (None: there is none)."""
+    d = SPACING / 2
+    (cx, cy), (tx, ty) = table
+    hx, hy = so.spec.size[0], so.spec.size[1]
+    steps = sorted(
+        ((i, j) for i in range(-3, 4) for j in range(-3, 4) if (i, j) != (0, 0)),
+        key=lambda ij: (ij[0] % 2 == 0 or ij[1] % 2 == 0, ij[0] ** 2 + ij[1] ** 2, -ij[0], -ij[1]),
+    )
+    for i, j in steps:
+        p = (at[0] + i * d, at[1] + j * d)
+        if abs(p[0] - cx) > tx - hx or abs(p[1] - cy) > ty - hy:
+            continue
+        if not _overlaps_any(p, so, fixed, others):
+            return p
+    return None
 
 
 def _plan(
