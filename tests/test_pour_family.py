@@ -1,5 +1,6 @@
 """Pour-family mechanisms the unperturbed official sweep failed on (issue 19), each from the data: what
-a step lays ``on [X]`` lies on the step's own ``X``; a liquid put on a food is poured onto it; a vessel
+a step lays ``on [X]`` lies on the step's own ``X``; a liquid put on a food is poured onto it; a body
+lying on its side is set down with its centre over the spot; a vessel
 poured from is lifted to travel height before it is carried back; what lands on a food that is now in
 pieces has landed; a bowl on a mixer is not lifted by the finger that switched the mixer on."""
 
@@ -7,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import mujoco
 import numpy as np
 import pytest
 from units import obj, unit
@@ -74,6 +76,31 @@ def test_a_liquid_put_on_a_food_is_poured_onto_it(official_dir: Path) -> None:
     }
 
 
+def test_a_body_lying_on_its_side_is_set_down_with_its_centre_over_the_spot() -> None:
+    """Official 0086 apple turnover FU 27: the filling lay on its side, so its grasp site was on a side
+    face, 3 cm from its centre; the gripper was put over the dough's middle, the filling's centre over
+    its edge, and it fell off ("landed 4.5 cm outside dough #4")."""
+    dough = obj("dough", "flattened")
+    filling = obj("filling", container="plate")
+    pour = unit(
+        [dough, filling],
+        "pour",
+        [obj("dough", "flattened", ingredients=("filling",)), obj("filling", "on [dough]")],
+    )
+    scene = build_scene([pour], [dough, filling, obj("plate")], labels=["dough", "filling", "plate"])
+    m, d = scene.model, scene.data
+    f = scene.objects["filling"]
+    q = int(m.jnt_qposadr[int(m.body_jntadr[f.body])])
+    d.qpos[q + 3 : q + 7] = (np.sqrt(0.5), 0.0, -np.sqrt(0.5), 0.0)  # on its side, as it lay
+    mujoco.mj_forward(m, d)
+    for _ in range(200):
+        mujoco.mj_step(m, d)
+    site, centre = d.site_xpos[f.site], d.xpos[f.body]
+    assert float(np.hypot(*(site - centre)[:2])) > 0.02  # the case this is about
+    check = run_primitive(Driver(scene), P.resolve_roles(pour, scene))
+    assert check.ok, check.why
+
+
 @pytest.mark.slow
 def test_a_vessel_poured_from_rises_before_it_is_carried_back(official_dir: Path) -> None:
     """Official ACT-0068 apple cake FU 26: the bottle poured into the mug was carried back from 30 cm
@@ -93,6 +120,8 @@ def test_a_vessel_poured_from_rises_before_it_is_carried_back(official_dir: Path
         "0077-bread_toast",  # each slice on its own pan
         "0014-grilled_shrimp",  # oil, salt and pepper onto the shrimp
         "0069-potato_croquette",  # the meat mix made in the step's cooking pan
+        "EPIC-P04_23-massaman_curry_paste",  # the galangal held by a side face, set in the mortar
+        "0058-chocolate_cake",  # the bowl stays on the mixer
     ],
 )
 def test_official_pour_recipes_succeed(official_dir: Path, recipe: str) -> None:

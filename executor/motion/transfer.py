@@ -194,9 +194,16 @@ def carry_pieces(drv: Driver, matter: SceneObject, target: SceneObject, aim: Sce
 
 def drop_point(drv: Driver, vessel: SceneObject, subj: SceneObject) -> tuple[float, float, float]:
     """Where the gripper releases the held ``subj`` over ``vessel``: over a free spot
-    (:func:`executor.motion.room.free_spot`), with the body's bottom just above what it will rest on."""
+    (:func:`executor.motion.room.free_spot`), with the body's bottom just above what it will rest on.
+    A body lying on its side (its own z axis nearer horizontal than vertical) is held by its grasp
+    site on a side face, half its width from its centre: its centre, not the gripper, goes over the
+    spot (official 0086 apple turnover FU 27: the filling was set on the dough's edge and fell off,
+    "landed 4.5 cm outside dough #4"; EPIC-P04_23 FU 35, the galangal beside the mortar)."""
     x, y, rest = free_spot(drv, vessel, subj)
     lift = float(drv.pos[2]) - bottom_z(drv, subj)  # the gripper above the held body's lowest point
+    if abs(float(drv.d.xmat[subj.body][8])) < math.sqrt(0.5):  # on its side
+        off = drv.pos[:2] - drv.d.xpos[subj.body][:2]  # the gripper beside the held body's centre
+        x, y = x + float(off[0]), y + float(off[1])
     return (x, y, rest + RELEASE_GAP + lift)
 
 
