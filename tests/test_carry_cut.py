@@ -290,3 +290,15 @@ def test_destinations_the_data_writes_are_the_unit_s_objects(
     scene = build_scene([u], list(u.inputs))
     roles = P.resolve_roles(u, scene)
     assert (matter, target) in [(m[0], m[2]) for m in roles.moves], roles.moves
+
+
+def test_a_heat_that_takes_the_stove_off_and_gives_it_on_switches_it_on(official_dir: Path) -> None:
+    """official 0061 club sandwich FU 74: ``heat`` takes ``stove (off)`` and gives ``stove (on)``, and
+    no other unit switches the stove: it failed as the plan defect "the plan never switches it on".
+    The unit switches the stove on, then heats the pan."""
+    u = _unit_of(official_dir / "0061-club_sandwich.txt", "heat", "off")
+    scene = build_scene([u], list(u.inputs))
+    roles = P.resolve_roles(u, scene)
+    assert roles.family == "heat" and roles.turn_on, roles
+    check = run_primitive(Driver(scene), roles)
+    assert check.ok, check.why

@@ -160,6 +160,7 @@ class Roles:
     note: str = ""
     switch_on: bool = True
     motion: str = ""
+    turn_on: bool = False  # heat: the unit takes its appliance off and gives it back on (it switches it)
 
     @property
     def symbolic(self) -> bool:
@@ -439,7 +440,11 @@ def _heat_roles(c: _Ctx, fam: str) -> Roles:
         return c.sym(f"{c.name!r}: no heat source (appliance) in the unit")
     if subj is None:
         return c.sym(f"{c.name!r}: nothing to heat")
-    return Roles(HEAT, subj, c.tool, None, appliance, motion=c.name)
+    # ``heat`` with ``stove (off)`` in and ``stove (on)`` out switches the stove on itself (official
+    # 0061 club sandwich, whose plan has no other switch: "the plan never switches it on")
+    was, out = c.ins.get(appliance), _by_label(c.unit.outputs).get(appliance)
+    turn_on = was is not None and "off" in was.plain_states and out is not None and "on" in out.plain_states
+    return Roles(HEAT, subj, c.tool, None, appliance, motion=c.name, turn_on=turn_on)
 
 
 # the role rule of each family (symbolic units need none)

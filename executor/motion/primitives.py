@@ -123,6 +123,12 @@ def _heat(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
     subj, app = _obj(drv, roles.subject), _obj(drv, roles.target)
     assert subj is not None and app is not None
     aimed = _obj(drv, aim) or app
+    if roles.turn_on and not appliance.is_on(drv, app):  # the unit switches its appliance on first
+        on = appliance.switch(drv, app, True, aimed)
+        if not on.ok:
+            return on
+        h = appliance.heat(drv, subj, app, roles.motion, aimed)
+        return PrimitiveCheck(h.ok, f"{on.why}; {h.why}", h.value, h.threshold, h.measure)
     return appliance.heat(drv, subj, app, roles.motion, aimed)
 
 
