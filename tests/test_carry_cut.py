@@ -302,3 +302,30 @@ def test_a_heat_that_takes_the_stove_off_and_gives_it_on_switches_it_on(official
     assert roles.family == "heat" and roles.turn_on, roles
     check = run_primitive(Driver(scene), roles)
     assert check.ok, check.why
+
+
+def test_three_tomato_pieces_lie_side_by_side_on_a_sandwich() -> None:
+    """official 0061 club sandwich FU 87: three 1.8 cm tomato pieces put on a 6 cm sandwich were
+    stacked in its middle (the candidates kept each wholly inside its top, and the first left no room
+    beside it) and two fell off (1/3 landed). On a food a piece may overhang the edge a little."""
+    tomato = obj("tomato", "whole", container="cutting board")
+    cut = unit(
+        [tomato, obj("knife")], "slice", [obj("tomato", "sliced", container="cutting board"), obj("knife")]
+    )
+    sandwich = obj("sandwich", container="plate")
+    place = unit(
+        [obj("tomato", "sliced", container="cutting board"), sandwich],
+        "pick-and-place",
+        [
+            _with(sandwich, "contains", "tomato"),
+            FoonObject("tomato", (State("sliced"), State("on", "[", ("sandwich",)))),
+        ],
+    )
+    kitchen = [tomato, obj("cutting board"), obj("knife"), sandwich, obj("plate")]
+    scene = build_scene([cut, place], kitchen, {"knife"}, cut_labels=["tomato"])
+    drv = Driver(scene)
+    assert run_primitive(drv, P.resolve_roles(cut, scene)).ok
+    roles = P.resolve_roles(place, scene)
+    assert roles.moves[0][2] == "sandwich"
+    check = run_primitive(drv, roles)
+    assert check.ok and check.value == 1.0, check.why

@@ -102,8 +102,13 @@ def _overlaps(fp: Footprint, x: float, y: float, hx: float, hy: float) -> bool:
 
 
 def candidates(holder: SceneObject, half: np.ndarray) -> list[tuple[float, float]]:
-    """Candidate centres (holder frame) where a body of half widths ``half`` lies within the inside."""
+    """Candidate centres (holder frame) where a body of half widths ``half`` lies within the inside. On a
+    food (no walls) a body may overhang the edge by half its half width, its centre well over the top:
+    three tomato pieces 1.8 cm thick fit side by side on a 6 cm sandwich only so, with the room's gap
+    between them (official 0061 club sandwich FU 87: stacked in its middle, two fell off)."""
     ix, iy = holder.inner
+    if not holder.vessel and holder.kind != APPLIANCE:
+        half = np.asarray(half) / 2
     sx, sy = max(0.0, ix - half[0]), max(0.0, iy - half[1])
     xs = np.linspace(-sx, sx, GRID) if sx > 0 else np.zeros(1)
     ys = np.linspace(-sy, sy, GRID) if sy > 0 else np.zeros(1)
