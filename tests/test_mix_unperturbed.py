@@ -37,7 +37,9 @@ def test_a_covered_vessel_is_stirred_with_its_lid_taken_off_and_put_back() -> No
     """Official 0021 FU 20 and 0084 FU 20 ``blend``: the finger came down on the blender cup's lid
     and drove the cup through the table ("100% of the contents were knocked out of blender cup");
     0074 FU 10 and 0010 FU 10: the lid lay on the food in the blender jar and the stir moved it
-    0.5-0.7 cm. The lid is taken off to the table, the contents stirred, and the lid put back."""
+    0.5-0.7 cm. The lid is taken off to the table and the contents stirred; a lid as wide as
+    the vessel is put back on its rim (a narrower one, put back on ACT-0080's full blender jar, fell
+    in and drove the jar through the table)."""
     kitchen, (cover, blend) = _cover_then_blend("blender cup")
     scene = build_scene([cover, blend], kitchen)
     drv = Driver(scene)

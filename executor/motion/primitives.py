@@ -99,8 +99,8 @@ def _mix(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
     assert vessel is not None
     aimed, tool = _obj(drv, aim) or vessel, _obj(drv, roles.tool)
     # a lid on the vessel (or one fallen in onto the food) is in the way of what is added and of the
-    # stirring tool: it is taken off to the table first and put back after (official 0021: the finger
-    # pressed the blender cup's lid down and drove the cup through the table)
+    # stirring tool: it is taken off to the table first (official 0021: the finger pressed the blender
+    # cup's lid down and drove the cup through the table), and put back after
     covers = tooling.covers(drv, vessel, tool)
     checks = [transfer.carry_one(drv, so, None, None) for so in covers]
     if all(c.ok for c in checks):  # then the ingredients from elsewhere
@@ -108,8 +108,12 @@ def _mix(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
     if any(not c.ok for c in checks):
         return _combine(checks)
     stirred = tooling.mix(drv, vessel, tool, aimed)
-    back = [transfer.carry_one(drv, so, vessel, vessel) for so in covers] if stirred.ok else []
-    return _combine([*checks, stirred, *back])
+    # a lid as wide as the vessel is put back on its rim; a narrower one stays on the table: put back
+    # onto the full blender jar it fell in on the heap and drove the jar through the table (ACT-0080)
+    vx, vy = vessel.spec.size[:2]
+    wide = [so for so in covers if so.spec.size[0] >= vx and so.spec.size[1] >= vy]
+    put = [transfer.carry_one(drv, so, vessel, vessel) for so in wide] if stirred.ok else []
+    return _combine([*checks, stirred, *put])
 
 
 def _switch(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
