@@ -204,7 +204,7 @@ def mix(drv: Driver, vessel: SceneObject, tool: SceneObject | None, aim: SceneOb
         if drv.touching(tool_mask, content_mask):
             touched[0] += 1
 
-    boxes = _solid_boxes(drv, solids, particles)
+    boxes = _solid_boxes(drv, solids)
     _stir(drv, aim, tool, tool_geoms, offset, watch, boxes)
     moved = float(np.linalg.norm(drv.d.xpos[bodies] - start_pos, axis=1).mean())
     still_in = sum(
@@ -272,20 +272,13 @@ def _stir(
         drv.put_back(tool)
 
 
-def _solid_boxes(
-    drv: Driver, solids: list[SceneObject], particles: list[int]
-) -> list[tuple[np.ndarray, np.ndarray]]:
-    """Footprints (centre, half extents) of the contents a tool must not come down on: solids and
-    pieces. A sphere (a particle) pressed by the tool's tip rolls aside; a flat-topped body is pressed
-    into the floor (official 0053 FU 2: the finger came down on the ground beef in the middle of the
-    pan and shot it out)."""
-    m = drv.m
-    out = [(drv.d.xpos[so.body][:2].copy(), _footprint_half(drv, so.geoms)) for so in solids]
-    for b in particles:
-        g = int(m.body_geomadr[b])
-        if m.geom_type[g] != mujoco.mjtGeom.mjGEOM_SPHERE:
-            out.append((drv.d.xpos[b][:2].copy(), _footprint_half(drv, (g,))))
-    return out
+def _solid_boxes(drv: Driver, solids: list[SceneObject]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Footprints (centre, half extents) of the solids in the vessel, which a tool must not come down
+    on: pressed by the tip, a whole solid is driven into the floor (official 0053 FU 2: the finger
+    came down on the ground beef in the middle of the pan and shot it out). Particles roll aside and
+    cut pieces are pushed aside: they keep the path as it was (course macaroni and cheese h1, whose
+    pots of pieces went on to fail a later grasp when the stir started elsewhere)."""
+    return [(drv.d.xpos[so.body][:2].copy(), _footprint_half(drv, so.geoms)) for so in solids]
 
 
 def _clear_start(
