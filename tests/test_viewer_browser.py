@@ -101,6 +101,7 @@ def test_golden_run_unfolds_from_t0_and_marks_its_failed_fu() -> None:
     for p in (start, middle, end):
         assert p.path.is_file()
     assert share(region(start.image, SCENE), TABLE_RGB, tol=16) > 0.02  # the table fills the Scene view
+    assert_frames_the_table(start.image)
     assert share(region(start.image, GRAPH), RED) == 0.0
     # at the end the failed FU is red in the graph and the timing chart (the plan's mark: test_record_rerun)
     for box in (GRAPH, CHART):
@@ -133,4 +134,4 @@ def test_a_67_fu_course_run_unfolds_in_the_web_viewer(course_run: Path) -> None:
     bars = [coloured(region(p.image, CHART)) for p in (start, middle, end)]
     assert bars[0] < 0.01 < min(bars[1:]), bars
     assert share(region(start.image, SCENE), TABLE_RGB, tol=16) > 0.02
-    assert_frames_the_table(start.image)  # checked here: the golden recording's camera predates it
+    assert_frames_the_table(start.image)
