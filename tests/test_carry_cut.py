@@ -329,3 +329,27 @@ def test_three_tomato_pieces_lie_side_by_side_on_a_sandwich() -> None:
     assert roles.moves[0][2] == "sandwich"
     check = run_primitive(drv, roles)
     assert check.ok and check.value == 1.0, check.why
+
+
+def test_a_food_laid_on_a_food_in_a_vessel_goes_into_the_vessel(official_dir: Path) -> None:
+    """Official 0009 potato salad FU 67: ``potato (on [salad dressing])`` with ``bowl (contains {salad
+    dressing,potato})``. In the recipe's scene the dressing is a food body; taken as the destination,
+    "0/3 pieces of potato #5 landed in salad dressing #2". The bowl that gains the potato is where it goes."""
+    from executor.motion.families import cut_labels
+    from executor.scene.aliases import scene_plan
+
+    p = foon.load_problem(official_dir / "0009-potato_salad.txt")
+    t = foon.retrieve(p, "h1")
+    b = scene_plan(t.units, p.kitchen, p.utensils)
+    units = [s.unit for s in b.steps]
+    scene = build_scene(units, b.kitchen, p.utensils, cut_labels=cut_labels(units), kinds_of=b.label_of())
+    u = units[67]
+    assert any(
+        s.args and s.args[0].startswith("salad dressing")
+        for o in u.outputs
+        for s in o.states
+        if s.name == "on"
+    )
+    roles = P.resolve_roles(u, scene)
+    ((matter, _, target),) = roles.moves
+    assert matter.startswith("potato") and target.startswith("bowl"), roles.moves

@@ -285,6 +285,10 @@ def _relocations(
         # (official 0067 onigiri: "white rice has nowhere to go"); olive oil put ``on [shrimp]`` (0014)
         kinds = (*_HOLDERS, UTENSIL, "ingredient") if dst in ins else (*_HOLDERS, UTENSIL)
         dst_ok = dst if dst in objs and objs[dst].kind in kinds and dst != lab else None
+        if dst_ok is not None and objs[dst_ok].kind == "ingredient" and _vessel(gainer.get(lab), objs):
+            # ... unless a vessel gains it: diced potato ``on [salad dressing]`` goes into the bowl that
+            # holds the dressing and now contains the potato (official 0009 potato salad FU 67)
+            dst_ok = gainer[lab]
         # a holder the unit does not take (``in [pan]`` where its vessel is the cooking pan, ``in [muff]``,
         # ``on [meat]``), or none with a body: the input that gains the label is where it goes
         if (dst_ok is None or dst_ok not in ins) and gainer.get(lab, lab) != lab:
@@ -294,6 +298,10 @@ def _relocations(
         src_ok = src if src in objs and src != lab else None
         moves.append((lab, src_ok, dst_ok))
     return moves
+
+
+def _vessel(gainer: str | None, objs: dict[str, Any]) -> bool:
+    return gainer is not None and gainer in objs and objs[gainer].kind in _HOLDERS
 
 
 def _named_by_head(name: str, moved: str, ins: dict[str, FoonObject]) -> str | None:
