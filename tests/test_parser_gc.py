@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import gc
+import subprocess
+import sys
 import weakref
 
 import pytest
@@ -52,16 +54,26 @@ def test_objects_made_while_paused_are_still_collected() -> None:
     assert ref() is None and len(foon.units) == 28
 
 
+# In a fresh interpreter: in a test worker, threads left by earlier tests (a recorder's writer, a
+# sink's close) can free frozen objects during the load and move the count by a few.
+FROZEN_STAY_FROZEN = """
+import gc
+from foon.gc_pause import paused_gc
+from foon.loading import load_foon
+gc.freeze()
+frozen = gc.get_freeze_count()
+assert frozen > 0
+with paused_gc():
+    load_foon()
+assert gc.get_freeze_count() == frozen and gc.isenabled(), (gc.get_freeze_count(), frozen)
+"""
+
+
 def test_program_frozen_objects_stay_frozen() -> None:
-    gc.freeze()
-    try:
-        frozen = gc.get_freeze_count()
-        assert frozen > 0
-        with paused_gc():
-            load_foon()
-        assert gc.get_freeze_count() == frozen and gc.isenabled()
-    finally:
-        gc.unfreeze()
+    r = subprocess.run(
+        [sys.executable, "-c", FROZEN_STAY_FROZEN], capture_output=True, text=True, timeout=120
+    )
+    assert r.returncode == 0, r.stderr
 
 
 def test_collector_left_off_when_it_was_off() -> None:
