@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import mujoco
+import numpy as np
 from units import obj, unit
 
 import foon
@@ -144,3 +145,15 @@ def test_the_stirring_finger_goes_down_beside_a_solid_not_onto_it() -> None:
     mujoco.mj_forward(m, d)
     check = run_primitive(Driver(scene), P.resolve_roles(stir, scene))
     assert check.ok, check.why
+
+
+def test_a_solid_that_fills_the_vessel_leaves_the_stir_path_as_it_was() -> None:
+    """A ground paste filling a mortar leaves no room beside it: the tool is not sent down between it
+    and the wall (official EPIC-P04_23 FU 74, 86% of the contents levered out); a small solid in a wide
+    pan still moves the start beside it (0053)."""
+    from executor.motion.tooling import _beside_room
+
+    tool = np.array([0.006, 0.006, 0.05])
+    small = (np.zeros(2), np.array([0.015, 0.012]))
+    filling = (np.zeros(2), np.array([0.036, 0.035]))
+    assert _beside_room([small, filling], (0.04, 0.04), tool) == [small]

@@ -257,7 +257,7 @@ def _stir(
     depth = min(floor + 0.005, rim + MIX_RIM_SLACK - 0.008)  # the tip skims the floor: it pushes the contents
     half = _footprint_half(drv, tool_geoms)
     path = _stir_path(aim.inner, half)
-    k = _clear_start(path, c[:2], half, boxes)  # where the tip goes down
+    k = _clear_start(path, c[:2], half, _beside_room(boxes, aim.inner, half))  # where the tip goes down
     path = path[k:] + path[1 : k + 1] if k > 0 else path
     with Finger(drv) if tool is None else _nothing():
         drv.goto_above(c)
@@ -279,6 +279,16 @@ def _solid_boxes(drv: Driver, solids: list[SceneObject]) -> list[tuple[np.ndarra
     cut pieces are pushed aside: they keep the path as it was (course macaroni and cheese h1, whose
     pots of pieces went on to fail a later grasp when the stir started elsewhere)."""
     return [(drv.d.xpos[so.body][:2].copy(), _footprint_half(drv, so.geoms)) for so in solids]
+
+
+def _beside_room(
+    boxes: list[tuple[np.ndarray, np.ndarray]], inner: tuple[float, float], tool_half: np.ndarray
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The solids that leave the tool room beside them. One that fills the vessel does not (the curry
+    paste a mortar was ground to, official EPIC-P04_23 FU 74): the tool would come down wedged between
+    it and the wall and lever it out (86% of the contents knocked out), so the path stays as it was."""
+    need = 2 * tool_half[:2] + 2 * MIX_WALL_GAP
+    return [(bc, bh) for bc, bh in boxes if np.any(np.asarray(bh) + need < np.asarray(inner))]
 
 
 def _clear_start(
