@@ -121,8 +121,7 @@ def test_a_vessel_poured_from_rises_before_it_is_carried_back(official_dir: Path
         "0014-grilled_shrimp",  # oil, salt and pepper onto the shrimp
         "0069-potato_croquette",  # the meat mix made in the step's cooking pan
         "EPIC-P04_23-massaman_curry_paste",  # the galangal held by a side face, set in the mortar
-        "0058-chocolate_cake",  # the bowl stays on the mixer
-    ],
+    ],  # 0058 (the bowl stays on the mixer: 4 min of a run) is left to benchmarks/official_recipes.py
 )
 def test_official_pour_recipes_succeed(official_dir: Path, recipe: str) -> None:
     p = foon.load_problem(official_dir / f"{recipe}.txt")
