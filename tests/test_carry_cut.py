@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from units import obj, unit
+from units import obj, unit, unit_of
 
 import foon
 from executor.motion import families as P
@@ -260,17 +260,6 @@ def test_a_poke_goes_down_onto_a_particle_of_a_heap() -> None:
     assert check.ok, check.why
 
 
-def _unit_of(path: Path, motion: str, needle: str):
-    """The first unit of ``path`` with ``motion`` whose text mentions ``needle``."""
-    from foon.parser import parse_file
-
-    for u in parse_file(path).units:
-        text = " ".join(s.text() for o in (*u.inputs, *u.outputs) for s in o.states)
-        if u.motion.name == motion and needle in text:
-            return u
-    raise AssertionError(f"no {motion} unit naming {needle} in {path.name}")
-
-
 @pytest.mark.parametrize(
     ("name", "motion", "needle", "matter", "target"),
     [
@@ -286,7 +275,7 @@ def _unit_of(path: Path, motion: str, needle: str):
 def test_destinations_the_data_writes_are_the_unit_s_objects(
     official_dir: Path, name: str, motion: str, needle: str, matter: str, target: str
 ) -> None:
-    u = _unit_of(official_dir / name, motion, needle)
+    u = unit_of(official_dir / name, motion, needle)
     scene = build_scene([u], list(u.inputs))
     roles = P.resolve_roles(u, scene)
     assert (matter, target) in [(m[0], m[2]) for m in roles.moves], roles.moves
@@ -296,7 +285,7 @@ def test_a_heat_that_takes_the_stove_off_and_gives_it_on_switches_it_on(official
     """official 0061 club sandwich FU 74: ``heat`` takes ``stove (off)`` and gives ``stove (on)``, and
     no other unit switches the stove: it failed as the plan defect "the plan never switches it on".
     The unit switches the stove on, then heats the pan."""
-    u = _unit_of(official_dir / "0061-club_sandwich.txt", "heat", "off")
+    u = unit_of(official_dir / "0061-club_sandwich.txt", "heat", "off")
     scene = build_scene([u], list(u.inputs))
     roles = P.resolve_roles(u, scene)
     assert roles.family == "heat" and roles.turn_on, roles

@@ -670,36 +670,26 @@ INTERRUPTIBLE_CLI = (
 )
 
 
+def _run_under_way(cli: list[str], d: Path) -> subprocess.Popen[bytes]:
+    """``foon run`` of the example into ``d``, returned once a few FUs are in its partial MCAP."""
+    args = ["run", "--goal", "salad", "--seed", "8", "--camera", "--out", str(d)]
+    proc = subprocess.Popen([*cli, *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=ENV)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and proc.poll() is None:
+        found = list(d.parent.glob(f".{d.name}.*.tmp/.{L.RUN_MCAP}.partial"))
+        if found and found[0].stat().st_size > 20_000:  # under way: a few FUs in the file
+            break
+        time.sleep(0.02)
+    assert proc.poll() is None, "the run ended before it could be stopped"
+    return proc
+
+
 @pytest.mark.slow
 def test_13_sigint_exits_130_with_an_audit_failing_partial(fresh_run: Path, tmp_path: Path) -> None:
     d = tmp_path / "run"
     shutil.copytree(fresh_run, d)
     before = tree_of(d)
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-c",
-            INTERRUPTIBLE_CLI,
-            "run",
-            "--goal",
-            "salad",
-            "--seed",
-            "8",
-            "--camera",
-            "--out",
-            str(d),
-        ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        env=ENV,
-    )
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        found = list(tmp_path.glob(f".run.*.tmp/.{L.RUN_MCAP}.partial"))
-        if found and found[0].stat().st_size > 20_000:  # under way: a few FUs in the file
-            break
-        time.sleep(0.02)
-    assert proc.poll() is None, "the run ended before it could be interrupted"
+    proc = _run_under_way([sys.executable, "-c", INTERRUPTIBLE_CLI], d)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -719,31 +709,7 @@ def test_13_sigterm_keeps_the_partial_and_leaves_no_lock(fresh_run: Path, tmp_pa
     d = tmp_path / "run"
     shutil.copytree(fresh_run, d)
     before = tree_of(d)
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "foon_cli",
-            "run",
-            "--goal",
-            "salad",
-            "--seed",
-            "8",
-            "--camera",
-            "--out",
-            str(d),
-        ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        env=ENV,
-    )
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline and proc.poll() is None:
-        found = list(tmp_path.glob(f".run.*.tmp/.{L.RUN_MCAP}.partial"))
-        if found and found[0].stat().st_size > 20_000:
-            break
-        time.sleep(0.02)
-    assert proc.poll() is None, "the run ended before it could be terminated"
+    proc = _run_under_way([sys.executable, "-m", "foon_cli"], d)
     proc.terminate()
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 143, err

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import mujoco
 import pytest
-from units import obj, unit
+from units import obj, unit, unit_of
 
 from executor.motion import checks as C
 from executor.motion import families as P
@@ -18,7 +18,6 @@ from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
 from foon.model import FoonObject
-from foon.parser import parse_file
 
 
 def _place_particles(scene, bodies, points) -> None:
@@ -145,15 +144,6 @@ def test_a_stir_moves_contents_spread_over_the_floor() -> None:
     assert check.ok and check.value >= C.MIX_MOVE, check.why
 
 
-def _unit_of(path: Path, motion: str, needle: str):
-    """The first unit of ``path`` with ``motion`` whose text mentions ``needle``."""
-    for u in parse_file(path).units:
-        text = " ".join(s.text() for o in (*u.inputs, *u.outputs) for s in o.states)
-        if u.motion.name == motion and needle in text:
-            return u
-    raise AssertionError(f"no {motion} unit naming {needle} in {path.name}")
-
-
 @pytest.mark.parametrize(
     ("name", "motion", "needle", "matter", "target"),
     [
@@ -169,7 +159,7 @@ def _unit_of(path: Path, motion: str, needle: str):
 def test_destinations_the_data_writes_resolve_to_who_gains_the_matter(
     official_dir: Path, name: str, motion: str, needle: str, matter: str, target: str
 ) -> None:
-    u = _unit_of(official_dir / name, motion, needle)
+    u = unit_of(official_dir / name, motion, needle)
     scene = build_scene([u], list(u.inputs))
     roles = P.resolve_roles(u, scene)
     assert roles.family == "pour"
