@@ -29,3 +29,19 @@ def course_dir(data_dir: Path) -> Path:
 @pytest.fixture(scope="session")
 def official_dir(data_dir: Path) -> Path:
     return data_dir / "official"
+
+
+@pytest.fixture(scope="session")
+def greek_salad(course_dir: Path):
+    """The course's greek salad, h1 strict (67 FUs): (task tree, kitchen, utensils)."""
+    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
+    from foon.loading import load_foon
+    from foon.retrieval import Planner
+
+    kitchen = load_kitchen(course_dir / "kitchen.json")
+    utensils = load_utensils(course_dir / "utensils.txt")
+    planner = Planner(
+        load_foon([course_dir / "FOON.txt"]), kitchen, load_motion_table(course_dir / "motion.txt"), utensils
+    )
+    goal = next(g for g in load_goals(course_dir / "goal_nodes.json") if g.label == "greek salad")
+    return planner.retrieve(goal, "h1", "strict"), kitchen, utensils

@@ -54,3 +54,19 @@ def rrd_fu_sequence(path: Path) -> list[tuple[int, str, str]]:
         cols = (d[f"foon.FUFinished:{k}"] for k in ("index", "motion", "outcome"))
         out += [(i[0], m[0], o[0]) for i, m, o in zip(*cols, strict=True)]
     return sorted(out)
+
+
+def scene_built(scene: Any) -> Any:
+    """The SceneBuilt event the run loop sends for ``scene`` (timestep 2 ms, nothing unplaced)."""
+    from executor.events import SceneBuilt
+    from executor.scene.model import park_height, scene_geoms
+
+    return SceneBuilt(
+        scene.bodies,
+        0.002,
+        scene.model_sha256,
+        scene.unknown_labels,
+        (),
+        scene_geoms(scene),
+        park_height(scene),
+    )

@@ -291,40 +291,23 @@ def test_tf_encoder_is_byte_identical_to_the_json_form() -> None:
 
 
 @pytest.mark.dataset
-def test_scene_update_draws_every_geom_of_a_course_scene_as_the_model_has_it(course_dir: Path) -> None:
+def test_scene_update_draws_every_geom_of_a_course_scene_as_the_model_has_it(greek_salad) -> None:
     """The /scene message of the greek-salad scene (67 FUs): one Foxglove primitive per geom of the
     compiled model, its size ``2 * model.geom_size`` (a capsule as its cylinder part), its pose
     ``model.geom_pos``/``geom_quat`` in its body's /tf frame (a static geom's in the world frame)
     and its colour ``model.geom_rgba``. The .rrd's twin: test_record_rerun's every-geom test."""
     import mujoco
+    from recording_helpers import scene_built
 
-    from executor.events import SceneBuilt
     from executor.record.mcap_sink import WORLD_FRAME, scene_update
     from executor.run_loop import cut_labels
     from executor.scene import build_scene
-    from executor.scene.model import park_height, scene_geoms
-    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
-    from foon.loading import load_foon
-    from foon.retrieval import Planner
 
-    kitchen = load_kitchen(course_dir / "kitchen.json")
-    utensils = load_utensils(course_dir / "utensils.txt")
-    motions = load_motion_table(course_dir / "motion.txt")
-    planner = Planner(load_foon([course_dir / "FOON.txt"]), kitchen, motions, utensils)
-    goal = next(g for g in load_goals(course_dir / "goal_nodes.json") if g.label == "greek salad")
-    tree = planner.retrieve(goal, "h1", "strict")
+    tree, kitchen, utensils = greek_salad
     scene = build_scene(tree.units, kitchen, utensils, cut_labels=cut_labels(tree.units))
     m, d = scene.model, scene.data
     mujoco.mj_kinematics(m, d)
-    ev = SceneBuilt(
-        scene.bodies,
-        0.002,
-        scene.model_sha256,
-        scene.unknown_labels,
-        (),
-        scene_geoms(scene),
-        park_height(scene),
-    )
+    ev = scene_built(scene)
     upd = scene_update(ev, 0)
 
     def entry(kind: str, size, pos, quat_wxyz, rgba) -> tuple:

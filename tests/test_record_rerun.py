@@ -296,21 +296,6 @@ def test_resting_bodies_send_only_the_samples_where_they_moved(tmp_path: Path) -
     assert len(knife) == sum(len(b.sim_ns) for b in batches)
 
 
-@pytest.fixture(scope="module")
-def greek_salad(course_dir: Path):
-    from foon.companions import load_goals, load_kitchen, load_motion_table, load_utensils
-    from foon.loading import load_foon
-    from foon.retrieval import Planner
-
-    kitchen = load_kitchen(course_dir / "kitchen.json")
-    utensils = load_utensils(course_dir / "utensils.txt")
-    planner = Planner(
-        load_foon([course_dir / "FOON.txt"]), kitchen, load_motion_table(course_dir / "motion.txt"), utensils
-    )
-    goal = next(g for g in load_goals(course_dir / "goal_nodes.json") if g.label == "greek salad")
-    return planner.retrieve(goal, "h1", "strict"), kitchen, utensils
-
-
 @pytest.mark.dataset
 def test_the_fu_window_of_a_67_fu_plan_fits_the_graph_views_bounds(greek_salad) -> None:
     tree = greek_salad[0].to_json()
@@ -332,25 +317,17 @@ def test_every_geom_of_a_course_scene_is_drawn_with_the_models_size_pose_and_col
     greek_salad, tmp_path: Path
 ) -> None:
     import numpy as np
+    from recording_helpers import scene_built
 
-    from executor.events import PoseBatch, SceneBuilt
+    from executor.events import PoseBatch
     from executor.read import read_rrd
     from executor.run_loop import cut_labels
     from executor.scene import build_scene
-    from executor.scene.model import park_height, scene_geoms
 
     tree, kitchen, utensils = greek_salad
     scene = build_scene(tree.units, kitchen, utensils, cut_labels=cut_labels(tree.units))
     m, d = scene.model, scene.data
-    ev = SceneBuilt(
-        scene.bodies,
-        0.002,
-        scene.model_sha256,
-        scene.unknown_labels,
-        (),
-        scene_geoms(scene),
-        park_height(scene),
-    )
+    ev = scene_built(scene)
     ids = scene.pose_bodies
     pos0 = d.xpos[ids].copy()
     lifted = pos0.copy()
