@@ -51,7 +51,7 @@ from executor.motion.primitives import run_primitive
 from executor.result import FUResult, RunConfig, RunResult, derive_run_id, versions
 from executor.sampling import PoseSampler
 from executor.scene import appear, build_scene, scene_labels
-from executor.scene.aliases import InstanceMap, scene_plan, single_labels
+from executor.scene.aliases import InstanceMap, scene_plan, single_labels, vessel_labels
 from executor.scene.model import park_height, scene_geoms
 from executor.success import SuccessModel
 from executor.world import World
@@ -138,7 +138,9 @@ class _Run:
         )
         self.scene = scene
         single = single_labels(self.tree.units, self.kitchen, self.utensils)
-        self.instances = InstanceMap(self.kitchen, self.utensils, single)  # which instance each object is
+        vessels = vessel_labels(self.tree.units, self.kitchen, self.utensils)
+        # which instance each object is
+        self.instances = InstanceMap(self.kitchen, self.utensils, single, vessels)
         initial = tuple(o.to_dict() for o in self.kitchen)  # the World's state at t = 0
         geoms, park_z = scene_geoms(scene), park_height(scene)  # the geometry simulated is the one drawn
         self.emit(

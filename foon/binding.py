@@ -11,9 +11,11 @@ steps), walking the steps in order:
   fresh instance of the kitchen item (stock: a stock item used twice is two instances), except a filled
   vessel most of whose contents, inputs of the same step, lie in one present instance of its label: it
   is that instance (``bowl (contains {peanut butter}) in [mixer]`` where no step put the bowl in a mixer is
-  the bowl the peanut butter was scooped into), and an input that is a present instance but for a
-  misspelt label (:func:`misspelling`). An input that is neither (a plan the check rejects) gets a
-  fresh instance too, so that every step has a binding.
+  the bowl the peanut butter was scooped into), an input that is a present instance but for a
+  misspelt label (:func:`misspelling`), and one that is a present instance but for its holder as
+  written, held now by an instance of that holder or by a vessel of the step that contains it (the
+  flour a mix writes ``in [bowl]``, poured into the measuring cup it mixes). An input that is none of
+  these (a plan the check rejects) gets a fresh instance too, so that every step has a binding.
 * An **output** handed back identically (a knife) is its input's instance. Any other output continues a
   consumed input of the same label (the onion that is chopped, the bowl that gains the salt; an input
   bound to an instance of the output's label counts as of that label): of several
@@ -27,7 +29,11 @@ steps), walking the steps in order:
   tool: a utensil taken from the kitchen empty and left as it was (a spatula the step does not list
   again) stays, and is the same spatula next time.
 * A **holder** ``in [X]`` is resolved to an instance of ``X``: for an input, the holder it was last
-  put in, else one of the step's own instances of ``X`` that contains it, one present that contains it,
+  put in, else (a kitchen item taken the first time, ``X`` a label the plan never introduces: no
+  step's, present or kitchen ``X``) the step's one other input that contains it (``salt (in
+  [shaker])`` ground from the ``grinder (contains {salt})``; a vessel: a simulator passes which
+  labels are), else one of the step's own instances of
+  ``X`` that contains it, one present that contains it,
   a kitchen ``X`` that contains it, the step's own ``X``, one present, a kitchen ``X``, a new bare ``X``;
   for an output, the step's output ``X`` that contains it, its output ``X``, its input ``X``, the step's
   output whose head word is ``X`` that contains it (``meat mix (in [pan])`` made in the ``cooking pan``
@@ -47,7 +53,7 @@ instances written as that instance's name: what a simulator runs, one body per i
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -113,11 +119,16 @@ class Binder:
     failed in a run changed nothing)."""
 
     def __init__(
-        self, kitchen: Iterable[FoonObject], utensils: Iterable[str] = (), single: Iterable[str] = ()
+        self,
+        kitchen: Iterable[FoonObject],
+        utensils: Iterable[str] = (),
+        single: Iterable[str] = (),
+        vessels: Iterable[str] = (),
     ) -> None:
         self._kitchen = tuple(dict.fromkeys(kitchen))
         self._utensils = frozenset(utensils)
         self._single = frozenset(single)
+        self._vessels = frozenset(vessels)  # labels that can hold matter (a simulator's containers)
         self._one: dict[str, int] = {}  # single label -> its one instance
         self._first_in: dict[int, FoonObject] = {}  # a single instance as the plan first takes it
         self._changed: set[int] = set()  # single instances a step has changed
@@ -134,6 +145,7 @@ class Binder:
     def copy(self) -> Binder:
         b = Binder.__new__(Binder)
         b._kitchen, b._kset, b._utensils = self._kitchen, self._kset, self._utensils
+        b._vessels = self._vessels
         b._single, b._one = self._single, dict(self._one)
         b._first_in, b._changed, b._adopted = dict(self._first_in), set(self._changed), []
         b._insts = list(self._insts)
@@ -194,19 +206,57 @@ class Binder:
                 return i
         return None
 
-    def _held_in(self, obj: FoonObject, taken: set[int]) -> int | None:
+    def _held_in(self, obj: FoonObject, taken: set[int], listing: Collection[int] = ()) -> int | None:
         """The latest present instance that is ``obj`` but for how its holder was written, held now by
-        an instance of ``obj``'s container: the uncover's ``pot lid (in [pot])`` is the lid the cover
-        put on the pot, which that step wrote ``in [pan]``."""
+        an instance of ``obj``'s container (the uncover's ``pot lid (in [pot])`` is the lid the cover
+        put on the pot, which that step wrote ``in [pan]``), or by one of ``listing``, the step's
+        vessels that it takes as containing ``obj`` (official 0034's mix of the measuring cup that
+        ``contains {chicken broth,flour}`` writes the flour ``in [bowl]``, where it was before it was
+        poured into the cup)."""
         if not obj.container:
             return None
         for i in reversed(self._now):
             o, h = self._now[i], self._at.get(i)
-            if i in taken or h is None or o.key[:3] != obj.key[:3]:
+            if i in taken or h is None or o.key[:3] != obj.key[:3] or h not in self._now:
                 continue
-            if self._insts[h].label == obj.container and h in self._now:
+            if self._insts[h].label == obj.container or h in listing:
                 return i
         return None
+
+    def _lister(self, obj: FoonObject, local: Sequence[tuple[int, FoonObject]]) -> int | None:
+        """For a kitchen item taken for the first time ``in [X]``, where ``X`` is nowhere (the step
+        takes none, none is present, the kitchen has none): the step's one other input, a vessel
+        (``vessels``), that lists it among its contents, which holds it (official 0047's ``grinder
+        (contains {salt})`` with ``salt (in [shaker])``: the salt and the black pepper of the next
+        grind both started in one new shaker, and the first grind poured both). A ``cooking spray
+        (contains {vegetable oil})``, a tool, holds no matter: the oil stays in a spray bottle."""
+        x = obj.container or ""
+        if any(o.label == x for _, o in local) or self._present(x, None) is not None:
+            return None
+        if any(k.label == x for k in self._kitchen):
+            return None
+        listing = [
+            i
+            for i, o in local
+            if o is not obj and obj.label in o.ingredients and self._insts[i].label in self._vessels
+        ]
+        return listing[0] if len(listing) == 1 else None
+
+    def _listing(
+        self, obj: FoonObject, ins: Sequence[FoonObject], bound: Mapping[FoonObject, int]
+    ) -> set[int]:
+        """The instances of the step's inputs that list ``obj`` among their contents (bound already,
+        else the present one of their identity)."""
+        out = set()
+        for v in ins:
+            if v is obj or obj.label not in v.ingredients:
+                continue
+            i = bound.get(v)
+            if i is None and self._pool.get(v):
+                i = self._pool[v][-1]
+            if i is not None:
+                out.add(i)
+        return out
 
     def _covered(self, unit: FunctionalUnit, made: Mapping[FoonObject, int], p: FoonObject) -> int | None:
         """For an output held in a label that is nowhere (not in the step, not present, not in the
@@ -306,7 +356,7 @@ class Binder:
                 if h is None:
                     h = self._misspelt(o, taken)
                 if h is None:
-                    h = self._held_in(o, taken)
+                    h = self._held_in(o, taken, self._listing(o, ins, bound))
                 bound[o] = h if h is not None else self._new(o, KITCHEN)
         local = [(bound[o], o) for o in ins]
         held: dict[FoonObject, int] = {}  # the holder of every input and output with ``in [X]``
@@ -317,7 +367,8 @@ class Binder:
             h = self._at.get(i)
             if h is None or self._insts[h].label != o.container:
                 fresh = self._insts[i].origin == KITCHEN and i not in self._start_at and h is None
-                h = self._holder(o, local, True, fresh)
+                lister = self._lister(o, local) if fresh else None
+                h = lister if lister is not None else self._holder(o, local, True, fresh)
                 self._start_at.setdefault(i, h)
             held[o] = h
         made = self._continue(unit, ins, bound, back, index)
@@ -433,8 +484,12 @@ class Binder:
             i = made[p]
             if p not in back:
                 self._changed.add(i)
-                if i not in self._one.values():
-                    self._pool.setdefault(p, []).append(i)
+                pool = self._pool.setdefault(p, [])
+                if i not in self._one.values() and i not in pool:
+                    # once: a new instance (:meth:`_new`) is pooled already; twice, the step that
+                    # consumed it would leave it there, stale (official 0074: the second egg, beaten
+                    # and poured away, was taken again as the first egg still unbeaten in its bowl)
+                    pool.append(i)
                 self._now[i] = p
             h = held.get(p)
             if h is not None:
@@ -559,9 +614,10 @@ def bind(
     kitchen: Iterable[FoonObject],
     utensils: Iterable[str] = (),
     single: Iterable[str] = (),
+    vessels: Iterable[str] = (),
 ) -> Binding:
     """The binding of the plan ``units`` from ``kitchen`` (see the module docstring)."""
-    b = Binder(kitchen, utensils, single)
+    b = Binder(kitchen, utensils, single, vessels)
     for u in units:
         b.step(u)
     return b.binding()

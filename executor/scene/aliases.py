@@ -13,9 +13,18 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from executor.scene.kinds import APPLIANCE, FIXTURE, classify
+from executor.scene.kinds import APPLIANCE, CONTAINER, FIXTURE, classify
 from foon.binding import Binder, Binding, StepBinding, bind
 from foon.model import FoonObject, FunctionalUnit
+
+
+def _labels(units: Iterable[FunctionalUnit], kitchen: Iterable[FoonObject]) -> dict[str, None]:
+    labels: dict[str, None] = {}
+    for o in (*kitchen, *(o for u in units for o in (*u.inputs, *u.outputs))):
+        labels.setdefault(o.label)
+        if o.container:
+            labels.setdefault(o.container)
+    return labels
 
 
 def single_labels(
@@ -23,12 +32,17 @@ def single_labels(
 ) -> frozenset[str]:
     """Labels of one instance each: appliances and fixtures (a kitchen has one stove, one sink)."""
     tools = frozenset(utensils)
-    labels: dict[str, None] = {}
-    for o in (*kitchen, *(o for u in units for o in (*u.inputs, *u.outputs))):
-        labels.setdefault(o.label)
-        if o.container:
-            labels.setdefault(o.container)
-    return frozenset(lab for lab in labels if classify(lab, tools).kind in (APPLIANCE, FIXTURE))
+    return frozenset(
+        lab for lab in _labels(units, kitchen) if classify(lab, tools).kind in (APPLIANCE, FIXTURE)
+    )
+
+
+def vessel_labels(
+    units: Iterable[FunctionalUnit], kitchen: Iterable[FoonObject], utensils: Iterable[str]
+) -> frozenset[str]:
+    """Labels whose bodies hold matter: containers (a grinder, not a cooking spray, which is a tool)."""
+    tools = frozenset(utensils)
+    return frozenset(lab for lab in _labels(units, kitchen) if classify(lab, tools).kind == CONTAINER)
 
 
 def scene_plan(
@@ -36,14 +50,20 @@ def scene_plan(
 ) -> Binding:
     """The binding the scene is built from: the plan as it runs when every step succeeds."""
     tools = tuple(utensils)
-    return bind(units, kitchen, tools, single_labels(units, kitchen, tools))
+    return bind(
+        units, kitchen, tools, single_labels(units, kitchen, tools), vessel_labels(units, kitchen, tools)
+    )
 
 
 class InstanceMap:
     def __init__(
-        self, kitchen: Iterable[FoonObject], utensils: Iterable[str] = (), single: Iterable[str] = ()
+        self,
+        kitchen: Iterable[FoonObject],
+        utensils: Iterable[str] = (),
+        single: Iterable[str] = (),
+        vessels: Iterable[str] = (),
     ) -> None:
-        self._binder = Binder(kitchen, utensils, single)
+        self._binder = Binder(kitchen, utensils, single, vessels)
         self._pending: Binder | None = None
 
     def unit(self, u: FunctionalUnit) -> StepBinding:

@@ -1,0 +1,88 @@
+"""Mix-family units of the official recipes that failed unperturbed (issue 19, second round), each
+from the recipe's own plan: which instance a mix takes, where ground matter starts and lands."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from units import obj, unit
+
+import foon
+from executor.scene.aliases import scene_plan
+from foon.binding import Binding
+from foon.model import FunctionalUnit
+
+
+def _plan(path: Path) -> tuple[list[FunctionalUnit], Binding]:
+    p = foon.load_problem(path)
+    tree = foon.retrieve(p, "h1")
+    return list(tree.units), scene_plan(tree.units, p.kitchen, p.utensils)
+
+
+def test_an_instance_consumed_is_not_taken_again_as_it_was(official_dir: Path) -> None:
+    """Official 0074 (tuna patties) cracks two eggs into two bowls, beats the second and pours it into
+    the patty mix; the plan then beats the first. The second egg, pooled twice when its crack made
+    it, stayed in the pool of unbeaten eggs when the beat consumed it: the last mix took it again,
+    and stirred the first bowl, which held no egg of its own in the scene ("bowl holds nothing to
+    mix")."""
+    units, b = _plan(official_dir / "0074-tuna_patties.txt")
+    cracked_into = {
+        sb.outputs[1]: sb.outputs[0] for u, sb in zip(units, b.steps, strict=True) if u.motion.name == "crack"
+    }
+    beats = [
+        sb
+        for u, sb in zip(units, b.steps, strict=True)
+        if u.motion.name == "mix" and len(sb.inputs) == 3 and sb.inputs[1] in cracked_into
+    ]
+    assert len(beats) >= 2
+    for sb in beats:  # each beat (bowl, egg, fork) takes the egg its own bowl holds
+        assert cracked_into[sb.inputs[1]] == sb.inputs[0], sb.inputs
+
+
+def test_a_mixed_vessel_takes_what_it_contains_though_written_elsewhere(official_dir: Path) -> None:
+    """Official 0034 (mushroom soup) FU 2 ``mix`` takes the measuring cup ``contains {chicken
+    broth,flour}`` and the flour still written ``in [bowl]``, where it was before FU 1 poured it into
+    the cup: that flour is the one in the cup, not a second flour from the kitchen."""
+    units, b = _plan(official_dir / "0034-mushroom_soup.txt")
+    k = next(i for i, u in enumerate(units) if u.motion.name == "mix")
+    poured = b.steps[k - 1]
+    assert "flour" in poured.outputs
+    assert b.steps[k].inputs[:2] == ("measuring cup", "flour"), b.steps[k].inputs
+
+
+def test_matter_in_a_holder_the_plan_never_introduces_starts_in_the_vessel_listing_it(
+    official_dir: Path,
+) -> None:
+    """Official 0047 (seasoned green beans) grinds ``salt (in [shaker])`` from ``grinder (contains
+    {salt})``, then black pepper, also ``in [shaker]``, from a second grinder. No step takes a shaker
+    and the kitchen has none: both started in one new shaker and the first grind poured them both.
+    Each starts in the grinder that lists it."""
+    _, b = _plan(official_dir / "0047-seasoned_green_beans.txt")
+    starts = {k.label: k.container for k in b.kitchen}
+    assert starts["salt"] == "grinder"
+    assert starts["black pepper"] == "grinder #2"
+
+
+def test_a_tool_listing_the_matter_does_not_hold_it() -> None:
+    """A ``cooking spray (contains {vegetable oil})`` with ``vegetable oil (in [spray bottle])``, no
+    spray bottle anywhere (official 0055, 0058, ACT-0013): the cooking spray is a tool, its body holds
+    no particles, so the oil is not put in it; a grinder, a vessel, holds the salt it lists."""
+    from foon.binding import bind
+
+    oil = obj("vegetable oil", container="spray bottle")
+    spray = unit(
+        [obj("baking tray", "empty"), obj("cooking spray", ingredients=("vegetable oil",)), oil],
+        "spray",
+        [obj("baking tray", ingredients=("vegetable oil",))],
+    )
+    salt = obj("salt", container="shaker")
+    grind = unit(
+        [obj("bowl"), obj("grinder", ingredients=("salt",)), salt],
+        "grind",
+        [obj("bowl", ingredients=("salt",))],
+    )
+    kitchen = [*spray.inputs, *grind.inputs]
+    b = bind([spray, grind], kitchen, vessels=("baking tray", "spray bottle", "bowl", "grinder"))
+    starts = {k.label: k.container for k in b.kitchen}
+    assert starts["vegetable oil"] == "spray bottle"
+    assert starts["salt"] == "grinder"
