@@ -86,3 +86,28 @@ def test_a_tool_listing_the_matter_does_not_hold_it() -> None:
     starts = {k.label: k.container for k in b.kitchen}
     assert starts["vegetable oil"] == "spray bottle"
     assert starts["salt"] == "grinder"
+
+
+def test_salt_ground_onto_the_beans_on_a_foil_is_poured_over_them(official_dir: Path) -> None:
+    """Official 0047 FU 11-12 ``grind`` salt, then black pepper, from a grinder onto the green beans
+    lying on the aluminium foil, which gains them: the unit was a stir of the foil, whose finger
+    pushed the beans about it ("contents of aluminium foil moved 1.0 cm"). Matter ground from a mill
+    onto a sheet is poured, as onto a food."""
+    from executor.motion import families as P
+    from executor.motion.driver import Driver
+    from executor.motion.primitives import run_primitive
+    from executor.scene import build_scene
+
+    p = foon.load_problem(official_dir / "0047-seasoned_green_beans.txt")
+    tree = foon.retrieve(p, "h1")
+    b = scene_plan(tree.units, p.kitchen, p.utensils)
+    units = [sb.unit for sb in b.steps]
+    k = next(i for i, u in enumerate(tree.units) if u.motion.name == "grind")
+    scene = build_scene(units[: k + 2], list(b.kitchen))
+    drv = Driver(scene)
+    for u in units[: k + 2]:
+        roles = P.resolve_roles(u, scene)
+        if u is units[k]:
+            assert roles.family == P.POUR, roles
+        check = run_primitive(drv, roles)
+        assert check.ok, (u.motion.name, check.why)

@@ -29,8 +29,9 @@ Roles come from what the unit changes, not from input order:
 * a liquid or powder put ``on [X]``, a food the unit takes (``olive oil (on [shrimp])``), is poured
   onto it;
 * the tool is the first utensil input that is not itself moved.
-* a mix-family unit that only moves matter out of a vessel onto a food that gains it, while no vessel
-  gains anything (``grind`` black pepper onto the shrimp), is executed as a pour.
+* a mix-family unit that only moves matter out of a vessel onto a food or a sheet that gains it, while
+  no deep vessel gains anything (``grind`` black pepper onto the shrimp, salt onto the beans on a
+  foil), is executed as a pour.
 * a ``fold`` of a food over the filling it holds (a tortilla, a dumpling wrapper), into which nothing
   is mixed, changes its shape: symbolic.
 
@@ -392,17 +393,24 @@ def _onto_food(c: _Ctx) -> bool:
     shrimp mango salad FU 85) is poured, not a stir of the plate under the shrimp. Chocolate chips
     mixed into the flour of the bowl they lie in (chocolate chip muffin FU 6), and salmon put into
     the bowl of oil and pepper it is mixed with (salmon FU 39), stay a mix."""
-    if any(lab in c.objs and c.objs[lab].kind == CONTAINER for lab in c.gains):
+    if any(lab in c.objs and _deep(c.objs[lab]) for lab in c.gains):
         return False
     return any(
         c.objs[lab].kind == PARTICLE
         and src is not None
         and c.objs[src].kind == CONTAINER
         and dst is not None
-        and c.objs[dst].kind not in (*_HOLDERS, UTENSIL)
+        and (c.objs[dst].kind not in (*_HOLDERS, UTENSIL) or c.objs[dst].spec.flat)
         and src not in _places(c, dst)  # chips tossed in the flour's bowl, salmon put in the oil's: a mix
         for lab, src, dst in c.moves
     )
+
+
+def _deep(so: Any) -> bool:
+    """A vessel that holds what is mixed in it: a container that is not a sheet (salt ground from a
+    shaker onto the green beans on a foil, official 0047, is poured: a finger stirring the foil
+    pushed the beans about it, 1.0 cm)."""
+    return bool(so.kind == CONTAINER and not so.spec.flat)
 
 
 def _folded_over(c: _Ctx) -> str | None:
