@@ -111,3 +111,26 @@ def test_salt_ground_onto_the_beans_on_a_foil_is_poured_over_them(official_dir: 
             assert roles.family == P.POUR, roles
         check = run_primitive(drv, roles)
         assert check.ok, (u.motion.name, check.why)
+
+
+def test_an_egg_cracked_into_a_bowl_is_in_the_bowl_that_is_beaten(official_dir: Path) -> None:
+    """Official 0078 (crispy onion ring) FU 2-3: ``crack`` the egg, its output ``egg (cracked; in
+    [bowl])``, then ``beat`` the bowl: the crack left the egg on the table, and the beat found the
+    bowl empty ("bowl holds nothing to mix"). A cut that leaves its object whole and puts it
+    elsewhere carries it there."""
+    from executor.motion import families as P
+    from executor.motion.driver import Driver
+    from executor.motion.primitives import run_primitive
+    from executor.scene import build_scene
+    from foon.parser import parse_file
+
+    units = parse_file(official_dir / "0078-crispy_onion_ring.txt").units
+    crack = next(u for u in units if u.motion.name == "crack")
+    beat = next(u for u in units if u.motion.name == "beat")
+    scene = build_scene([crack, beat], [*crack.inputs, *beat.inputs])
+    drv = Driver(scene)
+    for u in (crack, beat):
+        check = run_primitive(drv, P.resolve_roles(u, scene))
+        assert check.ok, (u.motion.name, check.why)
+    egg, bowl = scene.objects["egg"], scene.objects["bowl"]
+    assert drv.inside(bowl, drv.d.xpos[egg.body], above=0.05)

@@ -8,7 +8,7 @@ Families and what they do physically:
   body itself for a solid (the source is tipped over the target); with a tool (scrape, spread) the
   tool sweeps through the source first;
 * ``cut`` — a blade (the tool, else the gripper's finger) strokes through the subject, which becomes
-  pieces;
+  pieces; one a cut leaves whole and puts elsewhere (an egg cracked ``in [bowl]``) is carried there;
 * ``mix`` — a tool (else the gripper's finger) stirs the contents of the target vessel; ingredients
   mixed in from another container are first transferred into it;
 * ``switch`` — the gripper's finger pushes an appliance's knob lever round its hinge (on or off);
@@ -353,7 +353,11 @@ def _cut_roles(c: _Ctx, fam: str) -> Roles:
     if subj is None:
         return c.sym(f"{c.name!r}: nothing to cut")
     board = c.ins[subj].container if c.ins[subj].container in c.objs else None
-    return Roles(CUT, subj, c.tool, board, board, motion=c.name)
+    # a cut that leaves the object whole and puts it elsewhere: an egg cracked into the bowl (official
+    # 0078: the egg stayed on the table, and the beat found the bowl empty, "bowl holds nothing to mix")
+    into = tuple(m for m in c.moves if m[0] == subj and m[2] is not None and m[2] != subj)
+    moves = into[:1] if c.name in WHOLE_CUTS else ()
+    return Roles(CUT, subj, c.tool, board, board, moves=moves, motion=c.name)
 
 
 def _mix_vessel(c: _Ctx) -> str | None:

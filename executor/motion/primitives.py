@@ -91,7 +91,11 @@ def _cut(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
     subj = _obj(drv, roles.subject)
     assert subj is not None
     aimed = _obj(drv, aim) or subj
-    return tooling.cut(drv, subj, _obj(drv, roles.tool), aimed, pieces=roles.motion not in WHOLE_CUTS)
+    check = tooling.cut(drv, subj, _obj(drv, roles.tool), aimed, pieces=roles.motion not in WHOLE_CUTS)
+    if not check.ok or not roles.moves:
+        return check
+    # left whole and put elsewhere: the cracked egg goes into the bowl
+    return _combine([check, *(_transfer(drv, m, None, carry=True) for m in roles.moves)])
 
 
 def _mix(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
