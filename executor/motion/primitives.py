@@ -84,7 +84,39 @@ def _carry(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
 
 
 def _pour(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:
-    return _combine([_transfer(drv, m, aim, carry=False) for m in roles.moves])
+    """Each move in turn; moves of one vessel's powders or liquids into one target are one pour
+    (:func:`executor.motion.transfer.pour_together`: the salt and pepper of a bowl, sprinkled on a
+    chop, leave it in the one tipping)."""
+    checks: list[PrimitiveCheck] = []
+    moves = list(roles.moves)
+    while moves:
+        first = moves.pop(0)
+        group = [m for m in moves if m[1:] == first[1:] and _together(drv, first, m)]
+        if not group:
+            checks.append(_transfer(drv, first, aim, carry=False))
+            continue
+        moves = [m for m in moves if m not in group]
+        src, dst = _obj(drv, first[1]), _obj(drv, first[2])
+        matters = [so for m in (first, *group) if (so := _obj(drv, m[0])) is not None]
+        assert src is not None and dst is not None
+        aimed = (_obj(drv, aim) if aim is not None else None) or dst
+        checks += transfer.pour_together(drv, matters, src, dst, aimed)
+    return _combine(checks)
+
+
+def _together(
+    drv: Driver, a: tuple[str, str | None, str | None], b: tuple[str, str | None, str | None]
+) -> bool:
+    """Moves ``a`` and ``b`` pour particles of one vessel (a container, not the target) into one
+    target that is no utensil."""
+    src, dst = _obj(drv, a[1]), _obj(drv, a[2])
+    if src is None or dst is None or src is dst or src.kind != CONTAINER or dst.kind in (UTENSIL, APPLIANCE):
+        return False
+    subjects = [_obj(drv, a[0]), _obj(drv, b[0])]
+    return all(
+        s is not None and s.particles and not s.in_pieces and (s.body < 0 or s.kind == PARTICLE)
+        for s in subjects
+    )
 
 
 def _cut(drv: Driver, roles: Roles, aim: str | None) -> PrimitiveCheck:

@@ -335,6 +335,27 @@ def pour(
     return _landed(drv, tracked, what, source, target)
 
 
+def pour_together(
+    drv: Driver, matters: list[SceneObject], source: SceneObject, target: SceneObject, aim: SceneObject
+) -> list[PrimitiveCheck]:
+    """Pour several powders or liquids that lie in one ``source`` into ``target``: one tipping pours
+    them all. Each one's landed share is of its particles that were in the source before the first
+    pour; one is poured again only when most of those are still in it. (Official 0045 FU 6: the salt
+    and black pepper of one bowl sprinkled on a pork chop: the pepper's pour took 3 of the 4 salt
+    particles onto the chop; the salt was then judged on the one left, and the second tipping for it
+    knocked the chop off its plate: "0/1 of the salt particles landed".)"""
+    before = {m.label: [b for b in m.particles if _in_source(drv, source, b)] for m in matters}
+    checks = [pour(drv, matters[0], source, target, aim)]
+    for m in matters[1:]:
+        tracked = before[m.label]
+        left = sum(1 for b in tracked if _in_source(drv, source, b))
+        if not tracked or 2 * left > len(tracked):
+            checks.append(pour(drv, m, source, target, aim))
+            continue
+        checks.append(_landed(drv, tracked, f"{m.label} particles", source, target))
+    return checks
+
+
 def _poured(
     drv: Driver, matter: SceneObject, source: SceneObject | None
 ) -> tuple[list[int], str, SceneObject | None]:

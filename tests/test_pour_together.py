@@ -1,0 +1,43 @@
+"""Pour-family mechanisms of issue 19's sprinkle and scrape failures, from the official data: the
+powders of one vessel are poured in one tipping and each is judged on what was in the vessel."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from units import unit_of
+
+from executor.motion import families as P
+from executor.motion import transfer
+from executor.motion.driver import Driver
+from executor.motion.primitives import run_primitive
+from executor.scene import build_scene
+
+
+def _scene(u):
+    return build_scene([u], list(u.inputs), labels=[o.label for o in u.inputs])
+
+
+def test_the_powders_of_one_bowl_are_poured_in_one_tipping(official_dir: Path) -> None:
+    """Official 0045 cook pork chops FU 6: salt and black pepper in one bowl, sprinkled on a chop.
+    The pepper's pour took most of the salt along; the salt was then judged on the one particle left
+    in the bowl ("0/1 of the salt particles landed") and its second tipping knocked the chop off its
+    plate. Both are now judged on the particles the bowl held, and the bowl is tipped once."""
+    u = unit_of(official_dir / "0045-cook_pork_chops.txt", "sprinkle", "seasoned")
+    scene = _scene(u)
+    roles = P.resolve_roles(u, scene)
+    assert len(roles.moves) == 2 and roles.moves[0][1:] == roles.moves[1][1:]
+    drv = Driver(scene)
+    chop = scene.objects[roles.moves[0][2]]
+    start = drv.d.xpos[chop.body].copy()
+    tips: list[int] = []
+    real = transfer.pour_from
+    transfer.pour_from = lambda *a, **k: tips.append(1) or real(*a, **k)  # type: ignore[assignment]
+    try:
+        check = run_primitive(drv, roles)
+    finally:
+        transfer.pour_from = real  # type: ignore[assignment]
+    assert "/4 of the salt" in check.why and "/4 of the black pepper" in check.why, check.why
+    assert len(tips) == 1
+    assert float(np.linalg.norm(drv.d.xpos[chop.body][:2] - start[:2])) < 0.02  # the chop stays
