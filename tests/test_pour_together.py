@@ -1,18 +1,24 @@
 """Pour-family mechanisms of issue 19's sprinkle and scrape failures, from the official data: the
-powders of one vessel are poured in one tipping and each is judged on what was in the vessel."""
+powders of one vessel are poured in one tipping and each is judged on what was in the vessel; a plate
+of particles is tipped where its matter lies."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
+import pytest
 from units import unit_of
 
+import executor
+import foon
 from executor.motion import families as P
 from executor.motion import transfer
 from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
+
+ALWAYS = executor.RunConfig(seed=0, success="always", max_retries=0, max_replans=0)
 
 
 def _scene(u):
@@ -41,3 +47,16 @@ def test_the_powders_of_one_bowl_are_poured_in_one_tipping(official_dir: Path) -
     assert "/4 of the salt" in check.why and "/4 of the black pepper" in check.why, check.why
     assert len(tips) == 1
     assert float(np.linalg.norm(drv.d.xpos[chop.body][:2] - start[:2])) < 0.02  # the chop stays
+
+
+@pytest.mark.slow
+def test_matter_at_a_plates_edge_is_tipped_where_it_lies(official_dir: Path) -> None:
+    """Official ACT-0010 choco brownie FU 7 scrape: the instant coffee the scoop left along the plate's
+    -y edge; the plate was tipped with that edge over the bowl's middle, the edge swung in from under
+    the coffee as it tipped, and it fell where it lay, on the bowl's rim (1/4 landed).
+    (The recipe then fails at FU 8, a stir: the mix family's.)"""
+    p = foon.load_problem(official_dir / "ACT-0010-choco_brownie.txt")
+    r = executor.run(foon.retrieve(p, "h1"), p, config=ALWAYS)
+    fus = {f["index"]: f for f in r.summary["fus"]}
+    assert fus[7]["motion"] == "scrape"
+    assert fus[7]["outcome"] == "succeeded", fus[7].get("why")

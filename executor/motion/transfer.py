@@ -491,7 +491,12 @@ def pour_from_shallow(drv: Driver, src: SceneObject, dest: SceneObject, bodies: 
     # the lower edge's bottom, from the grasp point, once tipped by phi about +x
     edge_y = -src.spec.size[1] * math.cos(phi) + below * math.sin(phi)
     edge_z = -src.spec.size[1] * math.sin(phi) - below * math.cos(phi)
-    p = (c[0] - off_x, c[1] - edge_y + SHALLOW_LEAD, drv.top_z(dest) + SHALLOW_CLEAR - edge_z)
+    # matter lying beyond where the lower edge ends (at the -y edge already) is not carried down to it:
+    # the edge swings in from under it as the source tips, and it falls from where it lies (the instant
+    # coffee at a plate's edge fell 9 cm short of the bowl's middle, onto its rim: official ACT-0010 FU 7)
+    off_y = float(drv.d.xpos[bodies][:, 1].mean() - site[1]) if bodies else 0.0
+    leave_y = min(edge_y, off_y)
+    p = (c[0] - off_x, c[1] - leave_y + SHALLOW_LEAD, drv.top_z(dest) + SHALLOW_CLEAR - edge_z)
     upright = drv.quat
     drv.goto_above(np.array(p), upright)
     drv.move_to(p)
