@@ -25,7 +25,7 @@ from executor.motion.checks import (
 )
 from executor.motion.driver import SPEED, TRAVEL_Z, Driver, qmul, quat_about
 from executor.motion.room import RELEASE_GAP, bottom_z, free_spot, support_z
-from executor.scene.bodies import FILM, PARTICLE_RADIUS
+from executor.scene.bodies import FILM, PARTICLE_GROUP, PARTICLE_RADIUS
 from executor.scene.kinds import APPLIANCE, CONTAINER, PARTICLE
 from executor.scene.model import SceneObject, set_collision, wake
 
@@ -321,6 +321,7 @@ def pour(
                 True, f"{matter.label} already in {target.label}", 1.0, POUR_SHARE, "landed share"
             )
         return fail(f"{source.label} holds none of the {what}", "landed share")
+    unwet(drv, tracked)  # a film poured off its surface is particles again
     if surface(target):  # what already lies on it is a film too (oil poured on it while in a bowl)
         wet(drv, contents_particles(drv, target), target)
     if shallow(source):
@@ -345,6 +346,7 @@ def pour_together(
     particles onto the chop; the salt was then judged on the one left, and the second tipping for it
     knocked the chop off its plate: "0/1 of the salt particles landed".)"""
     before = {m.label: [b for b in m.particles if _in_source(drv, source, b)] for m in matters}
+    unwet(drv, [b for bs in before.values() for b in bs])
     checks = [pour(drv, matters[0], source, target, aim)]
     for m in matters[1:]:
         tracked = before[m.label]
@@ -465,6 +467,19 @@ def wet(drv: Driver, bodies: list[int], on: SceneObject) -> None:
     for g in films:
         set_collision(m, g, *FILM)
         wake(m, drv.d, int(m.geom_bodyid[g]))
+
+
+def unwet(drv: Driver, bodies: list[int]) -> None:
+    """The film particles among ``bodies``, poured off the surface they had landed on, are particles
+    again (:data:`~executor.scene.bodies.PARTICLE_GROUP`): a film touches only its surface and the
+    table, so the instant coffee spooned onto a plate and scraped into a bowl fell through the bowl's
+    floor onto the table, where the stir's spoon never touched it (official ACT-0010 FU 8)."""
+    m = drv.m
+    for b in bodies:
+        for g in np.flatnonzero(m.geom_bodyid == b):
+            if m.geom_type[g] == mujoco.mjtGeom.mjGEOM_SPHERE and int(m.geom_contype[g]) == FILM[0]:
+                set_collision(m, int(g), *PARTICLE_GROUP)
+                wake(m, drv.d, b)
 
 
 def _in_source(drv: Driver, source: SceneObject, body: int) -> bool:
