@@ -477,7 +477,7 @@ class _Run:
         self.instances.advance()
         self.done.append(unit)
         for o in bound.unit.outputs:  # objects the unit makes appear now
-            appear(self.scene, o.label, o.container)
+            appear(self.scene, o.label, o.container, o.ingredients)
 
     def _finish_fu(
         self,

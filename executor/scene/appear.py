@@ -17,8 +17,8 @@ import mujoco
 import numpy as np
 
 from executor.scene import bodies as B
-from executor.scene.kinds import APPLIANCE
-from executor.scene.model import Scene, SceneObject, set_collision
+from executor.scene.kinds import APPLIANCE, CONTAINER, FIXTURE, UTENSIL
+from executor.scene.model import Scene, SceneObject, park_height, set_collision
 
 
 def _place(scene: Scene, body: int, pos: Sequence[float], collide: bool) -> None:
@@ -41,9 +41,29 @@ def _place(scene: Scene, body: int, pos: Sequence[float], collide: bool) -> None
 
 
 def spot_in(scene: Scene, holder: SceneObject | None, size: Sequence[float], label: str) -> np.ndarray:
-    """Where a body of half sizes ``size`` is put down: on ``holder``'s floor (or top) where its
+    """Where a body of half sizes ``size`` is put down (:func:`free_spot_in`), else in ``holder``'s
+    middle, on its floor: the pieces there give way to a body made of them (on top of them it rests
+    tilted on the heap, and what is put on it slides off)."""
+    spot = free_spot_in(scene, holder, size, label)
+    if spot is not None:
+        return spot
+    assert holder is not None
+    c = scene.data.xpos[holder.body]
+    return np.array([c[0], c[1], _base(holder, c) + size[2] + 0.002])
+
+
+def _base(holder: SceneObject, c: np.ndarray) -> float:
+    """The height things rest on in ``holder`` (centre ``c``): its floor, a sheet's or appliance's top."""
+    hs = holder.spec
+    return float(c[2] - hs.size[2] + (2 * hs.size[2] if hs.kind == APPLIANCE or hs.flat else 2 * hs.floor))
+
+
+def free_spot_in(
+    scene: Scene, holder: SceneObject | None, size: Sequence[float], label: str
+) -> np.ndarray | None:
+    """Where a body of half sizes ``size`` can be put down: on ``holder``'s floor (or top) where its
     footprint overlaps no solid body or piece that lies there (:func:`_boxes`; a grid of spots, nearest
-    the middle first), else in its middle; on the table at ``label``'s staging spot when there is no
+    the middle first), else None; on the table at ``label``'s staging spot when there is no
     holder. A body put into a body it overlaps is pushed out at the first step (a salad made among
     its raisins jumped 2.3 cm sideways, out of the gripper's reach)."""
     d = scene.data
@@ -52,8 +72,7 @@ def spot_in(scene: Scene, holder: SceneObject | None, size: Sequence[float], lab
         x, y = scene.staging.get(label, (0.0, 0.0))
         return np.array([x, y, hz + 0.001])
     c = d.xpos[holder.body]
-    hs = holder.spec
-    base = c[2] - hs.size[2] + (2 * hs.size[2] if hs.kind == APPLIANCE or hs.flat else 2 * hs.floor)
+    base = _base(holder, c)
     ix, iy = holder.inner
     boxes = _boxes(scene, holder)
     sx, sy = max(0.0, ix - hx), max(0.0, iy - hy)
@@ -64,9 +83,7 @@ def spot_in(scene: Scene, holder: SceneObject | None, size: Sequence[float], lab
     for x, y in spots:
         if not any(abs(bx - x) < ex + hx and abs(by - y) < ey + hy for bx, by, ex, ey, _ in boxes):
             return np.array([c[0] + x, c[1] + y, base + hz + 0.002])
-    # no free spot: in the middle, on the floor; the pieces there give way to a body made of them (on
-    # top of them it rests tilted on the heap, and what is put on it slides off)
-    return np.array([c[0], c[1], base + hz + 0.002])
+    return None
 
 
 SPOTS = 5  # spots per axis of the holder's inside where a made body may appear
@@ -115,14 +132,21 @@ def _over(scene: Scene, holder: SceneObject, body: int) -> bool:
     return abs(p[0]) <= ix and abs(p[1]) <= iy and -holder.spec.size[2] <= p[2] <= 0.3
 
 
-def appear(scene: Scene, label: str, holder: str | None = None) -> bool:
+def appear(scene: Scene, label: str, holder: str | None = None, made_of: Sequence[str] = ()) -> bool:
     """Bring the parked bodies of ``label`` into the scene, in ``holder`` (a label with a body that is
-    present) or at its table spot. False when ``label`` has no parked bodies (nothing to do)."""
+    present) or at its table spot. False when ``label`` has no parked bodies (nothing to do).
+
+    A body that finds no free spot in its holder among the ingredients it is made of (``made_of``: a
+    protein shake blended from the strawberry, flaxseed, milk… in a blender cup) takes their place:
+    they leave the scene (:func:`absorb`). Appearing among them, the 6 cm shake was wedged in the
+    8.8 cm cup, and lifting it out lifted the cup and all with it (official 0043 FU 27)."""
     so = scene.obj(label)
     if so is None or not so.made or label in scene.present:
         return False
     h = scene.obj(holder) if holder in scene.present else None
     if so.body >= 0:
+        if h is not None and made_of and free_spot_in(scene, h, so.spec.size, label) is None:
+            absorb(scene, h, [lab for lab in made_of if lab != label])
         _place(scene, so.body, spot_in(scene, h, so.spec.size, label), True)
     else:
         r = B.PARTICLE_RADIUS
@@ -133,6 +157,32 @@ def appear(scene: Scene, label: str, holder: str | None = None) -> bool:
     scene.present.add(label)
     mujoco.mj_forward(scene.model, scene.data)
     return True
+
+
+def absorb(scene: Scene, holder: SceneObject, labels: Sequence[str]) -> None:
+    """The foods and matter of ``labels`` that lie in ``holder`` (all their bodies over its inside)
+    leave the scene: what a made body is made of is it now. Each body goes under the table, out of
+    every collision, and floats there (gravity compensated), at rest; the label is no longer present."""
+    m, d = scene.model, scene.data
+    low = park_height(scene) - ABSORBED_BELOW
+    for lab in labels:
+        o = scene.obj(lab)
+        if o is None or lab not in scene.present or o.kind in (APPLIANCE, CONTAINER, FIXTURE, UTENSIL):
+            continue
+        bodies = list(o.particles) if o.body < 0 or o.in_pieces else ([o.body] if o.free else [])
+        if not bodies or not all(_over(scene, holder, b) for b in bodies):
+            continue
+        for b in bodies:
+            p = d.xpos[b]
+            _place(scene, b, (float(p[0]), float(p[1]), low), True)
+            for g in np.flatnonzero(m.geom_bodyid == b):
+                set_collision(m, int(g), *B.GHOST)
+            m.body_gravcomp[b] = 1.0
+        scene.present.discard(lab)
+    mujoco.mj_forward(m, d)
+
+
+ABSORBED_BELOW = 0.5  # m below the parking shelf: where a body absorbed into a made one is kept
 
 
 def split(scene: Scene, label: str) -> bool:
