@@ -59,7 +59,11 @@ def _base(holder: SceneObject, c: np.ndarray) -> float:
 
 
 def free_spot_in(
-    scene: Scene, holder: SceneObject | None, size: Sequence[float], label: str
+    scene: Scene,
+    holder: SceneObject | None,
+    size: Sequence[float],
+    label: str,
+    without: frozenset[int] = frozenset(),
 ) -> np.ndarray | None:
     """Where a body of half sizes ``size`` can be put down: on ``holder``'s floor (or top) where its
     footprint overlaps no solid body or piece that lies there (:func:`_boxes`; a grid of spots, nearest
@@ -74,7 +78,7 @@ def free_spot_in(
     c = d.xpos[holder.body]
     base = _base(holder, c)
     ix, iy = holder.inner
-    boxes = _boxes(scene, holder)
+    boxes = _boxes(scene, holder, without)
     sx, sy = max(0.0, ix - hx), max(0.0, iy - hy)
     spots = sorted(
         ((float(x), float(y)) for x in np.linspace(-sx, sx, SPOTS) for y in np.linspace(-sy, sy, SPOTS)),
@@ -89,14 +93,16 @@ def free_spot_in(
 SPOTS = 5  # spots per axis of the holder's inside where a made body may appear
 
 
-def _boxes(scene: Scene, holder: SceneObject) -> list[tuple[float, float, float, float, float]]:
+def _boxes(
+    scene: Scene, holder: SceneObject, without: frozenset[int] = frozenset()
+) -> list[tuple[float, float, float, float, float]]:
     """The solid bodies and pieces over ``holder`` now, per geom: centre offset (x, y) from the holder,
     half widths, top. Not the particles of a liquid or powder: they give way to a body made among them
     (a salad set on top of its dressing's particles rested tilted, and what was put on it slid off)."""
     m, d = scene.model, scene.data
     out = []
     for b in _present_bodies(scene):
-        if b == holder.body or not _over(scene, holder, b):
+        if b == holder.body or b in without or not _over(scene, holder, b):
             continue
         for g in np.flatnonzero(m.geom_bodyid == b):
             size = m.geom_size[g]
@@ -137,16 +143,21 @@ def appear(scene: Scene, label: str, holder: str | None = None, made_of: Sequenc
     present) or at its table spot. False when ``label`` has no parked bodies (nothing to do).
 
     A body that finds no free spot in its holder among the ingredients it is made of (``made_of``: a
-    protein shake blended from the strawberry, flaxseed, milk… in a blender cup) takes their place:
-    they leave the scene (:func:`absorb`). Appearing among them, the 6 cm shake was wedged in the
-    8.8 cm cup, and lifting it out lifted the cup and all with it (official 0043 FU 27)."""
+    protein shake blended from the strawberry, flaxseed, milk… in a blender cup), and would find one
+    without them, takes their place: they leave the scene (:func:`absorb`). Appearing among them, the
+    6 cm shake was wedged in the 8.8 cm cup, and lifting it out lifted the cup and all with it
+    (official 0043 FU 27). Where it would find none either way (what else lies there fills the
+    holder), they stay, as it does."""
     so = scene.obj(label)
     if so is None or not so.made or label in scene.present:
         return False
     h = scene.obj(holder) if holder in scene.present else None
     if so.body >= 0:
         if h is not None and made_of and free_spot_in(scene, h, so.spec.size, label) is None:
-            absorb(scene, h, [lab for lab in made_of if lab != label])
+            parts = _made_of_in(scene, h, [lab for lab in made_of if lab != label])
+            gone = frozenset(b for bodies in parts.values() for b in bodies)
+            if free_spot_in(scene, h, so.spec.size, label, gone) is not None:
+                absorb(scene, parts)
         _place(scene, so.body, spot_in(scene, h, so.spec.size, label), True)
     else:
         r = B.PARTICLE_RADIUS
@@ -159,19 +170,27 @@ def appear(scene: Scene, label: str, holder: str | None = None, made_of: Sequenc
     return True
 
 
-def absorb(scene: Scene, holder: SceneObject, labels: Sequence[str]) -> None:
-    """The foods and matter of ``labels`` that lie in ``holder`` (all their bodies over its inside)
-    leave the scene: what a made body is made of is it now. Each body goes under the table, out of
-    every collision, and floats there (gravity compensated), at rest; the label is no longer present."""
-    m, d = scene.model, scene.data
-    low = park_height(scene) - ABSORBED_BELOW
+def _made_of_in(scene: Scene, holder: SceneObject, labels: Sequence[str]) -> dict[str, list[int]]:
+    """The foods and matter of ``labels`` present in ``holder`` (all their bodies over its inside),
+    with their bodies."""
+    out: dict[str, list[int]] = {}
     for lab in labels:
         o = scene.obj(lab)
         if o is None or lab not in scene.present or o.kind in (APPLIANCE, CONTAINER, FIXTURE, UTENSIL):
             continue
         bodies = list(o.particles) if o.body < 0 or o.in_pieces else ([o.body] if o.free else [])
-        if not bodies or not all(_over(scene, holder, b) for b in bodies):
-            continue
+        if bodies and all(_over(scene, holder, b) for b in bodies):
+            out[lab] = bodies
+    return out
+
+
+def absorb(scene: Scene, parts: dict[str, list[int]]) -> None:
+    """The labels of ``parts`` (label → its bodies) leave the scene: what a made body is made of is
+    it now. Each body goes under the table, out of every collision, and floats there (gravity
+    compensated), at rest; the label is no longer present."""
+    m, d = scene.model, scene.data
+    low = park_height(scene) - ABSORBED_BELOW
+    for lab, bodies in parts.items():
         for b in bodies:
             p = d.xpos[b]
             _place(scene, b, (float(p[0]), float(p[1]), low), True)
