@@ -43,7 +43,21 @@ class Event:
         return d
 
 
+_SCALARS = frozenset({str, int, float, bool, type(None)})
+_FIELDS: dict[type, tuple[str, ...]] = {}  # dataclass -> its field names (dataclasses.fields is slow)
+
+
 def _plain(v: Any) -> Any:
+    """``v`` as plain JSON-ready data: arrays and tuples as lists, dataclasses as dicts. The exact
+    built-in types are looked up first (most values); anything else goes through the checks in
+    order, so a subclass is handled as before."""
+    t = type(v)
+    if t in _SCALARS:
+        return v
+    if t is list or t is tuple:
+        return [_plain(x) for x in v]
+    if t is dict:
+        return {k: _plain(x) for k, x in v.items()}
     if isinstance(v, np.ndarray):
         return v.tolist()
     if isinstance(v, np.generic):
@@ -53,7 +67,10 @@ def _plain(v: Any) -> Any:
     if isinstance(v, dict):
         return {k: _plain(x) for k, x in v.items()}
     if dataclasses.is_dataclass(v) and not isinstance(v, type):
-        return {f.name: _plain(getattr(v, f.name)) for f in dataclasses.fields(v)}
+        names = _FIELDS.get(t)
+        if names is None:
+            names = _FIELDS[t] = tuple(f.name for f in dataclasses.fields(v))
+        return {name: _plain(getattr(v, name)) for name in names}
     return v
 
 
@@ -63,6 +80,9 @@ def deterministic_dict(ev: Event) -> dict[str, Any]:
 
 
 def _strip_wall(v: Any) -> Any:
+    t = type(v)
+    if t in _SCALARS:
+        return v
     if isinstance(v, dict):
         return {k: _strip_wall(x) for k, x in v.items() if not k.startswith("wall")}
     if isinstance(v, list):

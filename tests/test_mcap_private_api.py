@@ -57,3 +57,19 @@ def test_the_override_hands_message_indexes_over_raw() -> None:
     others = [type(r).__name__ for r in plain if type(r).__name__ != "MessageIndex"]
     assert [type(r).__name__ for r in kept if not isinstance(r, RawIndex)] == others
     assert [type(r).__name__ for r in skipped] == others
+
+
+def test_the_batch_writer_was_checked_against_the_installed_mcap() -> None:
+    """``BatchWriter.add_messages`` writes through the Writer's private state (executor/record/
+    mcap_batch.py); on an mcap version it was not checked against it falls back to ``add_message``,
+    and this fails so that it gets checked (tests/test_record_fast_paths.py compares the bytes)."""
+    from executor.record.mcap_batch import CHECKED_VERSIONS, BatchWriter
+
+    assert version("mcap") in CHECKED_VERSIONS and BatchWriter.fast
+    w = BatchWriter(io.BytesIO(), chunk_size=64)
+    for name in ("chunk_builder", "statistics", "chunk_size"):
+        assert hasattr(w, f"_Writer__{name}"), name
+    assert callable(w._Writer__finalize_chunk)  # type: ignore[attr-defined]
+    cb = w._Writer__chunk_builder  # type: ignore[attr-defined]
+    assert {"num_messages", "message_start_time", "message_end_time", "message_indices"} <= set(vars(cb))
+    assert hasattr(cb.record_writer, "count") and callable(cb.record_writer.write)

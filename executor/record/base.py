@@ -31,20 +31,44 @@ def foxglove_time(ns: int) -> dict[str, int]:
 
 def pose_changes(
     last: np.ndarray | None, positions: np.ndarray, quats_xyzw: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray]:
     """Which body poses of a :class:`PoseBatch` differ (bit for bit) from the sample before.
 
-    Returns ``(values, changed, last)``: ``values`` (T, N, 7) float64 translation + quaternion,
-    ``changed`` (T, N) bool — every body counts as changed in the first sample when ``last`` is
-    None — and the bits of the batch's final sample, to pass as ``last`` with the next batch.
-    Most bodies rest most of the time; the sinks format or send only what moved.
+    Returns ``(changed, last)``: ``changed`` (T, N) bool — every body counts as changed in the first
+    sample when ``last`` is None — and the bits of the batch's final sample ((N, 7) int64,
+    translation + quaternion), to pass as ``last`` with the next batch. The values of the changed
+    poses are :func:`pose_values`. Most bodies rest most of the time; the sinks format or send only
+    what moved. The translation and the quaternion are compared apart (no (T, N, 7) copy), each as
+    its 64-bit patterns, and a body's flags are or-ed by hand: numpy's ``any`` over an axis of 3 or
+    4 costs six times more than the comparison itself.
     """
-    values = np.concatenate([positions, quats_xyzw], axis=2).astype(np.float64, copy=False)
-    bits = values.view(np.int64)
-    changed = np.empty(bits.shape[:2], dtype=bool)
-    changed[0] = True if last is None else (bits[0] != last).any(axis=1)
-    changed[1:] = (bits[1:] != bits[:-1]).any(axis=2)
-    return values, changed, bits[-1].copy()
+    pos = np.ascontiguousarray(positions, dtype=np.float64).view(np.int64)
+    quat = np.ascontiguousarray(quats_xyzw, dtype=np.float64).view(np.int64)
+    changed = np.empty(pos.shape[:2], dtype=bool)
+    if last is None:
+        changed[0] = True
+    else:
+        changed[0] = _any3(pos[0] != last[:, :3]) | _any4(quat[0] != last[:, 3:])
+    changed[1:] = _any3(pos[1:] != pos[:-1]) | _any4(quat[1:] != quat[:-1])
+    return changed, np.concatenate([pos[-1], quat[-1]], axis=1)
+
+
+def pose_values(positions: np.ndarray, quats_xyzw: np.ndarray, rows: Any, bodies: Any) -> np.ndarray:
+    """The poses at ``(rows, bodies)`` (index arrays, or a row array and one body) as (M, 7) float64
+    translation + quaternion: the rows of ``concatenate([positions, quats_xyzw], axis=2)`` there."""
+    pos = np.asarray(positions, dtype=np.float64)[rows, bodies]
+    quat = np.asarray(quats_xyzw, dtype=np.float64)[rows, bodies]
+    return np.concatenate([pos.reshape(-1, 3), quat.reshape(-1, 4)], axis=1)
+
+
+def _any3(ne: np.ndarray) -> np.ndarray:
+    """``ne.any(axis=-1)`` for a last axis of 3."""
+    return ne[..., 0] | ne[..., 1] | ne[..., 2]
+
+
+def _any4(ne: np.ndarray) -> np.ndarray:
+    """``ne.any(axis=-1)`` for a last axis of 4 (bools: one byte each, 4 bytes as one 32-bit word)."""
+    return np.ascontiguousarray(ne).view(np.uint32)[..., 0] != 0
 
 
 class Recorder:

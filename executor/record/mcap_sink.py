@@ -21,7 +21,7 @@ from typing import IO, Any
 
 import numpy as np
 import orjson
-from mcap.writer import CompressionType, Writer
+from mcap.writer import CompressionType
 
 from executor.events import (
     BodyInfo,
@@ -40,8 +40,9 @@ from executor.events import (
 )
 from executor.record import drawing as D
 from executor.record import layout as L
-from executor.record.base import Recorder, foxglove_time, pose_changes
+from executor.record.base import Recorder, foxglove_time, pose_changes, pose_values
 from executor.record.foxglove_layout import LAYOUT_NAME, MEDIA_TYPE, foxglove_layout, layout_text
+from executor.record.mcap_batch import BatchWriter
 from executor.record.schemas import SCHEMA_ENCODING, schema_bytes, to_wire
 
 LOG_LEVELS = {"debug": 1, "info": 2, "warning": 3, "error": 4, "fatal": 5}
@@ -78,7 +79,7 @@ class McapSink(Recorder):
             self._owns = True
         else:
             self._stream, self._owns = out, False
-        self._writer = Writer(
+        self._writer = BatchWriter(
             self._stream,
             chunk_size=chunk_size,
             compression=compression,
@@ -96,6 +97,7 @@ class McapSink(Recorder):
         self._shown: np.ndarray | None = None  # per body: drawn by the last /scene message
         self._camera = False
         self._tf: TfEncoder | None = None
+        self._entities: tuple[SceneBuilt, SceneEntities] | None = None  # the scene's, built once
         self._closed = False
         self.layout: dict[str, Any] | None = None  # the Foxglove layout, once the file is closed
 
@@ -123,6 +125,14 @@ class McapSink(Recorder):
         seq = self._seq[cid]
         self._seq[cid] = seq + 1
         self._writer.add_message(cid, int(log_time), data, int(log_time), seq)
+
+    def write_encoded_many(self, topic: str, times: Sequence[int], datas: Sequence[bytes]) -> None:
+        """:meth:`write_encoded` of each ``(times[i], datas[i])`` in order, in one call (none: the
+        channel is not registered, as by no call)."""
+        if not times:
+            return
+        cid = self._channel(topic)
+        self._seq[cid] = self._writer.add_messages(cid, times, datas, self._seq[cid])
 
     def end_chunk(self) -> None:
         """End the open chunk and flush it to the file (a killed run keeps everything so far)."""
@@ -213,10 +223,13 @@ class McapSink(Recorder):
         scenes = self._scene_changes(ev)
         if np.isfinite(ev.positions).all() and np.isfinite(ev.quats_xyzw).all():
             encoded = self._tf_encoder().encode(ev.sim_ns, ev.positions, ev.quats_xyzw)
-            for k, (t, data) in enumerate(zip(times, encoded, strict=True)):
-                if k in scenes:
-                    self.write(L.TOPIC_SCENE3D, t, scenes[k])
-                self.write_encoded(L.TOPIC_TF, t, data)
+            cuts = [*sorted(scenes), len(times)]
+            start = 0
+            for k in cuts:  # the /tf messages up to a /scene message, then the /scene message
+                self.write_encoded_many(L.TOPIC_TF, times[start:k], encoded[start:k])
+                if k < len(times):
+                    self.write(L.TOPIC_SCENE3D, times[k], scenes[k])
+                start = k
         else:  # not JSON numbers: let the encoder say so (NaN), every body, same shape
             self._tf = None
             for k, t in enumerate(times):
@@ -241,7 +254,10 @@ class McapSink(Recorder):
         rows = np.flatnonzero((col[1:] != col[:-1]).any(axis=1))
         self._shown = inside[-1].copy()
         t = ev.sim_ns
-        return {int(r): scene_update(self._scene, int(t[r]), shown=inside[r].tolist()) for r in rows}
+        if rows.size and (self._entities is None or self._entities[0] is not self._scene):
+            self._entities = (self._scene, SceneEntities(self._scene))
+        draw = self._entities[1].update if self._entities is not None else None
+        return {int(r): draw(int(t[r]), shown=inside[r].tolist()) for r in rows} if draw else {}
 
     def _tf_encoder(self) -> TfEncoder:
         if self._tf is None or self._tf.names != self._bodies:
@@ -325,7 +341,8 @@ class TfEncoder:
     a key frame: the first sample after construction or :meth:`key_frame`, and the first sample
     at least ``key_every_ns`` after the previous key frame. The floats of a whole batch are
     formatted by one ``orjson.dumps`` of the array (shortest round-trip form) and put into fixed
-    templates (names JSON-escaped once), so the output is byte-identical to
+    templates (names JSON-escaped once); a key frame's resting bodies reuse the piece written at
+    their latest move. The output is byte-identical to
     ``orjson.dumps(frame_transforms(..., only=changed))`` (tested). Poses must be finite.
     """
 
@@ -342,6 +359,7 @@ class TfEncoder:
             + b',"child_frame_id":'
         )
         self._last: np.ndarray | None = None  # (N, 7) bits of the last sample
+        self._pieces: list[bytes] = [b""] * len(self.names)  # per body: its piece at its latest move
 
     def key_frame(self) -> None:
         """Write every body in the next sample."""
@@ -350,31 +368,64 @@ class TfEncoder:
 
     def encode(self, sim_ns: np.ndarray, positions: np.ndarray, quats_xyzw: np.ndarray) -> list[bytes]:
         """One message per sample of a batch (``positions`` (T, N, 3), ``quats_xyzw`` (T, N, 4))."""
-        vals, changed, self._last = pose_changes(self._last, positions, quats_xyzw)
+        moved, self._last = pose_changes(self._last, positions, quats_xyzw)
+        changed = moved.copy()
         due = self._key_due
         for k, t in enumerate(sim_ns.tolist()):
             if due is None or t >= due:
                 changed[k] = True
                 due = t + self.key_every_ns
         self._key_due = due
-        ks_arr, bodies_arr = np.nonzero(changed)  # (sample, body) pairs that moved, sample-major
-        fresh = np.ascontiguousarray(vals[ks_arr, bodies_arr], dtype=np.float64).ravel()
-        nums = orjson.dumps(fresh, option=orjson.OPT_SERIALIZE_NUMPY)[1:-1].split(b",") if len(fresh) else []
-        pose = self._POSE
-        tails = [pose % tuple(nums[i : i + 7]) for i in range(0, len(nums), 7)]
-        ks, bodies = ks_arr.tolist(), bodies_arr.tolist()
-        names_json, head = self._names_json, self._prefix
-        out: list[bytes] = []
-        j, m = 0, len(ks)
-        for k, t in enumerate(sim_ns.tolist()):
-            parts = []
-            if j < m and ks[j] == k:
-                prefix = head % divmod(t, 1_000_000_000)
-                while j < m and ks[j] == k:
-                    parts.append(prefix + names_json[bodies[j]] + tails[j])
-                    j += 1
-            out.append(b'{"transforms":[' + b",".join(parts) + b"]}")
+        ks_arr, bodies_arr = np.nonzero(changed)  # (sample, body) pairs written, sample-major
+        pieces = self._pieces_of(ks_arr, bodies_arr, moved, positions, quats_xyzw)
+        # the pieces of sample k are pieces[ends[k - 1] : ends[k]]
+        ends = np.searchsorted(ks_arr, np.arange(1, len(sim_ns) + 1)).tolist()
+        head, out, j = self._prefix, [], 0
+        for t, e in zip(sim_ns.tolist(), ends, strict=True):
+            if e == j:
+                out.append(b'{"transforms":[]}')
+                continue
+            prefix = head % divmod(t, 1_000_000_000)
+            out.append(b'{"transforms":[' + prefix + (b"," + prefix).join(pieces[j:e]) + b"]}")
+            j = e
         return out
+
+    def _pieces_of(
+        self, ks: np.ndarray, bodies: np.ndarray, moved: np.ndarray, positions: np.ndarray, quats: np.ndarray
+    ) -> list[bytes]:
+        """Each written pair's name and pose (``"name",`` and :data:`_POSE` filled). Only the poses that
+        moved are formatted: a key frame writes mostly resting bodies, and a resting body's piece is
+        the one of its latest move (in this batch, or kept from an earlier one), the same bytes."""
+        mk, mb = np.nonzero(moved)
+        names_json = self._names_json
+        formatted = pose_tails(pose_values(positions, quats, mk, mb))
+        pieces = [names_json[b] + tail for b, tail in zip(mb.tolist(), formatted, strict=True)]
+        fresh = np.array(pieces, dtype=object)
+        span = len(moved) + 1
+        order = np.argsort(mb * span + mk, kind="stable")  # the moves body by body, each in time order
+        keys = (mb * span + mk)[order]
+        latest = np.searchsorted(keys, bodies * span + ks, side="right") - 1  # each pair's body's last move
+        mine = latest >= 0
+        mine[mine] = keys[latest[mine]] // span == bodies[mine]
+        out = np.empty(len(ks), dtype=object)
+        out[mine] = fresh[order[latest[mine]]]
+        out[~mine] = [self._pieces[b] for b in bodies[~mine].tolist()]
+        if len(keys):
+            last = np.flatnonzero(np.append(keys[1:] // span != keys[:-1] // span, True))  # a body's last
+            for b, piece in zip((keys[last] // span).tolist(), fresh[order[last]].tolist(), strict=True):
+                self._pieces[b] = piece
+        return out.tolist()
+
+
+def pose_tails(values: np.ndarray) -> list[bytes]:
+    """The /tf form of each pose row of ``values`` ((M, 7) float64, translation + quaternion xyzw):
+    :data:`TfEncoder._POSE` filled with the numbers as ``orjson.dumps`` writes them (the whole
+    array formatted by one call, shortest round-trip form)."""
+    if not len(values):
+        return []
+    nums = orjson.dumps(values.ravel(), option=orjson.OPT_SERIALIZE_NUMPY)[1:-1].split(b",")
+    pose = TfEncoder._POSE
+    return [pose % tuple(nums[i : i + 7]) for i in range(0, len(nums), 7)]
 
 
 def run_metadata(header: dict[str, Any]) -> dict[str, str]:
@@ -450,25 +501,45 @@ def scene_update(ev: SceneBuilt, t_ns: int, shown: Sequence[bool] | None = None)
 
     With ``shown`` (one flag per body): every entity drawn before is deleted first and only the
     bodies flagged are drawn, so the message replaces the scene."""
-    ts = foxglove_time(t_ns)
-    entities = []
-    prims: dict[str, list[D.Prim]] = {}
-    for p in D.scene_prims(ev.bodies, ev.geoms):
-        prims.setdefault(p.body, []).append(p)
-    flags = [True] * len(ev.bodies) if shown is None else list(shown)
-    for b, with_label, on in zip(ev.bodies, D.labelled(ev.bodies), flags, strict=True):
-        if not on:
-            continue
-        label = D.body_label(b)
-        metadata = [{"key": "label", "value": label}, {"key": "kind", "value": b.kind}]
-        texts = [_label_text(b, label)] if with_label else []
-        entities.append(_entity(ts, b.name, b.name, metadata, _prim_entries(prims.get(b.name, [])), texts))
-    static = prims.get("", [])
-    if static:
-        metadata = [{"key": "kind", "value": "static"}]
-        entities.append(_entity(ts, WORLD_FRAME, "static", metadata, _prim_entries(static), []))
-    deletions = [] if shown is None else [{"timestamp": ts, "type": DELETE_ALL, "id": ""}]
-    return {"deletions": deletions, "entities": entities}
+    return SceneEntities(ev).update(t_ns, shown)
+
+
+class SceneEntities:
+    """The entities of :func:`scene_update` for one scene, built once: a sink writes a ``/scene``
+    message each time a body enters or leaves the scene, and only the time stamps differ."""
+
+    def __init__(self, ev: SceneBuilt) -> None:
+        ts = foxglove_time(0)
+        prims: dict[str, list[D.Prim]] = {}
+        for p in D.scene_prims(ev.bodies, ev.geoms):
+            prims.setdefault(p.body, []).append(p)
+        self.bodies: list[dict[str, Any]] = []  # per body: its entity less the time stamp
+        for b, with_label in zip(ev.bodies, D.labelled(ev.bodies), strict=True):
+            label = D.body_label(b)
+            metadata = [{"key": "label", "value": label}, {"key": "kind", "value": b.kind}]
+            texts = [_label_text(b, label)] if with_label else []
+            shapes = _prim_entries(prims.get(b.name, []))
+            self.bodies.append(_unstamped(_entity(ts, b.name, b.name, metadata, shapes, texts)))
+        static = prims.get("", [])
+        self.static = None
+        if static:
+            metadata = [{"key": "kind", "value": "static"}]
+            self.static = _unstamped(_entity(ts, WORLD_FRAME, "static", metadata, _prim_entries(static), []))
+
+    def update(self, t_ns: int, shown: Sequence[bool] | None = None) -> dict[str, Any]:
+        """The ``foxglove.SceneUpdate`` at ``t_ns`` (see :func:`scene_update`)."""
+        ts = foxglove_time(t_ns)
+        flags = [True] * len(self.bodies) if shown is None else list(shown)
+        entities = [{"timestamp": ts, **e} for e, on in zip(self.bodies, flags, strict=True) if on]
+        if self.static is not None:
+            entities.append({"timestamp": ts, **self.static})
+        deletions = [] if shown is None else [{"timestamp": ts, "type": DELETE_ALL, "id": ""}]
+        return {"deletions": deletions, "entities": entities}
+
+
+def _unstamped(entity: dict[str, Any]) -> dict[str, Any]:
+    """An entity of :func:`_entity` without its leading time stamp (the other keys in their order)."""
+    return {k: v for k, v in entity.items() if k != "timestamp"}
 
 
 def _label_text(b: BodyInfo, label: str) -> dict[str, Any]:
@@ -512,6 +583,7 @@ def _entity(
 __all__ = [
     "KEY_FRAME_NS",
     "McapSink",
+    "SceneEntities",
     "TfEncoder",
     "frame_transforms",
     "run_metadata",

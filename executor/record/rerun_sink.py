@@ -67,7 +67,7 @@ from executor.record import drawing as D
 from executor.record import event_columns as EC
 from executor.record import layout as L
 from executor.record import tree_view as TV
-from executor.record.base import Recorder, pose_changes
+from executor.record.base import Recorder, pose_changes, pose_values
 from executor.record.tree_view import describe, state_text
 
 APP_ID = "foon"
@@ -289,6 +289,7 @@ class RerunSink(Recorder):
         self._closed = False
         self._camera = camera
         self._prims: dict[str, list[D.Prim]] = {}  # body name -> its drawn geoms
+        self._drawn: dict[str, list[Any]] = {}  # body name -> the archetypes that draw it (_show)
         self._labels: dict[str, BodyInfo] = {}  # body name -> the body, when it carries the label
         self._park_z = -np.inf
         self._shown: np.ndarray | None = None  # per body: drawn now (not parked)
@@ -359,7 +360,7 @@ class RerunSink(Recorder):
         scene) and a state lane per kitchen object from t = 0."""
         self._bodies = tuple(b.name for b in ev.bodies)
         self._park_z = float(ev.park_z)
-        self._prims = {}
+        self._prims, self._drawn = {}, {}
         for p in D.scene_prims(ev.bodies, ev.geoms):
             self._prims.setdefault(p.body, []).append(p)
         self._labels = {b.name: b for b, on in zip(ev.bodies, D.labelled(ev.bodies), strict=True) if on}
@@ -380,6 +381,13 @@ class RerunSink(Recorder):
         if not shown:
             self.rec.log(path, rr.Clear(recursive=False))
             return
+        parts = self._drawn.get(name)
+        if parts is None:  # built once a body: a body shown again is logged the same archetypes
+            parts = self._drawn[name] = self._drawing(name)
+        self.rec.log(path, *parts)
+
+    def _drawing(self, name: str) -> list[Any]:
+        """The archetypes that draw body ``name``: its geoms and, when it carries one, its label."""
         parts: list[Any] = _shapes(self._prims.get(name, []))
         b = self._labels.get(name)
         if b is not None:
@@ -392,7 +400,7 @@ class RerunSink(Recorder):
                     show_labels=True,
                 )
             )
-        self.rec.log(path, *parts)
+        return parts
 
     def _body_path(self, name: str) -> str:
         return f"{L.ENTITY_SCENE}/{entity_part(name)}"
@@ -548,15 +556,15 @@ class RerunSink(Recorder):
         """Each body drawn from the sample where it is in the scene (centre above ``park_z``) and
         cleared from the sample where it is parked; the first batch also aims the Scene view."""
         inside = np.asarray(ev.positions)[:, :, 2] >= self._park_z
-        prev = self._shown if self._shown is not None else np.zeros(inside.shape[1], dtype=bool)
         first = self._shown is None
-        for i in range(inside.shape[1]):
-            col = np.concatenate([[prev[i]], inside[:, i]])
-            flips = np.flatnonzero(col[1:] != col[:-1])
-            if first and not inside[0, i]:
-                flips = flips[flips > 0]
-            for r in flips.tolist():
-                self._show(i, int(ev.sim_ns[r]), bool(inside[r, i]))
+        prev = self._shown if self._shown is not None else np.zeros(inside.shape[1], dtype=bool)
+        flips = np.vstack([prev, inside])
+        flips = flips[1:] != flips[:-1]  # (T, N): body i enters or leaves the scene at sample r
+        if first:
+            flips[0] &= inside[0]  # a body parked at the first sample: nothing to clear
+        sim = ev.sim_ns.tolist()
+        for i, r in zip(*np.nonzero(flips.T), strict=True):  # body by body, each in time order
+            self._show(int(i), int(sim[r]), bool(inside[r, i]))
         self._shown = inside[-1].copy()
         if not self._eye_sent and self._table is not None and self._table.name in self._bodies:
             c = np.asarray(ev.positions)[0, self._bodies.index(self._table.name)]
@@ -576,11 +584,12 @@ class RerunSink(Recorder):
         if len(ev.sim_ns) == 0:
             return
         self._visibility(ev)
-        vals, changed, self._last_pose = pose_changes(self._last_pose, ev.positions, ev.quats_xyzw)
+        changed, self._last_pose = pose_changes(self._last_pose, ev.positions, ev.quats_xyzw)
         sim = np.asarray(ev.sim_ns, dtype=np.int64)
         for i in np.flatnonzero(changed.any(axis=0)).tolist():
             rows = np.flatnonzero(changed[:, i])
-            self._poses.setdefault(i, []).append((sim[rows], vals[rows, i].astype(np.float32)))
+            vals = pose_values(ev.positions, ev.quats_xyzw, rows, i).astype(np.float32)
+            self._poses.setdefault(i, []).append((sim[rows], vals))
         self.now_ns = max(self.now_ns, int(sim[-1]))
 
     def later(self, entity: str, sim_ns: int, row: Rows) -> None:
@@ -590,14 +599,39 @@ class RerunSink(Recorder):
 
     def _send_buffered(self) -> None:
         """The buffered rows, one ``send_columns`` per entity and row shape."""
-        for i, parts in sorted(self._poses.items()):
-            sim, vals = (np.concatenate(x) for x in zip(*parts, strict=True))
+        self._send_poses()
+        self._send_later()
+
+    def _send_poses(self) -> None:
+        """Each moved body's buffered poses, one ``send_columns`` per body. The Transform3D columns
+        of every body are built by one ``Transform3D.columns`` call and each body is sent its rows of
+        them (:class:`_RowsOf`, a zero-copy Arrow slice): the same columns as one call per body."""
+        if not self._poses:
+            return
+        bodies = sorted(self._poses)
+        sims, vals = [], []
+        for i in bodies:
+            sim, val = (np.concatenate(x) for x in zip(*self._poses[i], strict=True))
+            sims.append(sim)
+            vals.append(val)
+        every = np.concatenate(vals)
+        columns = [
+            (c.component_descriptor(), c.as_arrow_array())
+            for c in rr.Transform3D.columns(translation=every[:, :3], quaternion=every[:, 3:])
+        ]
+        start = 0
+        for i, sim in zip(bodies, sims, strict=True):
+            n = len(sim)
             self.rec.send_columns(
                 self._body_path(self._bodies[i]),
                 indexes=_time_columns(sim),
-                columns=rr.Transform3D.columns(translation=vals[:, :3], quaternion=vals[:, 3:]),
+                columns=[_RowsOf(d, a.slice(start, n)) for d, a in columns],
             )
+            start += n
         self._poses.clear()
+
+    def _send_later(self) -> None:
+        """The buffered event rows and state changes, one ``send_columns`` per entity and row shape."""
         for entity, rows in self._later.items():
             shapes: dict[tuple[tuple[str, tuple[str, ...]], ...], list[tuple[int, Rows]]] = {}
             for r in rows:
@@ -729,6 +763,22 @@ def _capsule_base(p: D.Prim) -> tuple[float, float, float]:
     h = p.half[2]
     axis = (2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y))  # the rotated +z
     return (p.center[0] - h * axis[0], p.center[1] - h * axis[1], p.center[2] - h * axis[2])
+
+
+class _RowsOf:
+    """A component column given as its descriptor and Arrow array (the ``ComponentBatchLike`` pair
+    ``send_columns`` reads): some rows of a column built for several entities at once."""
+
+    __slots__ = ("array", "descriptor")
+
+    def __init__(self, descriptor: Any, array: Any) -> None:
+        self.descriptor, self.array = descriptor, array
+
+    def component_descriptor(self) -> Any:
+        return self.descriptor
+
+    def as_arrow_array(self) -> Any:
+        return self.array
 
 
 def _time_columns(sim_ns: np.ndarray) -> list[rr.TimeColumn]:
