@@ -342,3 +342,40 @@ def test_a_food_laid_on_a_food_in_a_vessel_goes_into_the_vessel(official_dir: Pa
     roles = P.resolve_roles(u, scene)
     ((matter, _, target),) = roles.moves
     assert matter.startswith("potato") and target.startswith("bowl"), roles.moves
+
+
+@pytest.mark.parametrize(
+    ("recipe", "lid", "vessel"),
+    [
+        ("0011-easy_tomato_soup", "blender cover", "blender jar"),
+        ("0021-watermelon-strawberry-passion_smoothie-DONE", "blender lid", "blender cup"),
+        ("0010-cheesy_garlic_bread", "food processor lid", "food processor bowl"),
+    ],
+)
+def test_a_lid_put_on_its_vessel_rests_on_the_rim(
+    official_dir: Path, recipe: str, lid: str, vessel: str
+) -> None:
+    """Official 0011 easy tomato soup FU 75-76: the 12 cm blender cover fell into the 12.8 cm jar onto
+    the soup, lay tilted on the heap, and tipped away under the gripper that came to take it off for
+    the blend ("gripper 2.1 cm from the grasp point of blender cover #5"). A lid is as wide as the
+    widest vessel it covers, with LID_OVERHANG to spare: it rests on the rim."""
+    from executor.motion.transfer import carry_one
+    from executor.scene.kinds import LID_OVERHANG, classify
+
+    u = next(
+        u
+        for u in foon.parser.parse_file(official_dir / f"{recipe}.txt").units
+        if {lid, vessel} <= {o.label for o in u.inputs}
+        and any(
+            o.label == lid and ("on", (vessel,)) in [(s.name, s.args) for s in o.states] for o in u.outputs
+        )
+    )
+    scene = build_scene([u], list(u.inputs))
+    drv = Driver(scene)
+    cover, jar = scene.objects[lid], scene.objects[vessel]
+    assert classify(lid).size[0] >= classify(vessel).size[0] + LID_OVERHANG - 1e-9
+    check = carry_one(drv, cover, jar, jar)
+    assert check.ok, check.why
+    d = scene.data
+    rim = d.xpos[jar.body][2] + jar.spec.size[2]
+    assert d.xpos[cover.body][2] - cover.spec.size[2] > rim - 0.003  # on the rim, not in the jar

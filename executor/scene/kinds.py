@@ -112,6 +112,8 @@ _BOWL = _c(0.085, 0.085, 0.04, CERAMIC)
 _POT = _c(0.10, 0.10, 0.06, STEEL)
 LID_OVERHANG = 0.01  # m: a lid is this much wider than its vessel on every side
 _PAN = _c(0.11, 0.11, 0.025, DARK)
+_BLENDER_JAR = _c(0.07, 0.07, 0.10, GLASS)
+_PROCESSOR = _c(0.08, 0.08, 0.08, GLASS)  # the food processor and its bowl, which its lid covers
 _FLAT = _c(0.12, 0.08, 0.012, WOOD)
 _CUP = _c(0.04, 0.04, 0.05, CERAMIC)
 _BOTTLE = _c(0.035, 0.035, 0.07, GLASS)
@@ -173,15 +175,15 @@ TABLE: dict[str, KindSpec] = {
     "bin": _c(0.09, 0.09, 0.08, DARK),
     "trash bin": _c(0.09, 0.09, 0.08, DARK),
     "mortar": _c(0.05, 0.05, 0.035, (0.5, 0.5, 0.5, 1.0)),
-    "blender jar": _c(0.07, 0.07, 0.10, GLASS),
+    "blender jar": _BLENDER_JAR,
     "blender cup": _c(0.05, 0.05, 0.08, GLASS),
-    "food processor": _c(0.08, 0.08, 0.08, GLASS),
+    "food processor": _PROCESSOR,
     "teapot": _c(0.06, 0.06, 0.07, CERAMIC),
     "baking dish": _c(0.12, 0.09, 0.03, CERAMIC),
     "spray bottle": _c(0.03, 0.03, 0.07, PLASTIC),
     "glass tray": _c(0.14, 0.10, 0.012, GLASS),
     "pizza pan": _c(0.13, 0.13, 0.01, STEEL),
-    "food processor bowl": _c(0.08, 0.08, 0.06, GLASS),
+    "food processor bowl": _c(_PROCESSOR.size[0], _PROCESSOR.size[1], 0.06, GLASS),
     "rice cooker": _c(0.09, 0.09, 0.08, WHITE),
     # flat vessels
     "cutting board": _FLAT,
@@ -254,9 +256,14 @@ TABLE: dict[str, KindSpec] = {
     # inside), one as wide as the pot slipped 6 mm when the pot was moved and wedged between its walls
     "pot lid": _u(_POT.size[0] + LID_OVERHANG, _POT.size[1] + LID_OVERHANG, 0.008, STEEL),
     "pan lid": _u(_PAN.size[0] + LID_OVERHANG, _PAN.size[1] + LID_OVERHANG, 0.008, STEEL),
-    "blender lid": _u(0.06, 0.06, 0.01, DARK),
-    "blender cover": _u(0.06, 0.06, 0.01, DARK),
-    "food processor lid": _u(0.07, 0.07, 0.01, DARK),
+    # a blender's lid fits its jar (the widest vessel it covers: on the narrower blender cup it rests on
+    # the rim too); 12 cm wide, it fell into a 12.8 cm jar onto the soup, lay tilted on the heap and
+    # tipped away under the gripper that came to take it off (official 0011 easy tomato soup FU 76)
+    "blender lid": _u(_BLENDER_JAR.size[0] + LID_OVERHANG, _BLENDER_JAR.size[1] + LID_OVERHANG, 0.01, DARK),
+    "blender cover": _u(_BLENDER_JAR.size[0] + LID_OVERHANG, _BLENDER_JAR.size[1] + LID_OVERHANG, 0.01, DARK),
+    "food processor lid": _u(
+        _PROCESSOR.size[0] + LID_OVERHANG, _PROCESSOR.size[1] + LID_OVERHANG, 0.01, DARK
+    ),
     "cooking spray": _u(0.025, 0.025, 0.06, STEEL),
     "spray": _u(0.025, 0.025, 0.06, STEEL),
     "spray can": _u(0.025, 0.025, 0.06, STEEL),
