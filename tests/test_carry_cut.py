@@ -344,6 +344,91 @@ def test_a_food_laid_on_a_food_in_a_vessel_goes_into_the_vessel(official_dir: Pa
     assert matter.startswith("potato") and target.startswith("bowl"), roles.moves
 
 
+def _sprinkled_then_poured(jar: str) -> tuple[list, list]:
+    """Onion powder sprinkled from a shaker onto a plate, then poured from the plate into ``jar``
+    (official 0011 easy tomato soup FU 4 and FU 8), and the kitchen."""
+    lab = "onion powder"
+    shaker = [obj("shaker", ingredients=(lab,)), obj(lab, "ground", container="shaker")]
+    on_plate = [obj("plate", ingredients=(lab,)), obj(lab, "ground", container="plate")]
+    sprinkle = unit([obj("plate", "empty"), *shaker], "sprinkle", on_plate)
+    add = unit(
+        [obj(jar, "empty"), *on_plate],
+        "add",
+        [obj(jar, ingredients=(lab,)), obj(lab, "ground", container=jar), obj("plate", "empty")],
+    )
+    return [sprinkle, add], [obj("plate", "empty"), *shaker, obj(jar, "empty")]
+
+
+def test_powder_sprinkled_on_a_plate_is_tipped_into_a_blender_jar() -> None:
+    """Official 0011 easy tomato soup FU 8: onion powder sprinkled on a plate (a film on it) was tipped
+    from the plate into the 20 cm blender jar: "0/4 of the onion powder particles landed in blender
+    jar; 100% spilled". Turned about its grasp, the plate's lower edge swept in from beyond the far
+    rim and the powder, rolling off as soon as it leaned, fell there; and a film, which touches only
+    its surface and the table, fell through the jar. The plate turns about its lower edge over the
+    jar, and what is poured off a surface is matter again."""
+    units, kitchen = _sprinkled_then_poured("blender jar")
+    scene = build_scene(units, kitchen, frozenset({"shaker"}))
+    drv = Driver(scene)
+    checks = [run_primitive(drv, P.resolve_roles(u, scene)) for u in units]
+    assert checks[0].ok, checks[0].why
+    assert checks[1].ok and checks[1].value >= 0.75, checks[1].why
+    jar, d = scene.objects["blender jar"], scene.data
+    floor = d.xpos[jar.body][2] - jar.spec.size[2] + 2 * jar.spec.floor
+    grains = d.xpos[list(scene.objects["onion powder"].particles)]
+    assert np.all(grains[:, 2] > floor), grains  # on the jar's floor, not through it
+
+
+def test_a_slab_standing_on_its_end_is_laid_flat_in_a_blender_cup() -> None:
+    """Official 0021 watermelon-strawberry smoothie FU 38-39: watermelon pieces (slabs 2.7 x 8 x 6.4 cm)
+    were set into the blender cup as they had been picked up: one stood on its end, 8 cm tall, what
+    came after heaped 7 cm above the rim, the next pour knocked it off and the lid slid off the heap
+    ("blender lid #2 landed 10.4 cm outside blender cup #2"). A held body is laid on its largest face,
+    its sides square to the vessel's walls."""
+    import mujoco
+
+    from executor.motion.transfer import carry_one
+
+    melon = obj("watermelon", "whole", container="cutting board")
+    chop = unit(
+        [melon, obj("knife")], "chop", [obj("watermelon", "chopped", container="cutting board"), obj("knife")]
+    )
+    cup_in = obj("blender cup", "empty")
+    insert = unit(
+        [obj("watermelon", "chopped", container="cutting board"), cup_in],
+        "insert",
+        [
+            obj("blender cup", ingredients=("watermelon",)),
+            obj("watermelon", "chopped", container="blender cup"),
+        ],
+    )
+    kitchen = [melon, obj("cutting board"), obj("knife"), cup_in]
+    scene = build_scene([chop, insert], kitchen, {"knife"}, cut_labels=["watermelon"])
+    drv = Driver(scene)
+    assert run_primitive(drv, P.resolve_roles(chop, scene)).ok
+    cup, piece = scene.objects["blender cup"], scene.objects["watermelon"].piece_parts[0]
+    size = np.asarray(piece.spec.size)
+    m, d = scene.model, scene.data
+    qa = int(m.jnt_qposadr[int(m.body_jntadr[piece.body])])
+    # its longest side (y) vertical, turned 19 degrees about it, on the table beside the cup
+    on_end, upright, yaw = np.zeros(4), np.zeros(4), np.zeros(4)
+    mujoco.mju_axisAngle2Quat(upright, np.array([1.0, 0, 0]), np.pi / 2)
+    mujoco.mju_axisAngle2Quat(yaw, np.array([0, 0, 1.0]), np.radians(19))
+    mujoco.mju_mulQuat(on_end, yaw, upright)
+    long = int(np.argmax(size))
+    beside = d.xpos[cup.body][:2] + np.array([0.0, -0.2])
+    d.qpos[qa : qa + 3] = (beside[0], beside[1], size[long] + 0.001)
+    d.qpos[qa + 3 : qa + 7] = on_end
+    mujoco.mj_forward(m, d)
+    drv.dwell(0.3)
+    assert abs(d.xmat[piece.body].reshape(3, 3)[2, long]) > 0.9  # it stands on its end
+    check = carry_one(drv, piece, cup, cup)
+    assert check.ok, check.why
+    r = d.xmat[piece.body].reshape(3, 3)
+    assert abs(r[2, int(np.argmin(size))]) > 0.95, r  # it lies on its largest face
+    floor = d.xpos[cup.body][2] - cup.spec.size[2] + 2 * cup.spec.floor
+    assert d.xpos[piece.body][2] < floor + size.min() + 0.005
+
+
 @pytest.mark.parametrize(
     ("recipe", "lid", "vessel"),
     [

@@ -25,10 +25,12 @@ from executor.motion.checks import (
 )
 from executor.motion.driver import SPEED, TRAVEL_Z, Driver, qmul, quat_about
 from executor.motion.room import RELEASE_GAP, bottom_z, free_spot, support_z
-from executor.scene.bodies import FILM, PARTICLE_GROUP, PARTICLE_RADIUS
+from executor.scene.bodies import FILM, PARTICLE_GROUP, PARTICLE_RADIUS, PARTICLE_ROLL
 from executor.scene.kinds import APPLIANCE, CONTAINER, PARTICLE
 from executor.scene.model import SceneObject, set_collision, wake
 
+SQUARE_TOL = 0.003  # m: sides within this of the thinnest are as good to lie on (a cube keeps its face)
+SQUARE_MIN_TURN = 0.01  # rad: a held body turned less than this is square already
 WEDGED_DEPTH = 0.005  # m: an overlap deeper than the solver's contact give (a few mm)
 UNWEDGE_S = 0.2  # s: a body wedged into another is pushed out within 60 steps (measured: carrot salad)
 SETTLE_STEP = 0.05  # s: how often a body put down is looked at while it settles
@@ -57,6 +59,11 @@ SHALLOW = 0.5
 SHALLOW_TILT = 1.2  # rad: the matter slides over the low wall of the lower edge, not flung off it
 SHALLOW_CLEAR = 0.015  # m: the lower edge this far above the target's top
 SHALLOW_LEAD = 0.01  # m: the edge this far short of the target's middle (the matter leaves it moving on)
+#: m/s**2: a particle resting on a carried plate starts to roll at g mu_r / r (rolling friction
+#: PARTICLE_ROLL, radius PARTICLE_RADIUS: 1.8 m/s**2); a shallow source is carried at half that
+CARRY_ACCEL = 0.5 * 9.81 * PARTICLE_ROLL / PARTICLE_RADIUS
+MIN_JERK_PEAK = 10 / math.sqrt(3)  # peak acceleration of a minimum-jerk move of d in T: this * d / T**2
+EDGE_STEPS = 5  # segments per radian of a tip about an edge: each chord strays < 0.5 mm from the arc
 
 
 def carry_one(
@@ -87,6 +94,7 @@ def carry_one(
         )
     hz = subj.spec.size[2]
     if aim is not None:
+        square_up(drv, subj, aim)
         drop = drop_point(drv, aim, subj)
     else:
         sx, sy = sc.staging[subj.label]
@@ -190,6 +198,37 @@ def carry_pieces(drv: Driver, matter: SceneObject, target: SceneObject, aim: Sce
     if bad is not None and share < POUR_SHARE:
         why += f" ({bad.why})"
     return PrimitiveCheck(share >= POUR_SHARE, why, share, POUR_SHARE, "landed share")
+
+
+def square_up(drv: Driver, subj: SceneObject, holder: SceneObject) -> None:
+    """Turn the held ``subj`` (not a vessel: it stays upright) so that it lies on its largest face,
+    its sides square to ``holder``'s walls, as a cook puts a slice into a cup. Set down as it was
+    picked up, a slab of watermelon standing on its end stood 8 cm tall in a 10 cm blender cup, a
+    second, turned 19 degrees, rested on the rim and fell in on its edge, and what was put in after
+    them heaped 7 cm above the rim, where the next pour knocked it off and the lid slid off it
+    (official 0021 watermelon-strawberry smoothie FU 38-39). A body of nearly equal sides keeps the
+    face it lies on (:data:`SQUARE_TOL`)."""
+    if subj.kind in (CONTAINER, APPLIANCE) or not drv.holding:
+        return
+    r = drv.d.xmat[subj.body].reshape(3, 3)
+    size = np.asarray(subj.spec.size)
+    up = int(np.argmax(np.abs(r[2])))
+    k = up if size[up] <= size.min() + SQUARE_TOL else int(np.argmin(size))
+    v = r[:, k] * math.copysign(1.0, float(r[2, k]))
+    axis = np.cross(v, (0.0, 0.0, 1.0))
+    turn = np.array([1.0, 0.0, 0.0, 0.0])
+    if float(np.linalg.norm(axis)) > 1e-9:
+        ang = math.atan2(float(np.linalg.norm(axis)), float(v[2]))
+        turn = quat_about(tuple(axis / np.linalg.norm(axis)), ang)
+    flat = np.zeros(9)
+    mujoco.mju_quat2Mat(flat, turn)
+    side = flat.reshape(3, 3) @ r[:, (k + 1) % 3]  # a horizontal side of the body once it lies flat
+    wall = drv.d.xmat[holder.body].reshape(3, 3)[:, 0] if holder.body >= 0 else np.array([1.0, 0.0, 0.0])
+    yaw = math.atan2(side[1], side[0]) - math.atan2(wall[1], wall[0])
+    yaw = (yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4  # the nearest quarter turn
+    turn = qmul(quat_about((0, 0, 1), -yaw), turn)
+    if 2 * math.acos(min(1.0, abs(float(turn[0])))) > SQUARE_MIN_TURN:
+        drv.move_to(drv.pos, qmul(turn, drv.quat))
 
 
 def drop_point(drv: Driver, vessel: SceneObject, subj: SceneObject) -> tuple[float, float, float]:
@@ -473,7 +512,8 @@ def unwet(drv: Driver, bodies: list[int]) -> None:
     """The film particles among ``bodies``, poured off the surface they had landed on, are particles
     again (:data:`~executor.scene.bodies.PARTICLE_GROUP`): a film touches only its surface and the
     table, so the instant coffee spooned onto a plate and scraped into a bowl fell through the bowl's
-    floor onto the table, where the stir's spoon never touched it (official ACT-0010 FU 8)."""
+    floor onto the table, where the stir's spoon never touched it (official ACT-0010 FU 8), and onion
+    powder poured from a plate into a blender jar fell through the jar's walls (official 0011 FU 8)."""
     m = drv.m
     for b in bodies:
         for g in np.flatnonzero(m.geom_bodyid == b):
@@ -493,8 +533,9 @@ def shallow(src: SceneObject) -> bool:
 
 def pour_from_shallow(drv: Driver, src: SceneObject, dest: SceneObject, bodies: list[int]) -> bool:
     """Pick the shallow ``src`` and tip it about +x over ``dest`` (module constants :data:`SHALLOW`…):
-    its lower (-y) edge ends :data:`SHALLOW_CLEAR` above ``dest``'s top and :data:`SHALLOW_LEAD` short of
-    its middle, with the matter's centroid across the edge over it; then put it back."""
+    its lower (-y) edge is held :data:`SHALLOW_CLEAR` above ``dest``'s top and :data:`SHALLOW_LEAD`
+    short of its middle, with the matter's centroid across the edge over it, while the source turns
+    about that edge (:func:`_tip_about_edge`) and is shaken about the grasp; then it is put back."""
     if not drv.pick(src):
         drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
         return False
@@ -502,32 +543,65 @@ def pour_from_shallow(drv: Driver, src: SceneObject, dest: SceneObject, bodies: 
     site = drv.site_pos(src)
     off_x = float(drv.d.xpos[bodies][:, 0].mean() - site[0]) if bodies else 0.0
     below = float(site[2] - (drv.d.xpos[src.body][2] - src.spec.size[2]))  # the grasp above the bottom
+    edge = np.array([c[0] - off_x, c[1] + SHALLOW_LEAD, drv.top_z(dest) + SHALLOW_CLEAR])
     phi = SHALLOW_TILT + drv.noise.tilt
-    # the lower edge's bottom, from the grasp point, once tipped by phi about +x
-    edge_y = -src.spec.size[1] * math.cos(phi) + below * math.sin(phi)
-    edge_z = -src.spec.size[1] * math.sin(phi) - below * math.cos(phi)
-    # matter lying beyond where the lower edge ends (at the -y edge already) is not carried down to it:
-    # the edge swings in from under it as the source tips, and it falls from where it lies (the instant
-    # coffee at a plate's edge fell 9 cm short of the bowl's middle, onto its rim: official ACT-0010 FU 7)
-    off_y = float(drv.d.xpos[bodies][:, 1].mean() - site[1]) if bodies else 0.0
-    leave_y = min(edge_y, off_y)
-    p = (c[0] - off_x, c[1] - leave_y + SHALLOW_LEAD, drv.top_z(dest) + SHALLOW_CLEAR - edge_z)
     upright = drv.quat
-    drv.goto_above(np.array(p), upright)
-    drv.move_to(p)
-    tipped = qmul(quat_about((1, 0, 0), phi), upright)
-    drv.move_to(p, tipped, ang_speed=POUR_ANG_SPEED)
+    level = _edge_grip(edge, src.spec.size[1], below, 0.0)
+    carry_level(drv, level)
+    drv.move_to(level)
+    _tip_about_edge(drv, edge, src.spec.size[1], below, upright, 0.0, phi)
     drv.dwell(0.3)
+    tipped, at = drv.quat, drv.pos
     steeper = qmul(quat_about((1, 0, 0), SHAKE_TILT), tipped)
-    for _ in range(SHAKES):
-        drv.move_to(p, steeper, ang_speed=6.0)
-        drv.move_to(p, tipped, ang_speed=6.0)
+    for _ in range(SHAKES):  # sharp jolts about the grasp: what jams against the lower wall comes loose
+        drv.move_to(at, steeper, ang_speed=6.0)
+        drv.move_to(at, tipped, ang_speed=6.0)
     drv.dwell(0.3)
-    drv.move_to(p, upright, ang_speed=POUR_ANG_SPEED)
-    drv.move_to((p[0], p[1], TRAVEL_Z))
+    _tip_about_edge(drv, edge, src.spec.size[1], below, upright, phi, 0.0)
+    drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
     drv.put_back(src)
     drv.dwell(0.2)
     return True
+
+
+def carry_level(drv: Driver, p: np.ndarray) -> None:
+    """Carry what is held, level, at travel height to over ``p``, accelerating at most
+    :data:`CARRY_ACCEL`: a short minimum-jerk move is a violent one (its peak acceleration is
+    5.77 d / T**2), and a plate carried 50 cm at travel speed (4.2 m/s**2) left the powder lying on it
+    behind, on the table."""
+    d = float(np.linalg.norm(np.asarray(p[:2]) - drv.pos[:2]))
+    if d <= 0.0:
+        return
+    t = max(d / SPEED, math.sqrt(MIN_JERK_PEAK * d / CARRY_ACCEL))
+    drv.move_to((p[0], p[1], TRAVEL_Z), speed=d / t)
+
+
+def _edge_grip(edge: np.ndarray, half_y: float, below: float, a: float) -> np.ndarray:
+    """Where the gripper holds a shallow source tipped by ``a`` about +x so that the bottom of its
+    lower (-y) edge is at ``edge``: the grasp is ``below`` above the bottom, over its centre."""
+    return edge - np.array(
+        [0.0, -half_y * math.cos(a) + below * math.sin(a), -half_y * math.sin(a) - below * math.cos(a)]
+    )
+
+
+def _tip_about_edge(
+    drv: Driver,
+    edge: np.ndarray,
+    half_y: float,
+    below: float,
+    upright: np.ndarray,
+    a0: float,
+    a1: float,
+) -> None:
+    """Turn the held shallow source from tilt ``a0`` to ``a1`` about its lower edge, which stays at
+    ``edge`` (in :data:`EDGE_STEPS` segments per radian). Turned about the grasp, the edge swept from
+    the far side of the target to over it, and the matter, which rolls off as soon as the source
+    leans, left it while it was still over the far rim: onion powder tipped from a 20 cm plate over a
+    blender jar landed 4-6 cm beyond its wall (official 0011 easy tomato soup FU 8: 0/4)."""
+    n = max(1, math.ceil(abs(a1 - a0) * EDGE_STEPS))
+    for a in np.linspace(a0, a1, n + 1)[1:]:
+        q = qmul(quat_about((1, 0, 0), float(a)), upright)
+        drv.move_to(_edge_grip(edge, half_y, below, float(a)), q, ang_speed=POUR_ANG_SPEED)
 
 
 def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> bool:
