@@ -13,8 +13,10 @@ from units import obj, unit, unit_of
 
 import foon
 from executor.motion import families as P
+from executor.motion.checks import REST_ABOVE
 from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
+from executor.motion.room import bottom_z
 from executor.scene import build_scene
 from executor.scene.kinds import APPLIANCE, FIXTURE
 from foon.binding import bind
@@ -138,6 +140,9 @@ def test_garlic_pieces_put_on_a_cut_steak_lie_on_its_pieces() -> None:
     for p in scene.objects["garlic"].piece_parts:  # each lies on the steak's pieces, not beside them
         assert drv.inside(scene.objects["beefsteak"], drv.d.xpos[p.body], above=0.03)
         assert drv.d.xpos[p.body][2] > steak_top
+        # side by side, each on the steak: turned to lie flat they found no room and were stacked,
+        # and the pepper sprinkled after rolled off the stack (official 0046 FU 9: 1/4 landed)
+        assert bottom_z(drv, p) < steak_top + REST_ABOVE, (bottom_z(drv, p), steak_top)
 
 
 def test_sprinkled_cinnamon_on_a_plate_is_held_by_that_plate() -> None:

@@ -202,13 +202,16 @@ def carry_pieces(drv: Driver, matter: SceneObject, target: SceneObject, aim: Sce
 
 def square_up(drv: Driver, subj: SceneObject, holder: SceneObject) -> None:
     """Turn the held ``subj`` (not a vessel: it stays upright) so that it lies on its largest face,
-    its sides square to ``holder``'s walls, as a cook puts a slice into a cup. Set down as it was
+    its sides square to the walls of ``holder``, a walled vessel, as a cook puts a slice into a cup
+    (it passes the mouth and lies low, under what comes after). Onto a surface (a board, a food) a
+    body keeps its face: garlic slices laid flat on a cut steak found no room side by side, were
+    stacked, and the pepper poured after rolled off the stack (official 0046). Set down as it was
     picked up, a slab of watermelon standing on its end stood 8 cm tall in a 10 cm blender cup, a
     second, turned 19 degrees, rested on the rim and fell in on its edge, and what was put in after
     them heaped 7 cm above the rim, where the next pour knocked it off and the lid slid off it
     (official 0021 watermelon-strawberry smoothie FU 38-39). A body of nearly equal sides keeps the
     face it lies on (:data:`SQUARE_TOL`)."""
-    if subj.kind in (CONTAINER, APPLIANCE) or not drv.holding:
+    if subj.kind in (CONTAINER, APPLIANCE) or not drv.holding or surface(holder) or holder.body < 0:
         return
     r = drv.d.xmat[subj.body].reshape(3, 3)
     size = np.asarray(subj.spec.size)
@@ -223,7 +226,7 @@ def square_up(drv: Driver, subj: SceneObject, holder: SceneObject) -> None:
     flat = np.zeros(9)
     mujoco.mju_quat2Mat(flat, turn)
     side = flat.reshape(3, 3) @ r[:, (k + 1) % 3]  # a horizontal side of the body once it lies flat
-    wall = drv.d.xmat[holder.body].reshape(3, 3)[:, 0] if holder.body >= 0 else np.array([1.0, 0.0, 0.0])
+    wall = drv.d.xmat[holder.body].reshape(3, 3)[:, 0]
     yaw = math.atan2(side[1], side[0]) - math.atan2(wall[1], wall[0])
     yaw = (yaw + math.pi / 4) % (math.pi / 2) - math.pi / 4  # the nearest quarter turn
     turn = qmul(quat_about((0, 0, 1), -yaw), turn)
