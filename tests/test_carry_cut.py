@@ -469,3 +469,20 @@ def test_a_lid_put_on_its_vessel_rests_on_the_rim(
     d = scene.data
     rim = d.xpos[jar.body][2] + jar.spec.size[2]
     assert d.xpos[cover.body][2] - cover.spec.size[2] > rim - 0.003  # on the rim, not in the jar
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "recipe",
+    [
+        "0011-easy_tomato_soup",  # powders tipped from plates into the blender jar; its cover on the rim
+        "0021-watermelon-strawberry-passion_smoothie-DONE",  # slabs laid flat in the blender cup
+    ],
+)
+def test_official_carry_recipes_succeed(official_dir: Path, recipe: str) -> None:
+    import executor
+
+    p = foon.load_problem(official_dir / f"{recipe}.txt")
+    config = executor.RunConfig(seed=0, success="always", max_retries=0, max_replans=0)
+    r = executor.run(foon.retrieve(p, "h1"), p, config=config)
+    assert r.status == "succeeded", r.reason
