@@ -366,6 +366,7 @@ def pour(
     unwet(drv, tracked)  # a film poured off its surface is particles again
     if surface(target):  # what already lies on it is a film too (oil poured on it while in a bowl)
         wet(drv, contents_particles(drv, target), target)
+    deep = deep_holder(drv, target)
     if shallow(source):
         poured = pour_from_shallow(drv, source, aim, tracked)
     else:
@@ -375,7 +376,7 @@ def pour(
             f"gripper {100 * drv.last_grasp_miss:.1f} cm from the grasp point of {source.label}: no grasp",
             "grasp",
         )
-    return _landed(drv, tracked, what, source, target)
+    return _landed(drv, tracked, what, source, target, deep)
 
 
 def pour_together(
@@ -433,10 +434,17 @@ def _already_in(drv: Driver, bodies: list[int], target: SceneObject) -> bool:
 
 
 def _landed(
-    drv: Driver, tracked: list[int], what: str, source: SceneObject, target: SceneObject
+    drv: Driver,
+    tracked: list[int],
+    what: str,
+    source: SceneObject,
+    target: SceneObject,
+    deep: SceneObject | None = None,
 ) -> PrimitiveCheck:
     """The landed share of a pour: of the ``tracked`` bodies (those that were in ``source``), how many
-    lie in ``target`` now, and how many were spilled."""
+    lie in ``target`` now, and how many were spilled. Onto a food that lay in the vessel ``deep``
+    (:func:`deep_holder`), what lies in that vessel, below its rim, is with the food: the olive oil
+    poured on the basil mixture in a blender jar rests on the herbs around it (official 0075 FU 32)."""
     # into a vessel: below its rim (+1 cm); onto a piece or a sheet: resting on its top
     above = POUR_ABOVE_VESSEL if target.vessel and not target.spec.flat else POUR_ABOVE_SURFACE
     # what else lies in the target now (what it held, solids that came along with the pour) may heap
@@ -461,12 +469,16 @@ def _landed(
     ]
     if surface(target):
         wet(drv, on, target)
+    if deep is not None:  # not a film: what lies beside the food rests on the vessel's floor
+        mine = set(on)
+        on += [
+            b for b in tracked if b not in mine and drv.inside(deep, drv.d.xpos[b], above=POUR_ABOVE_VESSEL)
+        ]
     landed = len(on)
     share = landed / len(tracked)
     spilled = sum(1 for b in tracked if not _in_source(drv, source, b)) - landed
-    why = (
-        f"{landed}/{len(tracked)} of the {what} landed in {target.label} ({share:.0%}, need {POUR_SHARE:.0%})"
-    )
+    where = target.label if deep is None else f"{target.label} (in {deep.label})"
+    why = f"{landed}/{len(tracked)} of the {what} landed in {where} ({share:.0%}, need {POUR_SHARE:.0%})"
     if spilled > 0:
         why += f"; {spilled / len(tracked):.0%} spilled"
     return PrimitiveCheck(share >= POUR_SHARE, why, share, POUR_SHARE, "landed share")
@@ -534,6 +546,19 @@ def shallow(src: SceneObject) -> bool:
     return src.spec.flat or 2 * src.spec.size[2] < SHALLOW * min(src.inner)
 
 
+def deep_holder(drv: Driver, dest: SceneObject) -> SceneObject | None:
+    """The vessel that ``dest``, a food (a body, pieces or particles), lies in when its walls stand above
+    the food: a vessel poured over ``dest`` must clear that vessel's top, and the stream falls into it.
+    A bottle poured onto the basil mixture in a 20 cm blender jar came down to 3 cm over the mixture,
+    through the jar's wall, and pushed the jar 17 cm aside (official 0075 pesto linguine FU 32: "0/4
+    of the olive oil particles landed in basil mixture #2")."""
+    if dest.kind == CONTAINER and dest.body >= 0:
+        return None
+    bodies = [dest.body] if dest.body >= 0 else list(dest.particles)
+    holder = holder_of(drv, bodies, exclude=dest.label)
+    return holder if holder is not None and drv.top_z(holder) > drv.top_z(dest) else None
+
+
 def pour_from_shallow(drv: Driver, src: SceneObject, dest: SceneObject, bodies: list[int]) -> bool:
     """Pick the shallow ``src`` and tip it about +x over ``dest`` (module constants :data:`SHALLOW`…):
     its lower (-y) edge is held :data:`SHALLOW_CLEAR` above ``dest``'s top and :data:`SHALLOW_LEAD`
@@ -546,7 +571,8 @@ def pour_from_shallow(drv: Driver, src: SceneObject, dest: SceneObject, bodies: 
     site = drv.site_pos(src)
     off_x = float(drv.d.xpos[bodies][:, 0].mean() - site[0]) if bodies else 0.0
     below = float(site[2] - (drv.d.xpos[src.body][2] - src.spec.size[2]))  # the grasp above the bottom
-    edge = np.array([c[0] - off_x, c[1] + SHALLOW_LEAD, drv.top_z(dest) + SHALLOW_CLEAR])
+    top = drv.top_z(deep_holder(drv, dest) or dest)  # over the rim of a vessel the food lies in
+    edge = np.array([c[0] - off_x, c[1] + SHALLOW_LEAD, top + SHALLOW_CLEAR])
     phi = SHALLOW_TILT + drv.noise.tilt
     upright = drv.quat
     level = _edge_grip(edge, src.spec.size[1], below, 0.0)
@@ -617,7 +643,8 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
         drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
         return False
     c = drv.aim(drv.site_pos(dest))
-    top = drv.top_z(dest)
+    deep = deep_holder(drv, dest)
+    top = drv.top_z(dest if deep is None else deep)
     h = 2 * src.spec.size[2]
     ix, iy = src.inner
     corner = ix - PARTICLE_RADIUS > dest.inner[0]
@@ -628,7 +655,9 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
     # tilting about +x points the mouth to -y: the particles leave the mouth moving towards -y, so the
     # pivot is moved towards +y (over a straight lip by a share of the vessel's height)
     y = c[1] + (
-        (CORNER_LEAD if corner else (POUR_LEAD_SURFACE if surface(dest) else POUR_LEAD) * h) if lead else 0.0
+        (CORNER_LEAD if corner else (POUR_LEAD_SURFACE if surface(dest) and deep is None else POUR_LEAD) * h)
+        if lead
+        else 0.0
     )
     # a wide vessel's low lip swings out towards +y as it tilts (by |cos tilt| of its reach):
     # beyond a bottle's width, move the pivot back so the lip, where the stream leaves, is over the target

@@ -1,0 +1,44 @@
+"""Pour-family mechanisms of the long official recipes the unperturbed sweep failed on (issue 19), each
+from the data: a vessel poured over a food that lies in a deeper vessel clears that vessel's rim and
+the matter landing in it is with the food; a place written with a list's braces (``on {dough}``) is
+where the object goes, not an ingredient it gains."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from executor.motion import families as P
+from executor.motion.driver import Driver
+from executor.motion.primitives import run_primitive
+from executor.scene import build_scene
+from executor.scene.appear import appear
+from foon.loading import load_foon
+from foon.model import FunctionalUnit
+
+
+def _units(path: Path) -> list[FunctionalUnit]:
+    return list(load_foon([path]).units)
+
+
+def test_a_pour_onto_a_food_in_a_deep_vessel_clears_its_rim(official_dir: Path) -> None:
+    """Official 0075 pesto linguine FU 32 ``pour and blend``: olive oil from a bottle onto the basil
+    mixture the blend made in the 20 cm blender jar. The bottle came down to 3 cm over the mixture,
+    through the jar's wall, pushed the jar 42 cm aside and the oil fell on the table ("0/4 of the
+    olive oil particles landed in basil mixture #2; 100% spilled")."""
+    units = _units(official_dir / "0075-pesto_linguine.txt")
+    k = next(i for i, u in enumerate(units) if u.motion.name == "pour and blend")
+    blend, pour = units[k - 1], units[k]
+    kitchen = [o for o in (*blend.inputs, *pour.inputs) if o.label != "basil mixture"]
+    scene = build_scene([blend, pour], kitchen)
+    drv = Driver(scene)
+    appear(scene, "basil mixture", "blender jar")  # as the blend made it
+    jar = scene.objects["blender jar"]
+    start = drv.d.xpos[jar.body].copy()
+    roles = P.resolve_roles(pour, scene)
+    assert roles.moves == (("olive oil", "bottle", "basil mixture"),)
+    check = run_primitive(drv, roles)
+    moved = float(np.linalg.norm(drv.d.xpos[jar.body][:2] - start[:2]))
+    assert moved < 0.01, f"the blender jar was pushed {100 * moved:.1f} cm"
+    assert check.ok, check.why
