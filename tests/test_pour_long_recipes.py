@@ -42,3 +42,25 @@ def test_a_pour_onto_a_food_in_a_deep_vessel_clears_its_rim(official_dir: Path) 
     moved = float(np.linalg.norm(drv.d.xpos[jar.body][:2] - start[:2]))
     assert moved < 0.01, f"the blender jar was pushed {100 * moved:.1f} cm"
     assert check.ok, check.why
+
+
+def test_a_place_written_as_a_list_is_no_ingredient(official_dir: Path) -> None:
+    """Official 0085 breakfast pizza FU 81 sprinkles onion and bacon ``on {pizza dough}``, 0082 cheese
+    pizza spreads mozzarella ``on {pizza dough}``: read as an ingredient the onion gained, the pizza
+    dough was carried onto the onion after it ("pizza dough rests in onion #2"). Only the toppings
+    move, onto the dough."""
+    seen = 0
+    for name, motion in (
+        ("0085-mini_bacon_egg_breakfast_pizza", "sprinkle"),
+        ("0082-homemade_cheese_pizza", "spread"),
+    ):
+        for u in _units(official_dir / f"{name}.txt"):
+            outs = [o for o in u.outputs if any(s.name == "on" and s.bracket == "{" for s in o.states)]
+            if u.motion.name != motion or not outs:
+                continue
+            roles = P.resolve_roles(u, build_scene([u], list(u.inputs)))
+            assert roles.family == P.POUR
+            assert {m[0] for m in roles.moves} == {o.label for o in outs}, roles.moves
+            assert {m[2] for m in roles.moves} == {"pizza dough"}, roles.moves
+            seen += 1
+    assert seen >= 2

@@ -186,9 +186,15 @@ def place(o: FoonObject) -> str | None:
     return next((s.args[0] for s in o.states if s.name == "on" and s.bracket == "[" and s.args), None)
 
 
+#: states that say where an object is, not what it holds, even when written with a list's braces
+_PLACE_STATES = frozenset(("on", "in"))
+
+
 def held_labels(o: FoonObject) -> set[str]:
-    """Every label ``o`` names in a list: ``contains {a,b}``, and ``greased {oil}``, ``salted {salt}``."""
-    return {a for s in o.states if s.bracket == "{" for a in s.args}
+    """Every label ``o`` names in a list: ``contains {a,b}``, and ``greased {oil}``, ``salted {salt}``;
+    not where it is: the filling put ``on {dough}`` holds no dough (official 0086 apple turnover: read
+    as gained, the dough was carried onto its own filling, which fell off it)."""
+    return {a for s in o.states if s.bracket == "{" and s.name not in _PLACE_STATES for a in s.args}
 
 
 def changes(unit: FunctionalUnit) -> tuple[list[tuple[str, str | None, str | None]], dict[str, set[str]]]:
