@@ -64,3 +64,34 @@ def test_a_place_written_as_a_list_is_no_ingredient(official_dir: Path) -> None:
             assert {m[2] for m in roles.moves} == {"pizza dough"}, roles.moves
             seen += 1
     assert seen >= 2
+
+
+def test_what_runs_off_a_food_in_a_pan_stays_with_it(official_dir: Path) -> None:
+    """Official 0065 chicken-broccoli alfredo FU 274 pours cream on the pasta alfredo in the pan, on
+    which the grated parmesan lies (FU 273); the cream ran off the parmesan onto the pan's floor, 4-8 cm
+    from the pasta, and was judged spilled ("0/4 of the cream particles landed in pasta alfredo #5").
+    The unit's output says it: ``cream (in [pan])``. What lands in the pan the food lies in is with it."""
+    units = _units(official_dir / "0065-chicken-broccoli_alfredo.txt")
+    k = next(
+        i
+        for i, u in enumerate(units)
+        if u.motion.name == "pour" and {"cream", "pasta alfredo"} <= {o.label for o in u.inputs}
+    )
+    made = next(
+        u
+        for u in reversed(units[:k])
+        if any(o.label == "pasta alfredo" for o in u.outputs)
+        and not any(o.label == "pasta alfredo" for o in u.inputs)
+    )
+    parmesan, cream = units[k - 1], units[k]
+    kitchen = {
+        o.label: o for o in (*made.inputs, *parmesan.inputs, *cream.inputs) if o.label != "pasta alfredo"
+    }
+    scene = build_scene([made, parmesan, cream], list(kitchen.values()))
+    drv = Driver(scene)
+    appear(scene, "pasta alfredo", "cooking pan")  # as the cook made it
+    for u in (parmesan, cream):
+        check = run_primitive(drv, P.resolve_roles(u, scene))
+        assert check.ok, check.why
+    pan = scene.objects["cooking pan"]
+    assert all(drv.inside(pan, drv.d.xpos[b]) for b in scene.objects["cream"].particles)

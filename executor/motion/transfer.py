@@ -366,7 +366,7 @@ def pour(
     unwet(drv, tracked)  # a film poured off its surface is particles again
     if surface(target):  # what already lies on it is a film too (oil poured on it while in a bowl)
         wet(drv, contents_particles(drv, target), target)
-    deep = deep_holder(drv, target)
+    deep = food_vessel(drv, target)
     if shallow(source):
         poured = pour_from_shallow(drv, source, aim, tracked)
     else:
@@ -443,7 +443,7 @@ def _landed(
 ) -> PrimitiveCheck:
     """The landed share of a pour: of the ``tracked`` bodies (those that were in ``source``), how many
     lie in ``target`` now, and how many were spilled. Onto a food that lay in the vessel ``deep``
-    (:func:`deep_holder`), what lies in that vessel, below its rim, is with the food: the olive oil
+    (:func:`food_vessel`), what lies in that vessel, below its rim, is with the food: the olive oil
     poured on the basil mixture in a blender jar rests on the herbs around it (official 0075 FU 32)."""
     # into a vessel: below its rim (+1 cm); onto a piece or a sheet: resting on its top
     above = POUR_ABOVE_VESSEL if target.vessel and not target.spec.flat else POUR_ABOVE_SURFACE
@@ -546,17 +546,29 @@ def shallow(src: SceneObject) -> bool:
     return src.spec.flat or 2 * src.spec.size[2] < SHALLOW * min(src.inner)
 
 
-def deep_holder(drv: Driver, dest: SceneObject) -> SceneObject | None:
-    """The vessel that ``dest``, a food (a body, pieces or particles), lies in when its walls stand above
-    the food: a vessel poured over ``dest`` must clear that vessel's top, and the stream falls into it.
-    A bottle poured onto the basil mixture in a 20 cm blender jar came down to 3 cm over the mixture,
-    through the jar's wall, and pushed the jar 17 cm aside (official 0075 pesto linguine FU 32: "0/4
-    of the olive oil particles landed in basil mixture #2")."""
+def food_vessel(drv: Driver, dest: SceneObject) -> SceneObject | None:
+    """The vessel that ``dest``, a food (a body, pieces or particles), lies in, when its walls stand
+    higher above its floor than a particle's diameter (a pot, a pan, a jar; not a plate, a board or a
+    tray, on which matter beside the food lies beside it): what is poured onto the food and runs off
+    it stays in that vessel, with the food. Cream poured on the pasta alfredo in a pan ran off it onto
+    the pan's floor (official 0065 FU 274: "0/4 of the cream particles landed in pasta alfredo #5")."""
     if dest.kind == CONTAINER and dest.body >= 0:
         return None
     bodies = [dest.body] if dest.body >= 0 else list(dest.particles)
     holder = holder_of(drv, bodies, exclude=dest.label)
-    return holder if holder is not None and drv.top_z(holder) > drv.top_z(dest) else None
+    if holder is None or holder.spec.flat:
+        return None
+    walls = 2 * (holder.spec.size[2] - holder.spec.floor)
+    return holder if walls > 2 * PARTICLE_RADIUS else None
+
+
+def clear_top(drv: Driver, dest: SceneObject, vessel: SceneObject | None) -> float:
+    """The height a vessel poured over ``dest`` must clear: its top, or the top of the ``vessel`` it lies
+    in (:func:`food_vessel`) when that is higher. A bottle poured onto the basil mixture in a 20 cm
+    blender jar came down to 3 cm over the mixture, through the jar's wall, and pushed the jar 17 cm
+    aside (official 0075 pesto linguine FU 32: "0/4 of the olive oil particles landed")."""
+    top = drv.top_z(dest)
+    return top if vessel is None else max(top, drv.top_z(vessel))
 
 
 def pour_from_shallow(drv: Driver, src: SceneObject, dest: SceneObject, bodies: list[int]) -> bool:
@@ -571,7 +583,7 @@ def pour_from_shallow(drv: Driver, src: SceneObject, dest: SceneObject, bodies: 
     site = drv.site_pos(src)
     off_x = float(drv.d.xpos[bodies][:, 0].mean() - site[0]) if bodies else 0.0
     below = float(site[2] - (drv.d.xpos[src.body][2] - src.spec.size[2]))  # the grasp above the bottom
-    top = drv.top_z(deep_holder(drv, dest) or dest)  # over the rim of a vessel the food lies in
+    top = clear_top(drv, dest, food_vessel(drv, dest))  # over the rim of a vessel the food lies in
     edge = np.array([c[0] - off_x, c[1] + SHALLOW_LEAD, top + SHALLOW_CLEAR])
     phi = SHALLOW_TILT + drv.noise.tilt
     upright = drv.quat
@@ -643,8 +655,10 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
         drv.move_to((drv.pos[0], drv.pos[1], TRAVEL_Z))
         return False
     c = drv.aim(drv.site_pos(dest))
-    deep = deep_holder(drv, dest)
-    top = drv.top_z(dest if deep is None else deep)
+    vessel = food_vessel(drv, dest)
+    top = clear_top(drv, dest, vessel)
+    # onto a surface the stream stops at its top; over a vessel's rim above the food it falls into it
+    falls = vessel is not None and drv.top_z(vessel) > drv.top_z(dest)
     h = 2 * src.spec.size[2]
     ix, iy = src.inner
     corner = ix - PARTICLE_RADIUS > dest.inner[0]
@@ -655,7 +669,7 @@ def pour_from(drv: Driver, src: SceneObject, dest: SceneObject, lead: bool) -> b
     # tilting about +x points the mouth to -y: the particles leave the mouth moving towards -y, so the
     # pivot is moved towards +y (over a straight lip by a share of the vessel's height)
     y = c[1] + (
-        (CORNER_LEAD if corner else (POUR_LEAD_SURFACE if surface(dest) and deep is None else POUR_LEAD) * h)
+        (CORNER_LEAD if corner else (POUR_LEAD_SURFACE if surface(dest) and not falls else POUR_LEAD) * h)
         if lead
         else 0.0
     )
