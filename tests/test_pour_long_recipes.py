@@ -13,7 +13,7 @@ from executor.motion import families as P
 from executor.motion.driver import Driver
 from executor.motion.primitives import run_primitive
 from executor.scene import build_scene
-from executor.scene.appear import appear
+from executor.scene.appear import appear, split
 from foon.loading import load_foon
 from foon.model import FunctionalUnit
 
@@ -95,3 +95,23 @@ def test_what_runs_off_a_food_in_a_pan_stays_with_it(official_dir: Path) -> None
         assert check.ok, check.why
     pan = scene.objects["cooking pan"]
     assert all(drv.inside(pan, drv.d.xpos[b]) for b in scene.objects["cream"].particles)
+
+
+def test_a_pizza_dough_holds_its_toppings(official_dir: Path) -> None:
+    """Official 0085 breakfast pizza FU 81: as a 6 cm cube the rolled pizza dough's top held the sea salt
+    and pepper sprinkled first, and the onion and bacon laid on it next fell off beside it ("0/3
+    pieces of bacon #2 landed in pizza dough"). A pizza dough is a flat slab."""
+    units = [
+        u
+        for u in _units(official_dir / "0085-mini_bacon_egg_breakfast_pizza.txt")
+        if u.motion.name == "sprinkle" and any(o.label == "pizza dough" for o in u.inputs)
+    ]
+    salt, toppings = units[:2]
+    kitchen = {o.label: o for o in (*salt.inputs, *toppings.inputs)}
+    scene = build_scene([salt, toppings], list(kitchen.values()), cut_labels=["onion", "bacon"])
+    drv = Driver(scene)
+    for lab in ("onion", "bacon"):
+        split(scene, lab)  # sliced, chopped
+    for u in (salt, toppings):
+        check = run_primitive(drv, P.resolve_roles(u, scene))
+        assert check.ok, check.why

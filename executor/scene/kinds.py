@@ -336,6 +336,10 @@ TABLE: dict[str, KindSpec] = {
     # on them lands on their top
     "bread": _slab(0.05, 0.05, 0.008, (0.85, 0.65, 0.40, 1.0)),
     "tortilla": _slab(0.07, 0.07, 0.003, (0.93, 0.85, 0.62, 1.0)),
+    # a pizza dough is rolled flat before anything is laid on it (official 0082, 0085 and the course
+    # FOON's pizza): as a 6 cm cube its top held the sea salt and pepper, and the onion and bacon put
+    # on it next fell off (0085 FU 81, 0/3 of each); it fits the 13 cm bowl it is mixed in
+    "pizza dough": _slab(0.06, 0.06, 0.01, (0.93, 0.82, 0.55, 1.0)),
     "rib": _slab(0.07, 0.04, 0.015, (0.75, 0.35, 0.30, 1.0)),
     "ribs": _slab(0.07, 0.04, 0.015, (0.75, 0.35, 0.30, 1.0)),
     # the food: in both data sets a bare "wrap" is a rolled tortilla (plastic wrap is "plastic wrap"
