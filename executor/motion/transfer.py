@@ -397,7 +397,7 @@ def pour_together(
         if not tracked or 2 * left > len(tracked):
             checks.append(pour(drv, m, source, target, aim))
             continue
-        checks.append(_landed(drv, tracked, f"{m.label} particles", source, target))
+        checks.append(_landed(drv, tracked, f"{m.label} particles", source, target, food_vessel(drv, target)))
     return checks
 
 
