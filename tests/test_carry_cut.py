@@ -426,8 +426,12 @@ def test_a_slab_standing_on_its_end_is_laid_flat_in_a_blender_cup() -> None:
     mujoco.mj_forward(m, d)
     drv.dwell(0.3)
     assert abs(d.xmat[piece.body].reshape(3, 3)[2, long]) > 0.9  # it stands on its end
+    held_as = drv.quat
     check = carry_one(drv, piece, cup, cup)
     assert check.ok, check.why
+    # and the gripper is turned back: left turned, the finger of the course cilantro-lime rice's
+    # next peel (ids, FU 16) came down sideways and never touched the garlic
+    assert np.allclose(drv.quat, held_as, atol=1e-6), drv.quat
     r = d.xmat[piece.body].reshape(3, 3)
     assert abs(r[2, int(np.argmin(size))]) > 0.95, r  # it lies on its largest face
     floor = d.xpos[cup.body][2] - cup.spec.size[2] + 2 * cup.spec.floor

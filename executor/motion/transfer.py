@@ -93,6 +93,7 @@ def carry_one(
             "grasp",
         )
     hz = subj.spec.size[2]
+    held_as = drv.quat
     if aim is not None:
         square_up(drv, subj, aim)
         drop = drop_point(drv, aim, subj)
@@ -105,6 +106,7 @@ def carry_one(
     drv.release()
     drv.dwell(0.05)
     drv.move_to((drop[0], drop[1], TRAVEL_Z))
+    drv.move_to(drv.pos, held_as)  # turned by square_up: a finger peeling next came down sideways
     drv.dwell(0.25)
     v = settle(drv, subj)
     p = drv.d.xpos[subj.body].copy()
