@@ -484,7 +484,7 @@ def test_a_lid_put_on_its_vessel_rests_on_the_rim(
             "0021-watermelon-strawberry-passion_smoothie-DONE",  # slabs laid flat in the blender cup
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="since the gripper is turned back after square_up (66248d7), FU 11 lands 2/4 of "
+                reason="since the gripper is turned back after square_up (33a4b7b), FU 11 lands 2/4 of "
                 "the water in the glass and FU 12's tea bag bounces out; cause not yet found",
             ),
         ),
